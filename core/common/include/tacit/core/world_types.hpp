@@ -1,0 +1,130 @@
+#pragma once
+// Plain data of the paper's world models: LM (local model), TLM_j (teammate models) and the
+// distributed world model DWM. Algorithms that build them live in core/world/.
+// Time is match time in seconds (double), passed in by the caller; core has no clock.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "tacit/core/pose2.hpp"
+#include "tacit/core/vec2.hpp"
+
+namespace tacit {
+
+using RobotId = int;  ///< player number, 1..N (1 is the goalie in soccer)
+using RoleId = int;   ///< index into the active role set, in priority order
+inline constexpr RoleId kNoRole = -1;
+inline constexpr double kNever = -std::numeric_limits<double>::infinity();
+
+/// Ball belief (position and velocity in field frame).
+struct BallBelief {
+  bool valid = false;
+  Vec2 position;
+  Vec2 velocity;
+  double position_variance = 1e6;  ///< trace of the position covariance / 2 (m^2)
+  double confidence = 0.0;         ///< [0, 1], derived from the covariance and age
+  double last_seen = kNever;       ///< time of the last observation that updated it (s)
+};
+
+enum class ObstacleKind : std::uint8_t { unknown = 0, opponent = 1, teammate = 2 };
+
+/// One obstacle: an opponent (the paper's asymmetric obstacle) or an unknown robot.
+struct ObstacleBelief {
+  Vec2 position;
+  Vec2 velocity;
+  double heading = 0.0;  ///< direction of its area of interest (rad): motion or facing
+  double confidence = 0.0;
+  ObstacleKind kind = ObstacleKind::opponent;
+  int track_id = -1;  ///< local track id; -1 for merged / received obstacles
+  double last_seen = kNever;
+};
+
+/// What the coordination needs to know about one agent of the team.
+struct AgentState {
+  RobotId robot = 0;
+  Pose2 pose;
+  double pose_confidence = 0.0;  ///< [0, 1]
+  Vec2 velocity;                 ///< field frame (m/s)
+  Vec2 walk_target;              ///< where it walks (its role's target), field frame
+  bool active = true;            ///< false while fallen, penalised or not heard for too long
+  bool fallen = false;
+  bool penalized = false;
+  RoleId role = kNoRole;  ///< role it reported or that we computed for it
+  double stamp = kNever;  ///< time of the information this state is built from
+};
+
+/// LM_t = Psi(LM_{t-1}, I): this robot's own belief.
+struct LocalModel {
+  double time = 0.0;
+  AgentState self;
+  BallBelief ball;
+  std::vector<ObstacleBelief> obstacles;
+};
+
+/// TLM_{j,t} = delta(TLM_{j,t-1}, e): this robot's belief about what teammate j believes.
+struct TeammateModel {
+  RobotId robot = 0;
+  double time = 0.0;               ///< time it has been predicted to
+  double last_event = kNever;      ///< stamp of the last event received from j
+  double confidence = 0.0;         ///< [0, 1], decays with the age of the last event
+  AgentState state;
+  BallBelief ball;
+  std::vector<ObstacleBelief> obstacles;
+};
+
+/// DWM_t = f(TLM_1..TLM_{n-1}, LM_t): the merged world every agent coordinates on.
+struct DistributedWorldModel {
+  double time = 0.0;
+  std::vector<AgentState> team;  ///< all agents including self, sorted by robot id
+  BallBelief ball;
+  std::vector<ObstacleBelief> obstacles;  ///< merged obstacles (opponents)
+};
+
+/// Game state as the referee (GameController) announces it.
+enum class GameState : std::uint8_t { initial = 0, ready = 1, set = 2, playing = 3, finished = 4 };
+
+/// Why an event was sent (bit flags; several may hold at once).
+enum EventReason : std::uint16_t {
+  kReasonNone = 0,
+  kReasonPeriodic = 1 << 0,      ///< fixed-rate policy tick
+  kReasonBallFound = 1 << 1,     ///< ball seen again after being lost for T
+  kReasonBallLost = 1 << 2,
+  kReasonGameState = 1 << 3,     ///< whistle / game-state change
+  kReasonRoleChange = 1 << 4,
+  kReasonFallen = 1 << 5,
+  kReasonPenalized = 1 << 6,
+  kReasonModelDrift = 1 << 7,    ///< teammates' model of me is off by more than a threshold
+  kReasonBallMoved = 1 << 8,     ///< teammates' ball prediction is off by more than a threshold
+  kReasonRecovered = 1 << 9,     ///< back from fallen / penalised / restart
+};
+
+/// A compact obstacle as carried in an event.
+struct EventObstacle {
+  Vec2 position;
+  double heading = 0.0;
+  double confidence = 0.0;
+};
+
+/// The content of one team packet: the event a robot broadcasts. Encoded by core/codec into at
+/// most 128 bytes; fields have the resolutions documented there.
+struct TeamEvent {
+  RobotId sender = 0;
+  double stamp = 0.0;            ///< match time of the information (s)
+  std::uint16_t reasons = kReasonNone;
+  GameState game_state = GameState::playing;
+  Pose2 pose;
+  double pose_confidence = 0.0;
+  Vec2 velocity;                 ///< own velocity, field frame
+  Vec2 walk_target;              ///< target of the role the sender holds
+  RoleId role = kNoRole;
+  bool fallen = false;
+  bool penalized = false;
+  bool ball_valid = false;
+  Vec2 ball_position;
+  Vec2 ball_velocity;
+  double ball_confidence = 0.0;
+  double ball_age = 0.0;         ///< seconds since the sender last saw the ball
+  std::vector<EventObstacle> obstacles;  ///< as many as fit
+};
+
+}  // namespace tacit

@@ -1,0 +1,1 @@
+# netem/ (filled in by its own issue)

@@ -1,0 +1,23 @@
+# One Catch2 executable per test file; every TEST_CASE becomes its own CTest entry.
+add_library(tacit_catch_main STATIC catch_main.cpp)
+target_link_libraries(tacit_catch_main PUBLIC Catch2::Catch2)
+
+# tacit_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+function(tacit_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(${name} PRIVATE tacit_catch_main ${T_LIBS} tacit_warnings)
+  if(T_LABELS)
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${T_LABELS}")
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+  endif()
+endfunction()
+
+foreach(area transport netem core_geometry core_world core_coordination core_codec services
+        soccer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

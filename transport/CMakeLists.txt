@@ -1,0 +1,18 @@
+# transport/: the narrow Channel interface and its backends (inproc always; Cyclone DDS and
+# Fast DDS when enabled). Vendor headers stay inside one source file per vendor.
+add_library(tacit_transport
+  src/clock.cpp
+  src/status.cpp
+  src/factory.cpp
+  src/inproc.cpp)
+add_library(tacit::transport ALIAS tacit_transport)
+target_include_directories(tacit_transport PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(tacit_transport PUBLIC Threads::Threads PRIVATE tacit_warnings)
+
+if(TACIT_WITH_CYCLONEDDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds/CMakeLists.txt)
+  add_subdirectory(cyclonedds)
+endif()
+if(TACIT_WITH_FASTDDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fastdds/CMakeLists.txt)
+  add_subdirectory(fastdds)
+endif()
