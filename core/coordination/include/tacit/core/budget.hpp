@@ -1,0 +1,87 @@
+#pragma once
+// BudgetManager: may this robot send a team packet now, without the team ever exceeding its
+// message budget (RoboCup SPL: 1200 packets per team per match, counted by the GameController)?
+//
+// Notation: B team budget, D match duration (s), N team size, t match time, r(t) = clamp(1 − t/D,
+// 0, 1) the remaining fraction of the match, R_n / R_p the normal / priority reserves.
+//
+// Sharing::team (B-Human's floating limit on the team count). b = B − u, with u the team's usage
+// as this robot knows it (own sends + heard; at least its own sends):
+//   normal   allowed iff b > L(t) = R_n + (B − R_n)·r(t)   ("1200·r + 30·(1 − r)")
+//   priority allowed iff b > R_p
+// The floating limit spreads the budget evenly over the match and keeps R_n packets, of which
+// R_n − R_p may be spent by priority events only. Guarantees:
+//   - exact view, decisions one after another (u = the true count at each decision): the team
+//     never exceeds B − R_p;
+//   - exact view, all N robots deciding from the same count in the same instant: at most N
+//     packets per instant, so the team never exceeds B − R_p − 1 + N, i.e. never exceeds B iff
+//     R_p >= N − 1 (15 >= 6 for the SPL);
+//   - lagging view (heard counts miss lost packets): NO bound — every robot believes the team
+//     has spent less than it has, and the team overspends by roughly the packets it did not hear.
+//
+// Sharing::per_robot (default). Robot i owns the integer share q_i = ⌊B/N⌋ + [i < B mod N]
+// (Σ q_i = B) and applies the floating limit to its own count s_i, with the per-robot normal
+// reserve ρ_n = ⌈R_n / N⌉ and no priority reserve (its own count is exact):
+//   normal   allowed iff q_i − s_i > ρ_n + (q_i − ρ_n)·r(t)
+//   priority allowed iff q_i − s_i > 0
+// In both modes nothing is allowed once the known team usage u >= B.
+// Guarantee: s_i <= q_i always, hence Σ s_i <= B whatever the robots hear (lag, loss, or no
+// network at all). The price: a quiet robot's share is not used by the others.
+#include <string_view>
+
+#include "tacit/core/event_policy.hpp"
+
+namespace tacit {
+
+enum class BudgetSharing : int { team = 0, per_robot = 1 };
+
+/// "team" / "per_robot".
+std::string_view to_string(BudgetSharing sharing);
+
+struct BudgetParams {
+  int team_budget = 1200;          ///< B: packets per team per match (SPL 2023)
+  double match_duration = 1200.0;  ///< D: seconds of play the budget must last (2 × 600 s)
+  int team_size = 7;               ///< N
+  int normal_reserve = 30;         ///< R_n (B-Human)
+  int priority_reserve = 15;       ///< R_p (B-Human), <= R_n
+  BudgetSharing sharing = BudgetSharing::per_robot;
+};
+
+/// Throws std::invalid_argument unless B > 0, D > 0 (finite), N > 0, 0 <= R_p <= R_n < B.
+void validate(const BudgetParams& params);
+
+class BudgetManager {
+ public:
+  /// `robot_index` is 0..N−1 (player number − 1 in the SPL). Throws std::invalid_argument on
+  /// invalid params or index.
+  BudgetManager(const BudgetParams& params, int robot_index);
+
+  /// True if a packet of priority `p` may be sent at match time `now` given the team's usage as
+  /// this robot knows it (`team_packets_used`, e.g. Σ over teammates of the highest sequence
+  /// number heard + own sends, or the GameController's count). Throws std::invalid_argument if
+  /// `now` is not finite or `team_packets_used` < 0.
+  bool may_send(double now, Priority p, int team_packets_used) const;
+
+  /// Records one own send (call exactly once per packet actually sent). `now` is accepted for
+  /// symmetry with the policies; the count is what matters.
+  void on_sent(double now);
+
+  int own_sent() const { return own_sent_; }
+  /// q_i in per_robot mode, B in team mode.
+  int own_quota() const;
+  /// Normal reserve in the active mode (R_n for team, ρ_n for per_robot).
+  int normal_reserve() const;
+  /// r(t) = clamp(1 − t/D, 0, 1).
+  double remaining_fraction(double now) const;
+  /// The floating limit L(t) of the active mode (remaining packets normal sends must stay above).
+  double floating_limit(double now) const;
+  const BudgetParams& params() const { return params_; }
+  int robot_index() const { return robot_index_; }
+
+ private:
+  BudgetParams params_;
+  int robot_index_;
+  int own_sent_ = 0;
+};
+
+}  // namespace tacit

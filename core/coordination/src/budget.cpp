@@ -1,0 +1,76 @@
+#include "tacit/core/budget.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace tacit {
+
+std::string_view to_string(BudgetSharing sharing) {
+  return sharing == BudgetSharing::team ? "team" : "per_robot";
+}
+
+void validate(const BudgetParams& p) {
+  if (p.team_budget <= 0) throw std::invalid_argument("BudgetParams: team_budget must be > 0");
+  if (!std::isfinite(p.match_duration) || !(p.match_duration > 0.0)) {
+    throw std::invalid_argument("BudgetParams: match_duration must be finite and > 0");
+  }
+  if (p.team_size <= 0) throw std::invalid_argument("BudgetParams: team_size must be > 0");
+  if (p.priority_reserve < 0 || p.priority_reserve > p.normal_reserve ||
+      p.normal_reserve >= p.team_budget) {
+    throw std::invalid_argument(
+        "BudgetParams: need 0 <= priority_reserve <= normal_reserve < team_budget");
+  }
+  if (p.sharing != BudgetSharing::team && p.sharing != BudgetSharing::per_robot) {
+    throw std::invalid_argument("BudgetParams: unknown sharing mode");
+  }
+}
+
+BudgetManager::BudgetManager(const BudgetParams& params, int robot_index)
+    : params_(params), robot_index_(robot_index) {
+  validate(params_);
+  if (robot_index < 0 || robot_index >= params_.team_size) {
+    throw std::invalid_argument("BudgetManager: robot_index must be in [0, team_size)");
+  }
+}
+
+int BudgetManager::own_quota() const {
+  if (params_.sharing == BudgetSharing::team) return params_.team_budget;
+  const int n = params_.team_size;
+  return params_.team_budget / n + (robot_index_ < params_.team_budget % n ? 1 : 0);
+}
+
+int BudgetManager::normal_reserve() const {
+  if (params_.sharing == BudgetSharing::team) return params_.normal_reserve;
+  const int n = params_.team_size;
+  return std::min(own_quota(), (params_.normal_reserve + n - 1) / n);
+}
+
+double BudgetManager::remaining_fraction(double now) const {
+  return std::clamp(1.0 - now / params_.match_duration, 0.0, 1.0);
+}
+
+double BudgetManager::floating_limit(double now) const {
+  const double reserve = normal_reserve();
+  return reserve + (own_quota() - reserve) * remaining_fraction(now);
+}
+
+bool BudgetManager::may_send(double now, Priority p, int team_packets_used) const {
+  if (!std::isfinite(now)) throw std::invalid_argument("BudgetManager: now is not finite");
+  if (team_packets_used < 0) {
+    throw std::invalid_argument("BudgetManager: team_packets_used must be >= 0");
+  }
+  const int team_used = std::max(team_packets_used, own_sent_);
+  if (team_used >= params_.team_budget) return false;
+  const int used = params_.sharing == BudgetSharing::team ? team_used : own_sent_;
+  const int remaining = own_quota() - used;
+  if (p == Priority::priority) {
+    const int floor = params_.sharing == BudgetSharing::team ? params_.priority_reserve : 0;
+    return remaining > floor;
+  }
+  return remaining > floating_limit(now);
+}
+
+void BudgetManager::on_sent(double /*now*/) { ++own_sent_; }
+
+}  // namespace tacit
