@@ -1,0 +1,4 @@
+tacit_add_test(test_codec_roundtrip SOURCES test_codec_roundtrip.cpp LIBS tacit_core_codec)
+tacit_add_test(test_codec_encode SOURCES test_codec_encode.cpp LIBS tacit_core_codec)
+tacit_add_test(test_codec_reject SOURCES test_codec_reject.cpp LIBS tacit_core_codec)
+tacit_add_test(test_codec_fuzz SOURCES test_codec_fuzz.cpp LIBS tacit_core_codec)
