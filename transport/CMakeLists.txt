@@ -8,6 +8,7 @@ add_library(tacit_transport
 add_library(tacit::transport ALIAS tacit_transport)
 target_include_directories(tacit_transport PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(tacit_transport PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tacit_transport PUBLIC Threads::Threads PRIVATE tacit_warnings)
 
 if(TACIT_WITH_CYCLONEDDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds/CMakeLists.txt)

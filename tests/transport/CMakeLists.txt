@@ -1,1 +1,32 @@
 tacit_add_test(test_inproc SOURCES test_inproc.cpp LIBS tacit_transport)
+
+# The DDS backends: real participants, real RTPS on loopback, peers in separate processes.
+# Every test case uses its own DDS domain id (see the domain_id() helpers), so `ctest -j` runs
+# them in parallel without cross-talk.
+set(_tacit_dds_backends "")
+if(TACIT_WITH_CYCLONEDDS)
+  list(APPEND _tacit_dds_backends cyclonedds)
+endif()
+if(TACIT_WITH_FASTDDS)
+  list(APPEND _tacit_dds_backends fastdds)
+endif()
+if(NOT _tacit_dds_backends)
+  return()
+endif()
+
+add_executable(tacit-transport-peer peer/transport_peer.cpp)
+target_include_directories(tacit-transport-peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(tacit-transport-peer PRIVATE tacit_transport CLI11::CLI11
+                      nlohmann_json::nlohmann_json tacit_warnings)
+
+set(_tacit_dds_test_defs
+  TACIT_TRANSPORT_PEER="$<TARGET_FILE:tacit-transport-peer>"
+  TACIT_DEPLOY_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
+foreach(_t test_dds_channel test_dds_processes test_dds_scale)
+  tacit_add_test(${_t} SOURCES ${_t}.cpp
+                 LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+                 LABELS dds)
+  target_include_directories(${_t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${_t} PRIVATE ${_tacit_dds_test_defs})
+  add_dependencies(${_t} tacit-transport-peer)
+endforeach()

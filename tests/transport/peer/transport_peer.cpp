@@ -1,0 +1,251 @@
+// tacit-transport-peer: one channel in its own process, for the multi-process transport tests.
+// Output (stdout, one line each, flushed): "PEER READY", "PEER MATCHED <n>", "PEER SENT <n>",
+// "PEER HEARD_ALL", "PEER RESULT <json>", or "PEER ERROR <message>" (exit status 2).
+// A closed stdin means "stop".
+//
+// Modes:
+//   echo  republish every packet from another sender (publish_packet: our team/sender, their
+//         sequence, send stamp, flags and payload) until stdin closes or --timeout-ms passes.
+//   send  wait for --expect-peers matched peers (and with --wait-go for a line "GO" on stdin),
+//         publish --count pattern packets (tacit::test::pattern_payload) every --interval-us,
+//         print "PEER SENT <n>", then linger until stdin closes (reliable repairs go on).
+//   count wait for peers, then receive until --count packets arrived (or timeout), checking each
+//         payload against the pattern of its sender and sequence.
+//   mesh  publish a pattern packet every --interval-us; print HEARD_ALL once packets from
+//         --expect-peers distinct senders arrived; run until stdin closes or timeout.
+#include <poll.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "payload_pattern.hpp"
+#include "tacit/transport/transport.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using tacit::ReceivedPacket;
+using tacit::TransportStatus;
+
+void say(const std::string& line) {
+  std::fputs(("PEER " + line + "\n").c_str(), stdout);
+  std::fflush(stdout);
+}
+
+/// True once stdin is closed (EOF) or has an error; never blocks.
+bool stdin_closed() {
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  if (::poll(&p, 1, 0) <= 0) return false;
+  if (p.revents & (POLLHUP | POLLERR | POLLNVAL)) return true;
+  char buf[256];
+  return ::read(STDIN_FILENO, buf, sizeof buf) <= 0;
+}
+
+/// Waits until a line "GO" arrives on stdin; false on EOF or when `deadline` passes.
+bool wait_for_go(std::chrono::steady_clock::time_point deadline) {
+  std::string line;
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    if (::poll(&p, 1, 10) <= 0) continue;
+    char c = 0;
+    if (::read(STDIN_FILENO, &c, 1) <= 0) return false;
+    if (c != '\n') {
+      line += c;
+      continue;
+    }
+    if (line == "GO") return true;
+    line.clear();
+  }
+  return false;
+}
+
+struct Options {
+  std::string transport = "cyclonedds";
+  std::uint32_t domain = 0;
+  std::string topic = "tacit_team";
+  std::uint16_t team = 1;
+  std::uint16_t sender = 2;
+  std::string mode = "echo";
+  bool reliable = false;
+  bool no_multicast = false;
+  bool wait_go = false;
+  std::string vendor_xml;
+  std::uint32_t count = 10;
+  std::size_t size = tacit::kMaxTeamPayload;
+  int expect_peers = 1;
+  std::uint32_t interval_us = 2000;
+  std::uint32_t timeout_ms = 20000;
+};
+
+int run(const Options& o) {
+  tacit::SteadyClock clock;
+  tacit::TransportConfig tc;
+  tc.backend = o.transport;
+  tc.domain_id = o.domain;
+  tc.allow_multicast = !o.no_multicast;
+  tc.vendor_xml = o.vendor_xml;
+  auto transport = tacit::make_transport(tc, {&clock, nullptr});
+  tacit::ChannelConfig cc;
+  cc.topic = o.topic;
+  cc.team = o.team;
+  cc.sender = o.sender;
+  cc.qos.reliable = o.reliable;
+  cc.qos.history_depth = o.reliable ? 256 : 16;
+  cc.qos.inbox_capacity = 4096;
+  auto channel = transport->open_channel(cc);
+  say("READY");
+
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + std::chrono::milliseconds(o.timeout_ms);
+  auto timed_out = [&] { return std::chrono::steady_clock::now() >= deadline; };
+
+  auto wait_peers = [&] {
+    while (channel->matched_peers() < o.expect_peers) {
+      if (timed_out()) throw tacit::TransportError("timeout waiting for matched peers");
+      std::this_thread::sleep_for(5ms);
+    }
+    say("MATCHED " + std::to_string(channel->matched_peers()));
+  };
+
+  nlohmann::json result;
+  std::vector<ReceivedPacket> got;
+  std::uint64_t bad = 0;
+  std::set<std::uint16_t> senders;
+  std::uint64_t echoed = 0, echo_failed = 0, sent = 0, send_failed = 0;
+
+  if (o.mode == "echo") {
+    while (!timed_out() && !stdin_closed()) {
+      if (!channel->wait(20ms)) continue;
+      got.clear();
+      channel->take(got);
+      for (const auto& r : got) {
+        tacit::TeamPacket echo = r.packet;
+        echo.team = o.team;
+        echo.sender = o.sender;
+        senders.insert(r.packet.sender);
+        if (channel->publish_packet(echo) == TransportStatus::ok) {
+          ++echoed;
+        } else {
+          ++echo_failed;
+        }
+      }
+    }
+  } else if (o.mode == "send") {
+    wait_peers();
+    if (o.wait_go && !wait_for_go(deadline)) throw tacit::TransportError("no GO on stdin");
+    for (std::uint32_t i = 0; i < o.count; ++i) {
+      const auto payload = tacit::test::pattern_payload(o.sender, i, o.size);
+      if (channel->publish(payload) == TransportStatus::ok) {
+        ++sent;
+      } else {
+        ++send_failed;
+      }
+      if (o.interval_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(o.interval_us));
+    }
+    say("SENT " + std::to_string(sent));
+    while (!timed_out() && !stdin_closed()) std::this_thread::sleep_for(10ms);
+  } else if (o.mode == "count" || o.mode == "mesh") {
+    const bool mesh = o.mode == "mesh";
+    if (!mesh) wait_peers();
+    std::uint64_t received = 0;
+    std::uint32_t next_send = 0;
+    auto last_send = std::chrono::steady_clock::time_point{};
+    bool heard_all = false;
+    while (!timed_out()) {
+      if (mesh) {
+        if (stdin_closed()) break;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_send >= std::chrono::microseconds(o.interval_us)) {
+          const auto payload = tacit::test::pattern_payload(o.sender, next_send, o.size);
+          if (channel->publish(payload) == TransportStatus::ok) {
+            ++sent;
+            ++next_send;
+          } else {
+            ++send_failed;
+          }
+          last_send = now;
+        }
+      } else if (received >= o.count) {
+        break;
+      }
+      if (!channel->wait(5ms)) continue;
+      got.clear();
+      channel->take(got);
+      for (const auto& r : got) {
+        ++received;
+        senders.insert(r.packet.sender);
+        if (r.packet.payload !=
+            tacit::test::pattern_payload(r.packet.sender, r.packet.sequence, o.size))
+          ++bad;
+      }
+      if (mesh && !heard_all && static_cast<int>(senders.size()) >= o.expect_peers) {
+        heard_all = true;
+        say("HEARD_ALL");
+      }
+    }
+    result["heard_all"] = heard_all;
+  } else {
+    throw tacit::TransportError("unknown mode '" + o.mode + "'");
+  }
+
+  const auto c = channel->counters();
+  result["mode"] = o.mode;
+  result["backend"] = channel->backend_name();
+  result["received"] = c.received;
+  result["own_samples_ignored"] = c.own_samples_ignored;
+  result["inbox_overflow"] = c.inbox_overflow;
+  result["published"] = c.published;
+  result["publish_failed"] = c.publish_failed;
+  result["bytes_received"] = c.bytes_received;
+  result["echoed"] = echoed;
+  result["echo_failed"] = echo_failed;
+  result["sent"] = sent;
+  result["send_failed"] = send_failed;
+  result["bad_payloads"] = bad;
+  result["senders"] = senders;
+  result["matched_peers"] = channel->matched_peers();
+  result["timed_out"] = timed_out();
+  channel->close();
+  say("RESULT " + result.dump());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"tacit-transport-peer: one transport channel in its own process (tests)"};
+  app.add_option("--transport", o.transport, "cyclonedds | fastdds");
+  app.add_option("--domain", o.domain, "DDS domain id");
+  app.add_option("--topic", o.topic);
+  app.add_option("--team", o.team);
+  app.add_option("--sender", o.sender);
+  app.add_option("--mode", o.mode, "echo | send | count | mesh")
+      ->check(CLI::IsMember({"echo", "send", "count", "mesh"}));
+  app.add_flag("--reliable", o.reliable, "reliable QoS (default best-effort)");
+  app.add_flag("--no-multicast", o.no_multicast, "unicast discovery only");
+  app.add_flag("--wait-go", o.wait_go, "send: after MATCHED, wait for a line GO on stdin");
+  app.add_option("--vendor-xml", o.vendor_xml, "vendor XML file");
+  app.add_option("--count", o.count, "packets to send / to receive");
+  app.add_option("--size", o.size, "maximum payload size")->check(CLI::Range(0, 128));
+  app.add_option("--expect-peers", o.expect_peers,
+                 "matched peers (send, count) or distinct "
+                 "senders heard (mesh) to wait for");
+  app.add_option("--interval-us", o.interval_us, "pause between sends");
+  app.add_option("--timeout-ms", o.timeout_ms, "hard limit on the run");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(o);
+  } catch (const std::exception& e) {
+    say(std::string("ERROR ") + e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,5 @@
+# Fast DDS backend: compiled into tacit_transport (one TU with Fast DDS headers), generated
+# types from idl/fastdds.
+target_sources(tacit_transport PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/fastdds_transport.cpp)
+target_compile_definitions(tacit_transport PUBLIC TACIT_HAVE_FASTDDS=1)
+target_link_libraries(tacit_transport PRIVATE tacit_idl_fastdds)
