@@ -7,6 +7,8 @@ add_library(tacit_core_coordination STATIC
   src/context.cpp
   src/tasks.cpp
   src/assignment.cpp
+  src/utility_matrix.cpp
+  src/coordinate.cpp
   src/event_policy.cpp
   src/budget.cpp)
 add_library(tacit::core_coordination ALIAS tacit_core_coordination)
@@ -15,6 +17,6 @@ target_include_directories(tacit_core_coordination PUBLIC
 # Eigen is public (UtilityMatrix = Eigen::MatrixXd); geometry is public (AsymmetricSite in the
 # signatures of the UEM correction and of coordinate()).
 target_link_libraries(tacit_core_coordination
-  PUBLIC tacit_core_common Eigen3::Eigen
+  PUBLIC tacit_core_common tacit_core_geometry Eigen3::Eigen
   PRIVATE tacit_warnings)
 target_compile_features(tacit_core_coordination PUBLIC cxx_std_20)

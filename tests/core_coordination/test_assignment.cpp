@@ -11,9 +11,9 @@
 
 #include "tacit/core/assignment.hpp"
 
-using tacit::Assignment;
 using tacit::assign_optimal;
 using tacit::assign_priority_greedy;
+using tacit::Assignment;
 using tacit::make_utility_matrix;
 using tacit::UtilityMatrix;
 
@@ -41,8 +41,7 @@ void brute(const UtilityMatrix& u, std::size_t row, std::vector<int>& cur, std::
   const int n = static_cast<int>(u.rows()), m = static_cast<int>(u.cols());
   if (row == static_cast<std::size_t>(n)) {
     if (unassigned_left != 0) return;
-    if (total > out.best ||
-        (total == out.best && lex_key(cur, m) < lex_key(out.best_vec, m))) {
+    if (total > out.best || (total == out.best && lex_key(cur, m) < lex_key(out.best_vec, m))) {
       out.best = total;
       out.best_vec = cur;
     }
@@ -76,7 +75,9 @@ Brute brute_force(const UtilityMatrix& u) {
 
 /// Uniform double in [0,1) from raw 64-bit output (the raw std::mt19937_64 sequence is fixed by
 /// the standard, unlike its distributions).
-double unit(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
+double unit(std::mt19937_64& g) {
+  return static_cast<double>(g() >> 11) * 0x1.0p-53;
+}
 
 UtilityMatrix random_matrix(std::mt19937_64& g, int n, int m, bool integer) {
   UtilityMatrix u(n, m);
@@ -102,8 +103,7 @@ TEST_CASE("greedy follows priority order and differs from the optimum on a hand 
 
 TEST_CASE("greedy hand-computed 3x3 with priorities") {
   // col 0: best row 2 (0.9); col 1: rows 0,1 left, best row 1 (0.8); col 2: row 0.
-  const UtilityMatrix u =
-      make_utility_matrix({{0.5, 0.7, 0.1}, {0.6, 0.8, 0.9}, {0.9, 0.95, 0.2}});
+  const UtilityMatrix u = make_utility_matrix({{0.5, 0.7, 0.1}, {0.6, 0.8, 0.9}, {0.9, 0.95, 0.2}});
   const Assignment g = assign_priority_greedy(u);
   CHECK(g.task_of_agent == std::vector<int>{2, 1, 0});
   CHECK(g.total == Approx(0.1 + 0.8 + 0.9));

@@ -39,8 +39,8 @@ Square make_square(const UtilityMatrix& u, double max_u) {
 /// Kuhn–Munkres with potentials (shortest augmenting paths, O(k³)). On return row_of_col[j] is
 /// the row matched to column j, and the duals satisfy cost(i,j) − row_pot[i] − col_pot[j] >= 0
 /// with equality on matched pairs (up to rounding).
-void hungarian(const Square& s, std::vector<std::size_t>& row_of_col,
-               std::vector<double>& row_pot, std::vector<double>& col_pot) {
+void hungarian(const Square& s, std::vector<std::size_t>& row_of_col, std::vector<double>& row_pot,
+               std::vector<double>& col_pot) {
   const std::size_t k = s.k;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // 1-based with a virtual column 0, as in the classic formulation.
@@ -100,8 +100,11 @@ class LexMatcher {
  public:
   LexMatcher(std::size_t k, std::vector<std::vector<std::size_t>> tight,
              std::vector<std::size_t> col_of_row)
-      : k_(k), tight_(std::move(tight)), col_of_row_(std::move(col_of_row)),
-        row_of_col_(k), fixed_(k, 0) {
+      : k_(k),
+        tight_(std::move(tight)),
+        col_of_row_(std::move(col_of_row)),
+        row_of_col_(k),
+        fixed_(k, 0) {
     for (std::size_t r = 0; r < k_; ++r) row_of_col_[col_of_row_[r]] = r;
   }
 

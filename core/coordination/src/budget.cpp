@@ -71,6 +71,8 @@ bool BudgetManager::may_send(double now, Priority p, int team_packets_used) cons
   return remaining > floating_limit(now);
 }
 
-void BudgetManager::on_sent(double /*now*/) { ++own_sent_; }
+void BudgetManager::on_sent(double /*now*/) {
+  ++own_sent_;
+}
 
 }  // namespace tacit

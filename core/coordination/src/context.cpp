@@ -10,18 +10,24 @@ namespace tacit {
 
 std::string_view to_string(Context context) {
   switch (context) {
-    case Context::attack: return "attack";
-    case Context::defend: return "defend";
-    case Context::ball_lost: return "ball_lost";
+    case Context::attack:
+      return "attack";
+    case Context::defend:
+      return "defend";
+    case Context::ball_lost:
+      return "ball_lost";
   }
   return "invalid";
 }
 
 const ContextProfile& ContextProfiles::of(Context context) const {
   switch (context) {
-    case Context::defend: return defend;
-    case Context::ball_lost: return ball_lost;
-    case Context::attack: break;
+    case Context::defend:
+      return defend;
+    case Context::ball_lost:
+      return ball_lost;
+    case Context::attack:
+      break;
   }
   return attack;
 }

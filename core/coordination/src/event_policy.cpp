@@ -8,10 +8,12 @@ namespace tacit {
 namespace {
 
 constexpr EventReason kAllReasons[] = {
-    kReasonPeriodic,  kReasonBallFound, kReasonBallLost,   kReasonGameState, kReasonRoleChange,
-    kReasonFallen,    kReasonPenalized, kReasonModelDrift, kReasonBallMoved, kReasonRecovered};
+    kReasonPeriodic, kReasonBallFound, kReasonBallLost,   kReasonGameState, kReasonRoleChange,
+    kReasonFallen,   kReasonPenalized, kReasonModelDrift, kReasonBallMoved, kReasonRecovered};
 
-bool above(double value, double threshold) { return value > threshold; }  // false for NaN
+bool above(double value, double threshold) {
+  return value > threshold;
+}  // false for NaN
 
 }  // namespace
 
@@ -25,8 +27,10 @@ Priority priority_of(EventReason reason) {
     case kReasonFallen:
     case kReasonPenalized:
     case kReasonRecovered:
-    case kReasonBallFound: return Priority::priority;
-    default: return Priority::normal;
+    case kReasonBallFound:
+      return Priority::priority;
+    default:
+      return Priority::normal;
   }
 }
 
@@ -39,17 +43,28 @@ Priority priority_of_mask(std::uint16_t reasons) {
 
 std::string_view to_string(EventReason reason) {
   switch (reason) {
-    case kReasonNone: return "none";
-    case kReasonPeriodic: return "periodic";
-    case kReasonBallFound: return "ball_found";
-    case kReasonBallLost: return "ball_lost";
-    case kReasonGameState: return "game_state";
-    case kReasonRoleChange: return "role_change";
-    case kReasonFallen: return "fallen";
-    case kReasonPenalized: return "penalized";
-    case kReasonModelDrift: return "model_drift";
-    case kReasonBallMoved: return "ball_moved";
-    case kReasonRecovered: return "recovered";
+    case kReasonNone:
+      return "none";
+    case kReasonPeriodic:
+      return "periodic";
+    case kReasonBallFound:
+      return "ball_found";
+    case kReasonBallLost:
+      return "ball_lost";
+    case kReasonGameState:
+      return "game_state";
+    case kReasonRoleChange:
+      return "role_change";
+    case kReasonFallen:
+      return "fallen";
+    case kReasonPenalized:
+      return "penalized";
+    case kReasonModelDrift:
+      return "model_drift";
+    case kReasonBallMoved:
+      return "ball_moved";
+    case kReasonRecovered:
+      return "recovered";
   }
   return "unknown";
 }
@@ -112,7 +127,9 @@ std::uint16_t detect_events(const EventSnapshot* prev, const EventSnapshot& now,
   return r;
 }
 
-EventPolicy::EventPolicy(const EventParams& params) : params_(params) { validate(params_); }
+EventPolicy::EventPolicy(const EventParams& params) : params_(params) {
+  validate(params_);
+}
 
 EventDecision EventPolicy::update(const EventSnapshot& now) {
   if (!std::isfinite(now.time)) throw std::invalid_argument("EventPolicy: time is not finite");
@@ -151,8 +168,8 @@ FixedRatePolicy::FixedRatePolicy(double period, double phase, int max_sends)
   if (max_sends < 0) throw std::invalid_argument("FixedRatePolicy: max_sends must be >= 0");
 }
 
-FixedRatePolicy FixedRatePolicy::for_budget(double match_duration, int team_size,
-                                            int team_budget, int robot_index) {
+FixedRatePolicy FixedRatePolicy::for_budget(double match_duration, int team_size, int team_budget,
+                                            int robot_index) {
   if (!std::isfinite(match_duration) || !(match_duration > 0.0)) {
     throw std::invalid_argument("FixedRatePolicy: match_duration must be finite and > 0");
   }
@@ -172,7 +189,9 @@ double FixedRatePolicy::next_due() const {
   return phase_ + static_cast<double>(next_slot_) * period_;
 }
 
-bool FixedRatePolicy::due(double now) const { return now >= next_due(); }
+bool FixedRatePolicy::due(double now) const {
+  return now >= next_due();
+}
 
 void FixedRatePolicy::on_sent(double now) {
   ++sent_;

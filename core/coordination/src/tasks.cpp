@@ -38,7 +38,9 @@ Vec2 goalie(const Frame& fr, const FieldDimensions& f, const TaskParams& p) {
   return g;
 }
 
-Vec2 striker(const Frame& fr, const TaskParams& p) { return fr.b - fr.k * p.striker_behind; }
+Vec2 striker(const Frame& fr, const TaskParams& p) {
+  return fr.b - fr.k * p.striker_behind;
+}
 
 Vec2 defender1(const Frame& fr, const TaskParams& p) {
   const double far = p.defender1_depth * fr.ds;
@@ -87,10 +89,14 @@ struct Variant {
 std::vector<Variant> variants(Role role, const Frame& fr, const FieldDimensions& f,
                               const TaskParams& p) {
   switch (role) {
-    case Role::goalie: return {{"goalie", goalie(fr, f, p)}};
-    case Role::striker: return {{"striker", striker(fr, p)}};
-    case Role::defender1: return {{"defender1", defender1(fr, p)}};
-    case Role::jolly: return {{"jolly", jolly(fr, p)}, {"jolly_centre", jolly_centre(fr, p)}};
+    case Role::goalie:
+      return {{"goalie", goalie(fr, f, p)}};
+    case Role::striker:
+      return {{"striker", striker(fr, p)}};
+    case Role::defender1:
+      return {{"defender1", defender1(fr, p)}};
+    case Role::jolly:
+      return {{"jolly", jolly(fr, p)}, {"jolly_centre", jolly_centre(fr, p)}};
     case Role::defender2:
       return {{"defender2", defender2(fr, p, -fr.s)},
               {"defender2_ball_side", defender2(fr, p, fr.s)}};
@@ -111,12 +117,15 @@ Vec2 clamp_to_field(Vec2 p, const FieldDimensions& f, double margin) {
 }
 
 void validate(const TaskParams& p, const FieldDimensions& f) {
-  const double values[] = {p.field_margin,       p.goalie_radius,        p.striker_behind,
-                           p.defender1_depth,    p.defender2_depth,      p.defender_min_depth,
-                           p.defender_ball_gap,  p.defender2_lateral,    p.jolly_ahead,
-                           p.jolly_y,            p.libero_gap,           p.supporter_behind,
-                           p.supporter_lateral,  p.second_forward_ahead, p.second_forward_y,
-                           p.defend_depth_scale, p.defend_forward_scale};
+  const double values[] = {p.field_margin,        p.goalie_radius,
+                           p.striker_behind,      p.defender1_depth,
+                           p.defender2_depth,     p.defender_min_depth,
+                           p.defender_ball_gap,   p.defender2_lateral,
+                           p.jolly_ahead,         p.jolly_y,
+                           p.libero_gap,          p.supporter_behind,
+                           p.supporter_lateral,   p.second_forward_ahead,
+                           p.second_forward_y,    p.defend_depth_scale,
+                           p.defend_forward_scale};
   for (double v : values) {
     if (!std::isfinite(v) || v < 0.0) {
       throw std::invalid_argument("TaskParams: every value must be finite and >= 0");

@@ -25,11 +25,11 @@ enum class Context : int { attack = 0, defend = 1, ball_lost = 2 };
 std::string_view to_string(Context context);
 
 struct ContextParams {
-  double min_ball_confidence = 0.1;     ///< below it the ball counts as lost
-  double defend_x = -1.5;               ///< ball behind this x (m) → defend
-  double contest_x = 1.5;               ///< opponent nearer the ball and ball.x below → defend
-  double possession_margin = 0.3;       ///< we count as nearer if d_us <= d_them + margin (m)
-  double min_obstacle_confidence = 0.2; ///< weaker obstacles are ignored
+  double min_ball_confidence = 0.1;      ///< below it the ball counts as lost
+  double defend_x = -1.5;                ///< ball behind this x (m) → defend
+  double contest_x = 1.5;                ///< opponent nearer the ball and ball.x below → defend
+  double possession_margin = 0.3;        ///< we count as nearer if d_us <= d_them + margin (m)
+  double min_obstacle_confidence = 0.2;  ///< weaker obstacles are ignored
 };
 
 /// Weights of the three UEM terms (see utility_matrix.hpp for the formula).
@@ -49,15 +49,15 @@ struct ContextProfile {
 /// defender2, libero, supporter); defend moves defender2 and libero before jolly; ball_lost keeps
 /// the attack order but weighs persistence higher (stay put while information is poor).
 struct ContextProfiles {
-  ContextProfile attack{{Role::striker, Role::defender1, Role::jolly, Role::defender2,
-                         Role::libero, Role::supporter},
-                        {1.0, 0.2, 0.4}};
-  ContextProfile defend{{Role::striker, Role::defender1, Role::defender2, Role::libero,
-                         Role::jolly, Role::supporter},
-                        {1.0, 0.1, 0.3}};
-  ContextProfile ball_lost{{Role::striker, Role::defender1, Role::jolly, Role::defender2,
-                            Role::libero, Role::supporter},
-                           {0.6, 0.1, 0.8}};
+  ContextProfile attack{
+      {Role::striker, Role::defender1, Role::jolly, Role::defender2, Role::libero, Role::supporter},
+      {1.0, 0.2, 0.4}};
+  ContextProfile defend{
+      {Role::striker, Role::defender1, Role::defender2, Role::libero, Role::jolly, Role::supporter},
+      {1.0, 0.1, 0.3}};
+  ContextProfile ball_lost{
+      {Role::striker, Role::defender1, Role::jolly, Role::defender2, Role::libero, Role::supporter},
+      {0.6, 0.1, 0.8}};
 
   const ContextProfile& of(Context context) const;
 };

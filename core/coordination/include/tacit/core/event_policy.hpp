@@ -41,11 +41,11 @@ std::string describe_reasons(std::uint16_t reasons);
 
 /// Thresholds of the event policy.
 struct EventParams {
-  double min_interval = 1.0;          ///< s between own sends for normal reasons (B-Human 1 s)
-  double priority_min_interval = 0.0; ///< s between sends for priority reasons (0: no debounce)
-  double ball_found_after = 3.0;      ///< T (s): the ball must have been lost this long
-  double pose_drift_threshold = 0.3;  ///< m: teammates' model of my pose off by more (B-Human)
-  double ball_drift_threshold = 0.5;  ///< m: teammates' ball prediction off by more
+  double min_interval = 1.0;           ///< s between own sends for normal reasons (B-Human 1 s)
+  double priority_min_interval = 0.0;  ///< s between sends for priority reasons (0: no debounce)
+  double ball_found_after = 3.0;       ///< T (s): the ball must have been lost this long
+  double pose_drift_threshold = 0.3;   ///< m: teammates' model of my pose off by more (B-Human)
+  double ball_drift_threshold = 0.5;   ///< m: teammates' ball prediction off by more
 };
 
 /// Throws std::invalid_argument for negative or non-finite values.
@@ -85,9 +85,9 @@ std::uint16_t detect_events(const EventSnapshot* previous, const EventSnapshot& 
                             double ball_lost_since, const EventParams& params);
 
 struct EventDecision {
-  std::uint16_t reasons = kReasonNone;  ///< latched reasons since the last send
+  std::uint16_t reasons = kReasonNone;   ///< latched reasons since the last send
   Priority priority = Priority::normal;  ///< priority_of_mask(reasons)
-  bool send = false;  ///< reasons != 0 and the debounce allows a send now
+  bool send = false;                     ///< reasons != 0 and the debounce allows a send now
 };
 
 /// Stateful event policy of one robot: keeps the previous snapshot, the time the ball was lost,

@@ -31,8 +31,8 @@ inline constexpr std::size_t kRoleCount = 7;
 
 /// All roles in canonical priority order (goalie first).
 inline constexpr std::array<Role, kRoleCount> kAllRoles = {
-    Role::goalie, Role::striker, Role::defender1, Role::jolly,
-    Role::defender2, Role::libero, Role::supporter};
+    Role::goalie,    Role::striker, Role::defender1, Role::jolly,
+    Role::defender2, Role::libero,  Role::supporter};
 
 /// Lower-case key of a role: "goalie", "striker", "defender1", "jolly", "defender2", "libero",
 /// "supporter". Never fails for a valid enumerator; an out-of-range value gives "invalid".
@@ -42,7 +42,9 @@ std::string_view to_string(Role role);
 std::optional<Role> role_from_string(std::string_view name);
 
 /// RoleId of a role (its canonical index).
-constexpr RoleId to_role_id(Role role) { return static_cast<RoleId>(role); }
+constexpr RoleId to_role_id(Role role) {
+  return static_cast<RoleId>(role);
+}
 /// RoleId of an optional role: kNoRole when empty.
 constexpr RoleId to_role_id(std::optional<Role> role) {
   return role ? static_cast<RoleId>(*role) : kNoRole;

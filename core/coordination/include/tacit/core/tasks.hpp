@@ -37,7 +37,7 @@ namespace tacit {
 
 /// Shape of the role targets (metres). Defaults fit the SPL field (9 m × 6 m).
 struct TaskParams {
-  double field_margin = 0.2;       ///< targets stay this far inside the field lines
+  double field_margin = 0.2;  ///< targets stay this far inside the field lines
   double goalie_radius = 0.5;
   double striker_behind = 0.25;
   double defender1_depth = 2.2;
@@ -47,7 +47,7 @@ struct TaskParams {
   double defender2_lateral = 0.8;
   double jolly_ahead = 1.5;
   double jolly_y = 1.8;
-  double libero_gap = 0.5;         ///< in front of the own penalty area
+  double libero_gap = 0.5;  ///< in front of the own penalty area
   double supporter_behind = 1.2;
   double supporter_lateral = 0.5;
   double second_forward_ahead = 2.0;
@@ -63,8 +63,8 @@ void validate(const TaskParams& params, const FieldDimensions& field);
 struct Task {
   std::string name;  ///< e.g. "jolly_centre"; the primary task of a role has the role's name
   Role role = Role::striker;
-  int rank = 0;      ///< priority rank; 0 = highest. make_tasks returns tasks sorted by rank
-  int variant = 0;   ///< 0 = the role's primary task, 1.. = alternatives
+  int rank = 0;     ///< priority rank; 0 = highest. make_tasks returns tasks sorted by rank
+  int variant = 0;  ///< 0 = the role's primary task, 1.. = alternatives
   Vec2 target;
 };
 

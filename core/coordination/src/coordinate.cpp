@@ -1,0 +1,157 @@
+#include "tacit/core/coordinate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tacit {
+namespace {
+
+bool available(const AgentState& a) {
+  return a.active && !a.fallen && !a.penalized;
+}
+
+}  // namespace
+
+std::string_view to_string(Method method) {
+  return method == Method::optimal ? "optimal" : "greedy";
+}
+
+std::optional<Method> method_from_string(std::string_view name) {
+  if (name == "greedy") return Method::greedy;
+  if (name == "optimal" || name == "hungarian") return Method::optimal;
+  return std::nullopt;
+}
+
+void validate(const CoordinationParams& p) {
+  validate(p.context);
+  validate(p.profiles.attack);
+  validate(p.profiles.defend);
+  validate(p.profiles.ball_lost);
+  validate(p.tasks, p.field);
+  validate(p.utility);
+  validate(p.filter);
+}
+
+const PersistenceEntry* PersistenceState::find(RobotId robot) const {
+  for (const PersistenceEntry& e : entries) {
+    if (e.robot == robot) return &e;
+  }
+  return nullptr;
+}
+
+const AgentAssignment* TeamAssignment::find(RobotId robot) const {
+  for (const AgentAssignment& a : agents) {
+    if (a.robot == robot) return &a;
+  }
+  return nullptr;
+}
+
+PersistenceState persistence_from_reported(const DistributedWorldModel& dwm, double since) {
+  PersistenceState s;
+  for (const AgentState& a : dwm.team) {
+    if (const std::optional<Role> r = role_from_id(a.role))
+      s.entries.push_back({a.robot, *r, since});
+  }
+  std::stable_sort(
+      s.entries.begin(), s.entries.end(),
+      [](const PersistenceEntry& x, const PersistenceEntry& y) { return x.robot < y.robot; });
+  return s;
+}
+
+TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2> nodes,
+                          std::span<const AsymmetricSite> obstacles,
+                          const CoordinationParams& params, const PersistenceState& previous,
+                          double now, Method method) {
+  validate(params);
+  if (!std::isfinite(now)) throw std::invalid_argument("coordinate: now is not finite");
+  if (!is_finite(dwm.ball.position)) {
+    throw std::invalid_argument("coordinate: ball position is not finite");
+  }
+  for (const AsymmetricSite& o : obstacles) {
+    if (!is_finite(o.at) || !is_finite(o.dir) || !std::isfinite(o.f)) {
+      throw std::invalid_argument("coordinate: an obstacle site is not finite");
+    }
+  }
+
+  // Agents in ascending robot id, whatever the input order.
+  std::vector<AgentState> team = dwm.team;
+  std::stable_sort(team.begin(), team.end(),
+                   [](const AgentState& a, const AgentState& b) { return a.robot < b.robot; });
+  for (std::size_t i = 1; i < team.size(); ++i) {
+    if (team[i].robot == team[i - 1].robot) {
+      throw std::invalid_argument("coordinate: robot id " + std::to_string(team[i].robot) +
+                                  " appears twice in the DWM");
+    }
+  }
+  for (const AgentState& a : team) {
+    if (available(a) && (!is_finite(a.pose.position) || !std::isfinite(a.pose.heading))) {
+      throw std::invalid_argument("coordinate: pose of available robot " + std::to_string(a.robot) +
+                                  " is not finite");
+    }
+  }
+
+  TeamAssignment out;
+  out.context = select_context(dwm, params.context);
+  const ContextProfile& profile = params.profiles.of(out.context);
+  out.tasks = make_tasks(dwm, out.context, profile, params.field, params.tasks);
+  // tasks[0] is the goalie task; the rest are the field tasks in rank order.
+  const std::span<const Task> field_tasks = std::span<const Task>(out.tasks).subspan(1);
+
+  std::vector<UemAgent> rows;
+  for (const AgentState& a : team) {
+    if (!available(a)) continue;
+    if (a.robot == params.goalie_robot) continue;  // the goalie is not auctioned
+    UemAgent u;
+    u.robot = a.robot;
+    u.pose = a.pose;
+    if (const PersistenceEntry* e = previous.find(a.robot)) {
+      u.held_role = e->role;
+      u.held_since = std::isfinite(e->since) ? e->since : now;
+    }
+    rows.push_back(u);
+    out.rows.push_back(a.robot);
+  }
+
+  const TaskSelection selection = select_tasks(field_tasks, rows.size(), nodes, params.filter);
+  out.columns = refine_targets(field_tasks, selection, nodes, params.filter, params.field,
+                               params.tasks.field_margin);
+  for (std::size_t c : selection.columns) out.selected.push_back(c + 1);
+
+  out.uem = build_uem(rows, out.columns, profile.weights, params.utility, now);
+  apply_voronoi_correction(out.uem, rows, out.columns, obstacles, params.utility);
+  out.assignment =
+      method == Method::optimal ? assign_optimal(out.uem) : assign_priority_greedy(out.uem);
+
+  for (const AgentState& a : team) {
+    AgentAssignment r;
+    r.robot = a.robot;
+    r.available = available(a);
+    r.target = a.pose.position;
+    if (r.available && a.robot == params.goalie_robot) {
+      r.role = Role::goalie;
+      r.target = out.tasks[0].target;
+      r.task = 0;
+    } else if (r.available) {
+      const auto row = static_cast<std::size_t>(
+          std::find(out.rows.begin(), out.rows.end(), a.robot) - out.rows.begin());
+      const int col = out.assignment.task_of_agent[row];
+      if (col >= 0) {
+        const auto c = static_cast<std::size_t>(col);
+        r.role = out.columns[c].role;
+        r.target = out.columns[c].target;
+        r.task = static_cast<int>(out.selected[c]);
+      }
+    }
+    if (r.role) {
+      const PersistenceEntry* e = previous.find(a.robot);
+      const double since = (e && e->role == *r.role && std::isfinite(e->since)) ? e->since : now;
+      out.persistence.entries.push_back({a.robot, *r.role, since});
+    }
+    out.agents.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace tacit
