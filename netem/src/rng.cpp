@@ -34,6 +34,11 @@ Xoshiro256ss::Xoshiro256ss(std::uint64_t seed) {
   if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0) s_[0] = 1;
 }
 
+Xoshiro256ss::Xoshiro256ss(const std::array<std::uint64_t, 4>& state) {
+  for (std::size_t i = 0; i < 4; ++i) s_[i] = state[i];
+  if ((s_[0] | s_[1] | s_[2] | s_[3]) == 0) s_[0] = 1;
+}
+
 std::uint64_t Xoshiro256ss::next() {
   const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
   const std::uint64_t t = s_[1] << 17;

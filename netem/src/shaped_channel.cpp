@@ -238,7 +238,7 @@ struct ShapedChannel::Impl {
     }
   }
 
-  void arrive(TeamPacket packet, TimeNs arrival) {
+  void arrive(TeamPacket packet, TimeNs arrival, TimeNs now) {
     ++counters.received;
     const ImpairmentParams imp = impairments(arrival);
     const std::uint32_t link = link_key(packet);
@@ -281,11 +281,13 @@ struct ShapedChannel::Impl {
       TimeNs& last = last_release[link];
       if (!imp.delay.reorder) release = std::max(release, last);
       last = std::max(last, release);
-      if (delay_line.size() >= profile.queue_limit) {
+      // The bound counts packets held for a later release; ones already due leave this pump.
+      if (release > now && delay_line.size() - due_in_line >= profile.queue_limit) {
         ++counters.receive_queue_overflow;
         continue;
       }
       if (release > arrival) ++counters.delayed;
+      if (release <= now) ++due_in_line;
       item.release_ns = release;
       item.order = next_order++;
       item.arrival_index = arrival_index;
@@ -320,11 +322,12 @@ struct ShapedChannel::Impl {
       // (we would have taken it then) nor after now. Clamping also guards against an inner
       // channel driven by a different clock.
       const TimeNs arrival = std::clamp(rp.receive_stamp_ns, std::min(last_pump, now), now);
-      arrive(std::move(rp.packet), arrival);
+      arrive(std::move(rp.packet), arrival, now);
     }
     pulled.clear();
     last_pump = std::max(last_pump, now);
     release_delay_line(now);
+    due_in_line = 0;
   }
 
   std::optional<TimeNs> next_release() const {
@@ -363,6 +366,7 @@ struct ShapedChannel::Impl {
 
   std::priority_queue<DelayItem, std::vector<DelayItem>, Later> delay_line;
   std::uint64_t next_order = 0;
+  std::size_t due_in_line = 0;  ///< items put in the delay line this pump already due
   std::map<std::uint32_t, std::uint64_t> arrivals;
   std::map<std::uint32_t, std::uint64_t> highest_released;
   std::map<std::uint32_t, TimeNs> last_release;

@@ -3,6 +3,7 @@
 // xoshiro256** (the generator), with hand-written transforms (uniform, normal via Box–Muller,
 // Pareto). Nothing here uses <random>'s distributions, so a seed gives the same decisions with
 // every standard library and compiler.
+#include <array>
 #include <cstdint>
 
 namespace tacit {
@@ -18,6 +19,9 @@ std::uint64_t derive_stream_seed(std::uint64_t seed, std::uint64_t stream_id);
 class Xoshiro256ss {
  public:
   explicit Xoshiro256ss(std::uint64_t seed = 0);
+  /// Starts from an explicit state (reference test vectors). An all-zero state is invalid for
+  /// xoshiro and is replaced by {1, 0, 0, 0}.
+  explicit Xoshiro256ss(const std::array<std::uint64_t, 4>& state);
   /// Next 64 uniformly distributed bits.
   std::uint64_t next();
 
