@@ -37,7 +37,8 @@ struct SimResult {
 
 /// 12000 ticks of 0.1 s. Each tick every robot wants to send; the want is priority with
 /// probability `p_priority`. Views:
-///  exact_sequential   robots decide one after another, each seeing the true team count;
+///  exact_sequential   robots decide one after another (a different one first each tick), each
+///                     seeing the true team count;
 ///  exact_simultaneous all decide from the count at the start of the tick;
 ///  lagging            each robot knows its own sends plus the packets it heard: every packet of
 ///                     a teammate reaches it with probability 1 − loss, one tick late.
@@ -61,7 +62,8 @@ SimResult simulate(const BudgetParams& params, View view, double p_priority, dou
     }
     const int start_total = r.total;
     std::vector<int> senders;
-    for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) {
+      const int i = (tick + k) % n;  // a different robot decides first every tick
       const Priority p = unit(g) < p_priority ? Priority::priority : Priority::normal;
       BudgetManager& b = robots[static_cast<std::size_t>(i)];
       int known = 0;
