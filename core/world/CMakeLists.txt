@@ -1,0 +1,21 @@
+# core/world: the paper's world modelling. Psi (local model: ball Kalman filter, obstacle tracks,
+# self-localisation particle filter), delta (teammate models and the self-as-seen model), f (merge
+# into the distributed world model: DBSCAN + ball fusion). Pure code: no I/O, no threads; time is
+# passed in, randomness comes from an injected tacit::Rng (tacit/core/rng.hpp).
+add_library(tacit_core_world STATIC
+  src/dbscan.cpp
+  src/ball_physics.cpp
+  src/ball_filter.cpp
+  src/field_landmarks.cpp
+  src/obstacle_tracker.cpp
+  src/self_locator.cpp
+  src/perception.cpp
+  src/local_model.cpp
+  src/teammate_model.cpp
+  src/world_merge.cpp)
+add_library(tacit::core_world ALIAS tacit_core_world)
+target_include_directories(tacit_core_world PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(tacit_core_world PUBLIC tacit_core_common Eigen3::Eigen
+                      PRIVATE tacit_warnings)
+target_compile_features(tacit_core_world PUBLIC cxx_std_20)

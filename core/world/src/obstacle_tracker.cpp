@@ -1,0 +1,221 @@
+#include "tacit/core/obstacle_tracker.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "param_check.hpp"
+
+namespace tacit {
+
+void ObstacleTrackerParams::validate() const {
+  using namespace detail;
+  const char* o = "ObstacleTrackerParams";
+  require_positive(gate_mahalanobis2, o, "gate_mahalanobis2");
+  require_positive(max_association_distance, o, "max_association_distance");
+  require_non_negative(duplicate_distance, o, "duplicate_distance");
+  require_positive(measurement_stddev_base, o, "measurement_stddev_base");
+  require_non_negative(measurement_stddev_per_metre, o, "measurement_stddev_per_metre");
+  require_non_negative(acceleration_noise, o, "acceleration_noise");
+  require_positive(initial_velocity_stddev, o, "initial_velocity_stddev");
+  require_positive(max_speed, o, "max_speed");
+  require_non_negative(moving_speed_threshold, o, "moving_speed_threshold");
+  require_non_negative(moving_significance, o, "moving_significance");
+  require(std::isfinite(default_heading), o, "default_heading", "must be finite");
+  require_unit(initial_confidence, o, "initial_confidence");
+  require_unit(hit_gain, o, "hit_gain");
+  require_positive(miss_half_life, o, "miss_half_life");
+  require_positive(unseen_half_life, o, "unseen_half_life");
+  require_unit(delete_below, o, "delete_below");
+  require(initial_confidence >= delete_below, o, "initial_confidence", "must be >= delete_below");
+  require(min_hits >= 1, o, "min_hits", "must be >= 1");
+  require(max_tracks >= 1, o, "max_tracks", "must be >= 1");
+}
+
+ObstacleKind ObstacleTrack::kind() const {
+  const int opp = kind_votes[static_cast<std::size_t>(ObstacleKind::opponent)];
+  const int mate = kind_votes[static_cast<std::size_t>(ObstacleKind::teammate)];
+  if (opp == 0 && mate == 0) return ObstacleKind::unknown;
+  return mate > opp ? ObstacleKind::teammate : ObstacleKind::opponent;
+}
+
+ObstacleTracker::ObstacleTracker(const ObstacleTrackerParams& params) : params_(params) {
+  params_.validate();
+}
+
+void ObstacleTracker::predict_track(ObstacleTrack& t, double dt) const {
+  if (dt <= 0.0) return;
+  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
+  f(0, 2) = f(1, 3) = dt;
+  const double qa = params_.acceleration_noise;
+  Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
+  q(0, 0) = q(1, 1) = qa * dt * dt * dt / 3.0;
+  q(0, 2) = q(2, 0) = q(1, 3) = q(3, 1) = qa * dt * dt / 2.0;
+  q(2, 2) = q(3, 3) = qa * dt;
+  t.x = f * t.x;
+  t.p = f * t.p * f.transpose() + q;
+  t.p = 0.5 * (t.p + t.p.transpose());
+}
+
+void ObstacleTracker::update_heading(ObstacleTrack& t, const std::optional<double>& facing) const {
+  const Vec2 v = t.velocity();
+  const double speed = v.norm();
+  const double speed_stddev = std::sqrt(std::max(0.0, 0.5 * (t.p(2, 2) + t.p(3, 3))));
+  if (speed > params_.moving_speed_threshold &&
+      speed > params_.moving_significance * speed_stddev) {
+    t.heading = v.angle();
+  } else if (facing && std::isfinite(*facing)) {
+    t.heading = normalize_angle(*facing);
+  }
+}
+
+bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> measurements,
+                             const Pose2& observer, const std::optional<FieldOfView>& fov) {
+  if (!std::isfinite(now) || (time_ != kNever && now < time_)) return false;
+  const double dt = time_ == kNever ? 0.0 : now - time_;
+  time_ = now;
+  for (ObstacleTrack& t : tracks_) predict_track(t, dt);
+
+  // Usable measurements (indices into `measurements`).
+  std::vector<std::size_t> usable;
+  for (std::size_t j = 0; j < measurements.size(); ++j) {
+    const ObstacleMeasurement& m = measurements[j];
+    if (is_finite(m.position) && std::isfinite(m.distance) && m.distance >= 0.0 &&
+        std::isfinite(m.extra_variance) && m.extra_variance >= 0.0) {
+      usable.push_back(j);
+    }
+  }
+
+  // Greedy nearest-neighbour association inside the gate.
+  const auto noise = [&](const ObstacleMeasurement& m) {
+    const double sigma =
+        params_.measurement_stddev_base + params_.measurement_stddev_per_metre * m.distance;
+    return sigma * sigma + m.extra_variance;
+  };
+  // (tentative?, d2, track, measurement): confirmed tracks choose first.
+  std::vector<std::tuple<bool, double, std::size_t, std::size_t>> pairs;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Eigen::Matrix2d p_pos = tracks_[i].p.topLeftCorner<2, 2>();
+    for (std::size_t j : usable) {
+      const Vec2 y = measurements[j].position - tracks_[i].position();
+      if (y.norm() > params_.max_association_distance) continue;
+      const Eigen::Matrix2d s = p_pos + noise(measurements[j]) * Eigen::Matrix2d::Identity();
+      const Eigen::Vector2d yv(y.x, y.y);
+      const double d2 = yv.dot(s.inverse() * yv);
+      if (d2 <= params_.gate_mahalanobis2) {
+        pairs.emplace_back(tracks_[i].hits < params_.min_hits, d2, i, j);
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> meas_of_track(tracks_.size(), -1);
+  std::vector<bool> meas_used(measurements.size(), false);
+  for (const auto& [tentative, d2, i, j] : pairs) {
+    if (meas_of_track[i] >= 0 || meas_used[j]) continue;
+    meas_of_track[i] = static_cast<int>(j);
+    meas_used[j] = true;
+  }
+
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    ObstacleTrack& t = tracks_[i];
+    if (meas_of_track[i] < 0) {
+      bool missed_in_view = false;
+      if (fov) missed_in_view = fov->contains(observer.to_local(t.position()));
+      const double h = missed_in_view ? params_.miss_half_life : params_.unseen_half_life;
+      t.confidence *= std::exp2(-dt / h);
+      update_heading(t, std::nullopt);
+      continue;
+    }
+    const ObstacleMeasurement& m = measurements[static_cast<std::size_t>(meas_of_track[i])];
+    const double r = noise(m);
+    const Eigen::Vector2d y = Eigen::Vector2d(m.position.x, m.position.y) - t.x.head<2>();
+    const Eigen::Matrix2d s = t.p.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix<double, 4, 2> k = t.p.leftCols<2>() * s.inverse();
+    t.x += k * y;
+    Eigen::Matrix<double, 2, 4> hm = Eigen::Matrix<double, 2, 4>::Zero();
+    hm(0, 0) = hm(1, 1) = 1.0;
+    const Eigen::Matrix4d i_kh = Eigen::Matrix4d::Identity() - k * hm;
+    t.p = i_kh * t.p * i_kh.transpose() + r * (k * k.transpose());
+    t.p = 0.5 * (t.p + t.p.transpose());
+    const double speed = t.velocity().norm();
+    if (speed > params_.max_speed) t.x.tail<2>() *= params_.max_speed / speed;
+    ++t.hits;
+    t.confidence += params_.hit_gain * (1.0 - t.confidence);
+    t.last_seen = now;
+    ++t.kind_votes[static_cast<std::size_t>(m.kind)];
+    update_heading(t, m.facing);
+  }
+
+  // New tracks from unassociated measurements (in measurement order: deterministic ids).
+  for (std::size_t j : usable) {
+    if (meas_used[j]) continue;
+    const ObstacleMeasurement& m = measurements[j];
+    ObstacleTrack t;
+    t.id = next_id_++;
+    t.x << m.position.x, m.position.y, 0.0, 0.0;
+    const double pv = noise(m);
+    const double vv = params_.initial_velocity_stddev * params_.initial_velocity_stddev;
+    t.p.setZero();
+    t.p.diagonal() << pv, pv, vv, vv;
+    t.heading = params_.default_heading;
+    if (m.facing && std::isfinite(*m.facing)) t.heading = normalize_angle(*m.facing);
+    t.confidence = params_.initial_confidence;
+    t.hits = 1;
+    t.last_seen = now;
+    ++t.kind_votes[static_cast<std::size_t>(m.kind)];
+    tracks_.push_back(t);
+  }
+
+  // Delete weak tracks and duplicates, then enforce the track limit.
+  std::erase_if(tracks_,
+                [&](const ObstacleTrack& t) { return t.confidence < params_.delete_below; });
+  const double dup2 = params_.duplicate_distance * params_.duplicate_distance;
+  std::vector<bool> drop(tracks_.size(), false);
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
+      if (drop[i] || drop[j]) continue;
+      if ((tracks_[i].position() - tracks_[j].position()).squared_norm() > dup2) continue;
+      // tracks_ is in creation order: j is newer; it loses ties.
+      drop[tracks_[i].confidence >= tracks_[j].confidence ? j : i] = true;
+    }
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (!drop[i]) tracks_[kept++] = std::move(tracks_[i]);
+  }
+  tracks_.resize(kept);
+  if (tracks_.size() > params_.max_tracks) {
+    std::vector<ObstacleTrack> sorted = tracks_;
+    std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
+      if (a.confidence != b.confidence) return a.confidence > b.confidence;
+      return a.id < b.id;
+    });
+    sorted.resize(params_.max_tracks);
+    std::sort(sorted.begin(), sorted.end(),
+              [](const auto& a, const auto& b) { return a.id < b.id; });
+    tracks_ = std::move(sorted);
+  }
+  return true;
+}
+
+std::vector<ObstacleBelief> ObstacleTracker::reported() const {
+  std::vector<ObstacleBelief> out;
+  for (const ObstacleTrack& t : tracks_) {
+    if (t.hits < params_.min_hits) continue;
+    const ObstacleKind kind = t.kind();
+    if (kind == ObstacleKind::teammate) continue;
+    ObstacleBelief b;
+    b.position = t.position();
+    b.velocity = t.velocity();
+    b.heading = t.heading;
+    b.confidence = t.confidence;
+    b.kind = kind;
+    b.track_id = t.id;
+    b.last_seen = t.last_seen;
+    out.push_back(b);
+  }
+  return out;
+}
+
+}  // namespace tacit
