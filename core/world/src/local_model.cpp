@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "angles.hpp"
 #include "param_check.hpp"
 
 namespace tacit {
@@ -148,7 +149,7 @@ LocalModel LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
   if (external) {
     locator_.initialise_around(external->pose, rng);
     pose = external->pose;
-    pose.heading = normalize_angle(pose.heading);
+    pose.heading = detail::wrap_angle(pose.heading);
     pose_confidence = external->confidence;
     const double sp = params_.localisation.confidence_position_stddev;
     pose_variance = ball_variance_from_confidence(pose_confidence, sp);
@@ -197,7 +198,7 @@ LocalModel LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
     m.position = p;
     m.distance = o.relative.norm();
     m.kind = o.kind;
-    if (o.facing) m.facing = normalize_angle(*o.facing + pose.heading);
+    if (o.facing) m.facing = detail::wrap_angle(*o.facing + pose.heading);
     m.extra_variance = extra_variance(m.distance);
     measurements.push_back(m);
   }

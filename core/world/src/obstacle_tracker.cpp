@@ -5,6 +5,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "angles.hpp"
 #include "param_check.hpp"
 
 namespace tacit {
@@ -66,7 +67,7 @@ void ObstacleTracker::update_heading(ObstacleTrack& t, const std::optional<doubl
       speed > params_.moving_significance * speed_stddev) {
     t.heading = v.angle();
   } else if (facing && std::isfinite(*facing)) {
-    t.heading = normalize_angle(*facing);
+    t.heading = detail::wrap_angle(*facing);
   }
 }
 
@@ -159,7 +160,7 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
     t.p.setZero();
     t.p.diagonal() << pv, pv, vv, vv;
     t.heading = params_.default_heading;
-    if (m.facing && std::isfinite(*m.facing)) t.heading = normalize_angle(*m.facing);
+    if (m.facing && std::isfinite(*m.facing)) t.heading = detail::wrap_angle(*m.facing);
     t.confidence = params_.initial_confidence;
     t.hits = 1;
     t.last_seen = now;

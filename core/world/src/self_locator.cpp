@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "angles.hpp"
 #include "param_check.hpp"
 
 namespace tacit {
@@ -55,7 +56,7 @@ void SelfLocator::clamp_to_carpet(Pose2& p) const {
   const double ymax = field_.half_width() + field_.border;
   p.position.x = std::clamp(p.position.x, -xmax, xmax);
   p.position.y = std::clamp(p.position.y, -ymax, ymax);
-  p.heading = normalize_angle(p.heading);
+  p.heading = detail::wrap_angle(p.heading);
 }
 
 void SelfLocator::initialise_around(const Pose2& pose, Rng& rng) {
@@ -123,7 +124,7 @@ std::size_t SelfLocator::update(std::span<const LandmarkObservation> observation
       const double b_hat = rel.angle();
       const double s_r = params_.range_stddev_base + params_.range_stddev_per_metre * r_hat;
       const double er = (used[k].range - r_hat) / s_r;
-      const double eb = normalize_angle(used[k].bearing - b_hat) / params_.bearing_stddev;
+      const double eb = detail::wrap_angle(used[k].bearing - b_hat) / params_.bearing_stddev;
       e += er * er + eb * eb;
     }
     log_like[i] = -0.5 * e;
@@ -209,7 +210,7 @@ bool SelfLocator::make_hypothesis(std::span<const LandmarkObservation> used, Rng
   }
   if (!determined) heading = rng.uniform(-kPi, kPi);
   heading = rng.normal(heading, params_.template_heading_stddev);
-  out.heading = normalize_angle(heading);
+  out.heading = detail::wrap_angle(heading);
   out.position = li->position - ri.rotated(out.heading);
   out.position.x = rng.normal(out.position.x, params_.template_position_stddev);
   out.position.y = rng.normal(out.position.y, params_.template_position_stddev);

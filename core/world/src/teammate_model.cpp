@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "angles.hpp"
 #include "param_check.hpp"
 #include "tacit/core/ball_filter.hpp"
 
@@ -75,9 +76,9 @@ void predict(TeammateModel& m, double now, const TeammatePrediction& hint,
         s.velocity = dir * p.max_walk_speed;
       }
       // Turn toward the walking direction, only while walking (keeps step-size independence).
-      const double err = normalize_angle(dir.angle() - s.pose.heading);
+      const double err = detail::wrap_angle(dir.angle() - s.pose.heading);
       const double max_turn = p.max_turn_rate * moving;
-      s.pose.heading = normalize_angle(s.pose.heading + std::clamp(err, -max_turn, max_turn));
+      s.pose.heading = detail::wrap_angle(s.pose.heading + std::clamp(err, -max_turn, max_turn));
     } else {
       s.velocity = Vec2{};
     }
@@ -114,7 +115,7 @@ void apply_event(TeammateModel& m, const TeamEvent& e, double now, const Teammat
   m.last_event = e.stamp;
   AgentState& s = m.state;
   s.robot = e.sender;
-  s.pose = {e.pose.position, normalize_angle(e.pose.heading)};
+  s.pose = {e.pose.position, detail::wrap_angle(e.pose.heading)};
   s.pose_confidence = e.pose_confidence;
   s.velocity = e.velocity;
   s.walk_target = e.walk_target;
@@ -140,7 +141,7 @@ void apply_event(TeammateModel& m, const TeamEvent& e, double now, const Teammat
   for (const EventObstacle& o : e.obstacles) {
     ObstacleBelief ob;
     ob.position = o.position;
-    ob.heading = normalize_angle(o.heading);
+    ob.heading = detail::wrap_angle(o.heading);
     ob.confidence = o.confidence;
     ob.kind = ObstacleKind::opponent;
     ob.track_id = -1;
@@ -210,7 +211,7 @@ ModelDrift model_drift(const TeammateModel& as_seen, const LocalModel& truth) {
   }
   const AgentState& s = as_seen.state;
   d.pose_error = distance(s.pose.position, truth.self.pose.position);
-  d.heading_error = std::abs(normalize_angle(s.pose.heading - truth.self.pose.heading));
+  d.heading_error = std::abs(detail::wrap_angle(s.pose.heading - truth.self.pose.heading));
   d.walk_target_error = distance(s.walk_target, truth.self.walk_target);
   d.role_mismatch = s.role != truth.self.role;
   d.fallen_mismatch = s.fallen != truth.self.fallen;

@@ -40,7 +40,7 @@ struct TeammateModelParams {
   double ball_position_process_noise = 0.02;            ///< m^2/s variance growth
   double ball_confidence_stddev = 0.3;     ///< m: variance of a received ball from its confidence
   double max_ball_variance = 1.0;          ///< m^2: beyond, the predicted ball is invalid
-  double min_ball_confidence = 0.02;       ///< below, the predicted ball is invalid
+  double min_ball_confidence = 0.05;       ///< below, the predicted ball is invalid
   double ball_confidence_half_life = 4.0;  ///< s
   double obstacle_confidence_half_life = 3.0;  ///< s
   double obstacle_drop_below = 0.05;

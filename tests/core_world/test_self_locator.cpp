@@ -1,0 +1,163 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "tacit/core/field_landmarks.hpp"
+#include "tacit/core/self_locator.hpp"
+
+using namespace tacit;
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+constexpr double kDeg = kPi / 180.0;
+
+// Landmarks visible from `truth` (range <= 6 m, |bearing| <= 90 deg) with Gaussian noise.
+std::vector<LandmarkObservation> observe(const Pose2& truth, std::span<const Landmark> landmarks,
+                                         Rng& rng) {
+  std::vector<LandmarkObservation> out;
+  for (const Landmark& l : landmarks) {
+    const Vec2 rel = truth.to_local(l.position);
+    const double r = rel.norm();
+    const double b = rel.angle();
+    if (r > 6.0 || std::abs(b) > kPi / 2) continue;
+    out.push_back({l.id, rng.normal(r, 0.05 + 0.03 * r), rng.normal(b, 0.03)});
+  }
+  return out;
+}
+
+Pose2 apply(const Pose2& p, const Odometry& o) {
+  return {p.position + Vec2{o.dx, o.dy}.rotated(p.heading), normalize_angle(p.heading + o.dtheta)};
+}
+
+double heading_error(const Pose2& a, const Pose2& b) {
+  return std::abs(normalize_angle(a.heading - b.heading));
+}
+
+}  // namespace
+
+TEST_CASE("field_landmarks: 31 landmarks with unique ids equal to their index") {
+  const FieldDimensions field;
+  const auto lms = field_landmarks(field);
+  REQUIRE(lms.size() == 31);
+  std::set<std::pair<double, double>> positions;
+  for (std::size_t i = 0; i < lms.size(); ++i) {
+    CHECK(lms[i].id == static_cast<int>(i));
+    CHECK(field.inside(lms[i].position));
+    positions.insert({lms[i].position.x, lms[i].position.y});
+  }
+  CHECK(positions.size() == lms.size());  // all distinct
+  CHECK(lms[0].position == Vec2{0, 0});
+  CHECK(lms[1].kind == LandmarkKind::goal_post);
+  CHECK(lms[1].position == Vec2{-4.5, 0.75});
+  CHECK(lms[9].kind == LandmarkKind::penalty_mark);
+  CHECK(lms[9].position == Vec2{-3.2, 0.0});
+  CHECK(lms[29].kind == LandmarkKind::x_junction);
+  CHECK(lms[29].position == Vec2{0.0, 0.75});
+  CHECK(find_landmark(lms, 12)->position == Vec2{0.0, -3.0});
+  CHECK(find_landmark(lms, 31) == nullptr);
+  CHECK(find_landmark(lms, -1) == nullptr);
+  FieldDimensions bad;
+  bad.goal_width = 3.0;  // wider than the goal area
+  CHECK_THROWS_AS(field_landmarks(bad), std::invalid_argument);
+  bad = {};
+  bad.length = NAN;
+  CHECK_THROWS_AS(validate_field(bad), std::invalid_argument);
+}
+
+TEST_CASE("SelfLocator: converges from a uniform start over the own half") {
+  Rng rng(31337);
+  const FieldDimensions field;
+  SelfLocator loc({}, field, Pose2{}, rng);
+  loc.initialise_own_half(rng);
+  Pose2 truth{{-2.0, 1.0}, 0.5};
+  const Odometry turn{0.0, 0.0, 0.02};
+  for (int k = 0; k < 150; ++k) {
+    truth = apply(truth, turn);
+    loc.predict(turn, rng);
+    loc.update(observe(truth, loc.landmarks(), rng), rng);
+  }
+  const PoseEstimate e = loc.estimate();
+  CHECK(distance(e.pose.position, truth.position) < 0.3);
+  CHECK(heading_error(e.pose, truth) < 10 * kDeg);
+  CHECK(e.confidence > 0.5);
+}
+
+TEST_CASE("SelfLocator: recovers from a wrong start (sensor resetting)") {
+  Rng rng(4242);
+  const FieldDimensions field;
+  // Believes it is in the own-left corner facing backwards; it really is near the centre.
+  SelfLocator loc({}, field, Pose2{{-3.5, -2.0}, kPi}, rng);
+  Pose2 truth{{-1.0, 1.5}, 0.0};
+  const Odometry step{0.005, 0.0, 0.01};
+  int converged_frames = 0;
+  for (int k = 0; k < 200; ++k) {
+    truth = apply(truth, step);
+    loc.predict(step, rng);
+    loc.update(observe(truth, loc.landmarks(), rng), rng);
+    const PoseEstimate e = loc.estimate();
+    if (k >= 150) {
+      converged_frames += distance(e.pose.position, truth.position) < 0.3 &&
+                                  heading_error(e.pose, truth) < 10 * kDeg
+                              ? 1
+                              : 0;
+    }
+  }
+  CHECK(converged_frames == 50);  // every one of the last 50 frames within 0.3 m and 10 deg
+}
+
+TEST_CASE("SelfLocator: follows odometry without landmarks, spread and confidence degrade") {
+  Rng rng(9);
+  const FieldDimensions field;
+  SelfLocatorParams params;
+  params.initial_position_stddev = 0.02;
+  params.initial_heading_stddev = 0.01;
+  const Pose2 start{{-3.0, -1.0}, 0.2};
+  SelfLocator loc(params, field, start, rng);
+  const double c0 = loc.estimate().confidence;
+  Pose2 truth = start;
+  const Odometry step{0.01, 0.002, 0.004};  // walking a gentle arc at 30 Hz
+  for (int k = 0; k < 300; ++k) {
+    truth = apply(truth, step);
+    loc.predict(step, rng);
+    CHECK(loc.update({}, rng) == 0);  // nothing to update with
+  }
+  const PoseEstimate e = loc.estimate();
+  CHECK(distance(start.position, truth.position) > 2.5);  // it really walked
+  CHECK(distance(e.pose.position, truth.position) < 0.15);
+  CHECK(heading_error(e.pose, truth) < 5 * kDeg);
+  CHECK(e.position_variance > 0.02 * 0.02);
+  CHECK(e.confidence < c0);
+}
+
+TEST_CASE("SelfLocator: tracks a walking robot with landmarks, deterministic per seed") {
+  const FieldDimensions field;
+  auto run = [&](std::uint64_t seed, double* max_err) {
+    Rng rng(seed);
+    Pose2 truth{{-3.0, 0.0}, 0.0};
+    SelfLocator loc({}, field, truth, rng);
+    const Odometry step{0.008, 0.0, 0.003};
+    *max_err = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      truth = apply(truth, step);
+      // Odometry is biased by 5 % (slipping feet): landmarks correct it.
+      loc.predict({step.dx * 1.05, step.dy, step.dtheta * 1.05}, rng);
+      loc.update(observe(truth, loc.landmarks(), rng), rng);
+      *max_err = std::max(*max_err, distance(loc.estimate().pose.position, truth.position));
+    }
+    return loc.estimate();
+  };
+  double err1 = 0.0, err2 = 0.0;
+  const PoseEstimate a = run(1, &err1);
+  const PoseEstimate b = run(1, &err2);
+  CHECK(a.pose == b.pose);  // bit-identical with the same seed
+  CHECK(err1 == err2);
+  CHECK(err1 < 0.3);
+  SelfLocatorParams bad;
+  bad.particle_count = 0;
+  Rng rng(1);
+  CHECK_THROWS_AS(SelfLocator(bad, field, Pose2{}, rng), std::invalid_argument);
+  CHECK_THROWS_AS(SelfLocator({}, field, Pose2{{NAN, 0}, 0}, rng), std::invalid_argument);
+}
