@@ -1,0 +1,152 @@
+#pragma once
+// TeamAgent: the whole per-robot pipeline of the paper in one pure object, run every tick by the
+// simulator (examples/soccer) and by the daemon (services/tacitd) alike:
+//
+//   LM_t    = Ψ(LM_{t−1}, I)                 LocalModelEstimator::update
+//   TLM_j,t = δ(TLM_j,t−1, e)                update_teammate_model (every teammate, every tick)
+//   DWM_t   = f(TLM_1..TLM_{n−1}, LM_t)      merge_world_model
+//   nodes   = V(DWM_t)                       point_voronoi / elliptical_line_voronoi
+//   UEM, W, Φ                                coordinate (context, tasks, filter, UEM, W, Φ)
+//   send?   event policy + budget manager    EventPolicy / FixedRatePolicy + BudgetManager
+//
+// No I/O, no threads, no clock: time is the `now` argument (match seconds), randomness comes from
+// the seed. The caller moves bytes: it decodes received packets into on_event(), and encodes and
+// publishes AgentOutput::event_to_send, reporting the outcome with on_event_sent().
+//
+// Consistent inputs (mode tacit): every robot coordinates on what *all* robots know — its own
+// state as the teammates model it (δ applied to its own sent events) instead of its private LM,
+// and the persistence taken from the roles reported in events — so that robots that heard the
+// same events compute the same assignment. Its own behaviour still uses its LM.
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "tacit/core/asymmetric_site.hpp"
+#include "tacit/core/budget.hpp"
+#include "tacit/core/coordinate.hpp"
+#include "tacit/core/coordination_mode.hpp"
+#include "tacit/core/elvd.hpp"
+#include "tacit/core/event_policy.hpp"
+#include "tacit/core/local_model.hpp"
+#include "tacit/core/point_voronoi.hpp"
+#include "tacit/core/rng.hpp"
+#include "tacit/core/teammate_model.hpp"
+#include "tacit/core/world_merge.hpp"
+
+namespace tacit {
+
+/// Every parameter of one agent (one documented struct; each part documents its own fields).
+struct AgentParams {
+  LocalModelParams local;           ///< Ψ
+  TeammateModelParams teammate;     ///< δ
+  MergeParams merge;                ///< f
+  CoordinationParams coordination;  ///< context, tasks, UEM, W, filter
+  EventParams events;               ///< event policy
+  /// Length f (m) of an opponent's area of interest: the second focus of its ELVD site lies this
+  /// far along its heading. (An NAO covers about 1 m in 4 s.)
+  double area_of_interest = 1.0;
+  /// DWM obstacles below this confidence are not sites of V (nor of W).
+  double min_site_confidence = 0.2;
+  /// Trace ELVD bisectors (for pictures; the nodes do not depend on it).
+  bool trace_bisectors = false;
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+struct AgentConfig {
+  RobotId robot = 1;        ///< 1..team_size
+  std::uint16_t team = 0;
+  int team_size = 7;        ///< robots 1..team_size are the team
+  CoordinationMode mode = CoordinationMode::event_elvd;
+  double match_duration = 1200.0;  ///< s of play the budget must last
+  int team_budget = 1200;          ///< packets per team per match
+  BudgetSharing budget_sharing = BudgetSharing::per_robot;
+  Pose2 initial_pose;       ///< where the robot starts (the particle filter starts around it)
+  AgentParams params;
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+struct AgentOutput {
+  RoleId role = kNoRole;  ///< role this robot assigned itself
+  Vec2 target;            ///< where it should go
+  std::optional<TeamEvent> event_to_send;  ///< publish it, then call on_event_sent()
+  /// The role this robot computed for every team member (ascending robot id).
+  std::vector<std::pair<RobotId, RoleId>> team_roles;
+};
+
+/// What happened to input, cumulative.
+struct AgentCounters {
+  std::uint64_t events_received = 0;
+  std::uint64_t events_applied = 0;
+  std::uint64_t events_stale = 0;    ///< older than one already applied
+  std::uint64_t events_invalid = 0;  ///< wrong sender, non-finite values, ...
+  std::uint64_t sends_wanted = 0;    ///< ticks where the policy wanted to send
+  std::uint64_t sends_held_by_budget = 0;
+  std::uint64_t sends_accepted = 0;  ///< on_event_sent(accepted = true)
+  std::uint64_t sends_refused = 0;   ///< on_event_sent(accepted = false)
+  std::uint64_t coordination_errors = 0;  ///< coordinate() threw (kept the previous assignment)
+};
+
+class TeamAgent {
+ public:
+  /// Throws std::invalid_argument on an invalid config.
+  TeamAgent(const AgentConfig& config, std::uint64_t seed);
+
+  /// A decoded event received from a teammate; applied at the next tick (δ). Events from
+  /// ourselves or from robots outside 1..team_size are counted invalid and ignored.
+  void on_event(const TeamEvent& event);
+
+  /// One tick at match time `now` (non-decreasing): Ψ, δ, f, V, UEM/W/Φ, event decision.
+  /// `team_packets_used` is the team's usage as this robot knows it (shaper or GameController).
+  AgentOutput tick(double now, const PerceptionFrame& frame, GameState game_state,
+                   int team_packets_used);
+
+  /// Outcome of publishing AgentOutput::event_to_send: accepted = the network took it.
+  void on_event_sent(const TeamEvent& event, bool accepted, double now);
+
+  const AgentConfig& config() const { return config_; }
+  const LocalModel& local_model() const { return estimator_.model(); }
+  const DistributedWorldModel& world() const { return dwm_; }
+  const TeamAssignment& assignment() const { return assignment_; }
+  std::span<const TeammateModel> teammates() const { return teammates_; }
+  const TeammateModel& self_as_seen() const { return self_as_seen_.model(); }
+  /// V's output of the last tick (empty for modes without V).
+  std::span<const Vec2> nodes() const { return nodes_; }
+  std::span<const AsymmetricSite> sites() const { return sites_; }
+  const PointVoronoi& point_voronoi_diagram() const { return pvd_; }
+  const Elvd& elvd_diagram() const { return elvd_; }
+  const AgentCounters& counters() const { return counters_; }
+  const PerceptionRejects& perception_rejects() const { return estimator_.rejects(); }
+
+ private:
+  TeammatePrediction hint_for(RobotId robot) const;
+  void update_position_generator(const DistributedWorldModel& dwm);
+  TeamEvent make_event(double now, GameState game_state, std::uint16_t reasons) const;
+
+  AgentConfig config_;
+  ModeTraits traits_;
+  Rng rng_;
+  LocalModelEstimator estimator_;
+  std::vector<TeammateModel> teammates_;         ///< robots 1..N except self, ascending
+  std::vector<std::vector<TeamEvent>> pending_;  ///< per teammate slot
+  SelfAsSeen self_as_seen_;
+  DistributedWorldModel dwm_;
+  std::vector<AsymmetricSite> sites_;
+  std::vector<Vec2> nodes_;
+  PointVoronoi pvd_;
+  Elvd elvd_;
+  TeamAssignment assignment_;
+  PersistenceState persistence_;
+  EventPolicy event_policy_;
+  std::optional<FixedRatePolicy> fixed_rate_;
+  BudgetManager budget_;
+  AgentCounters counters_;
+  RoleId role_ = kNoRole;
+  Vec2 target_;
+  bool have_assignment_ = false;
+};
+
+}  // namespace tacit

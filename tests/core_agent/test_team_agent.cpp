@@ -1,0 +1,172 @@
+#include <catch2/catch.hpp>
+#include <map>
+#include <set>
+
+#include "tacit/core/team_agent.hpp"
+
+using namespace tacit;
+
+namespace {
+
+constexpr int kTeam = 7;
+
+Pose2 start_pose(RobotId r) { return {{-4.0 + 0.5 * r, -2.0 + 0.6 * r}, 0.0}; }
+
+/// The true state of the test world: robots walk to the target their agent chose, 0.25 m/s.
+struct TestWorld {
+  std::vector<Pose2> poses;
+  Vec2 ball;
+  explicit TestWorld(Vec2 b) : ball(b) {
+    for (RobotId r = 1; r <= kTeam; ++r) poses.push_back(start_pose(r));
+  }
+  /// A frame with the robot's true pose (external localiser) and the ball.
+  PerceptionFrame frame_for(std::size_t i, double now) const {
+    PerceptionFrame f;
+    f.time = now;
+    f.external_pose = ExternalPose{poses[i], 1.0};
+    f.balls.push_back({poses[i].to_local(ball)});
+    return f;
+  }
+  void walk(std::size_t i, Vec2 target, double dt) {
+    const Vec2 d = target - poses[i].position;
+    const double step = std::min(d.norm(), 0.25 * dt);
+    poses[i].position += d.normalized() * step;
+  }
+};
+
+std::vector<TeamAgent> make_team(CoordinationMode mode) {
+  std::vector<TeamAgent> team;
+  for (RobotId r = 1; r <= kTeam; ++r) {
+    AgentConfig c;
+    c.robot = r;
+    c.team_size = kTeam;
+    c.mode = mode;
+    c.initial_pose = start_pose(r);
+    team.emplace_back(c, 1000 + r);
+  }
+  return team;
+}
+
+/// Runs the team in lockstep with lossless, immediate delivery of every event.
+struct RunResult {
+  std::vector<AgentOutput> last;
+  double agreement = 0.0;  ///< fraction of ticks in the second half where all agents agreed
+};
+
+RunResult run_world(std::vector<TeamAgent>& team, double seconds, Vec2 ball, bool walk) {
+  TestWorld world(ball);
+  int agreed = 0, counted = 0;
+  const double dt = 1.0 / 30.0;
+  std::vector<AgentOutput> out(team.size());
+  for (int tick = 0; tick * dt <= seconds; ++tick) {
+    const double t = tick * dt;
+    std::vector<TeamEvent> sent;
+    for (std::size_t i = 0; i < team.size(); ++i) {
+      out[i] = team[i].tick(t, world.frame_for(i, t), GameState::playing, 0);
+      if (out[i].event_to_send) {
+        team[i].on_event_sent(*out[i].event_to_send, true, t);
+        sent.push_back(*out[i].event_to_send);
+      }
+    }
+    if (walk)
+      for (std::size_t i = 0; i < team.size(); ++i) world.walk(i, out[i].target, dt);
+    if (t >= seconds / 2) {
+      ++counted;
+      bool same = true;
+      for (const AgentOutput& o : out) same = same && o.team_roles == out[0].team_roles;
+      agreed += same ? 1 : 0;
+    }
+    for (const TeamEvent& e : sent)
+      for (std::size_t i = 0; i < team.size(); ++i)
+        if (static_cast<RobotId>(i + 1) != e.sender) team[i].on_event(e);
+  }
+  return {out, counted ? static_cast<double>(agreed) / counted : 0.0};
+}
+
+std::vector<AgentOutput> run(std::vector<TeamAgent>& team, double seconds, Vec2 ball) {
+  return run_world(team, seconds, ball, false).last;
+}
+
+
+}  // namespace
+
+TEST_CASE("mode names round-trip and unknown names are refused") {
+  for (CoordinationMode m : all_coordination_modes())
+    CHECK(mode_from_string(to_string(m)) == m);
+  CHECK(to_string(CoordinationMode::event_elvd) == "event-elvd");
+  CHECK_FALSE(mode_from_string("elvd").has_value());
+}
+
+TEST_CASE("agreement of each mode with lossless events", "[.report]") {
+  for (CoordinationMode mode : all_coordination_modes()) {
+    auto team = make_team(mode);
+    const RunResult r = run_world(team, 60.0, {1.0, 0.5}, true);
+    std::printf("%-10s agreement %.3f sent(r4) %llu\n", std::string(to_string(mode)).c_str(),
+                r.agreement, (unsigned long long)team[3].counters().sends_accepted);
+  }
+}
+
+TEST_CASE("with consistent inputs (perfect, tacit) the walking team agrees and holds 7 roles") {
+  for (CoordinationMode mode : {CoordinationMode::perfect, CoordinationMode::tacit}) {
+    INFO("mode " << to_string(mode));
+    auto team = make_team(mode);
+    const RunResult r = run_world(team, 40.0, {1.0, 0.5}, true);
+    CHECK(r.agreement >= 0.95);
+    std::set<RoleId> held;
+    for (const AgentOutput& o : r.last) held.insert(o.role);
+    CHECK(held.size() == static_cast<std::size_t>(kTeam));
+    CHECK(r.last[0].role == 0);  // player 1 is the goalie
+  }
+}
+
+TEST_CASE("the striker is the field player nearest to the ball") {
+  auto team = make_team(CoordinationMode::tacit);
+  const Vec2 ball{-0.5, 2.0};
+  const auto out = run(team, 10.0, ball);
+  RobotId best = 0;
+  double best_d = 1e9;
+  for (RobotId r = 2; r <= kTeam; ++r) {
+    const double d = distance(start_pose(r).position, ball);
+    if (d < best_d) best_d = d, best = r;
+  }
+  CHECK(out[static_cast<std::size_t>(best - 1)].role == 1);  // Role::striker
+}
+
+TEST_CASE("event mode sends rarely, fixed rate on schedule, perfect every tick") {
+  for (CoordinationMode mode :
+       {CoordinationMode::event, CoordinationMode::fixed, CoordinationMode::perfect}) {
+    auto team = make_team(mode);
+    run_world(team, 60.0, {0.0, 0.0}, true);
+    const auto sent = team[3].counters().sends_accepted;
+    INFO("mode " << to_string(mode) << " sent " << sent);
+    if (mode == CoordinationMode::perfect) CHECK(sent == 1801);
+    // Fixed rate: period = 1200 s * 7 / 1200 = 7 s -> 9 sends in 60 s (phase 3 s).
+    if (mode == CoordinationMode::fixed) CHECK(sent == 9);
+    // Robots walk where teammates predict them: the first event(s), then hardly anything.
+    if (mode == CoordinationMode::event) CHECK(sent <= 5);
+  }
+}
+
+TEST_CASE("events from ourselves or outside the team are counted invalid") {
+  auto team = make_team(CoordinationMode::event);
+  TeamEvent e;
+  e.sender = 1;
+  team[0].on_event(e);
+  e.sender = 9;
+  team[0].on_event(e);
+  e.sender = 0;
+  team[0].on_event(e);
+  CHECK(team[0].counters().events_received == 3);
+  CHECK(team[0].counters().events_invalid == 3);
+}
+
+TEST_CASE("an invalid config is refused with a reason") {
+  AgentConfig c;
+  c.robot = 8;
+  c.team_size = 7;
+  CHECK_THROWS_WITH(TeamAgent(c, 1), Catch::Contains("robot must be in 1..team_size"));
+  c.robot = 1;
+  c.params.area_of_interest = -1.0;
+  CHECK_THROWS_WITH(TeamAgent(c, 1), Catch::Contains("area_of_interest"));
+}
+
