@@ -12,7 +12,7 @@
 namespace tacit {
 
 using RobotId = int;  ///< player number, 1..N (1 is the goalie in soccer)
-using RoleId = int;   ///< index into the active role set, in priority order
+using RoleId = int;   ///< tacit::Role value (fixed priority index, roles.hpp); kNoRole = none
 inline constexpr RoleId kNoRole = -1;
 inline constexpr double kNever = -std::numeric_limits<double>::infinity();
 
