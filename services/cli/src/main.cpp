@@ -1,0 +1,96 @@
+// `tacit` command-line tool. Exit codes: 0 success, 2 invalid input or arguments (one line on
+// stderr), 1 internal failure (one line on stderr). See docs/cli.md.
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "tacit/cli/json_input.hpp"
+#include "tacit/cli/solve.hpp"
+
+namespace {
+
+constexpr int kExitInternal = 1;
+constexpr int kExitInput = 2;
+
+// Messages are printed on exactly one line.
+std::string one_line(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+int fail(int code, const std::string& where, const std::string& message) {
+  std::cerr << where << ": " << one_line(message) << '\n';
+  return code;
+}
+
+std::string read_input(const std::string& in_file) {
+  if (in_file.empty() || in_file == "-") {
+    return {std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+  }
+  std::ifstream f(in_file, std::ios::binary);
+  if (!f) throw tacit::cli::InputError("cannot open input file '" + in_file + "'");
+  std::ostringstream s;
+  s << f.rdbuf();
+  if (f.bad()) throw tacit::cli::InputError("cannot read input file '" + in_file + "'");
+  return s.str();
+}
+
+int run_solve(const std::string& command, const std::string& in_file) {
+  const std::string where = "tacit solve " + command;
+  try {
+    const std::string text = read_input(in_file);
+    nlohmann::json input;
+    try {
+      input = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw tacit::cli::InputError(std::string("invalid JSON: ") + e.what());
+    }
+    const nlohmann::ordered_json output = tacit::cli::solve(command, input);
+    std::cout << output.dump() << '\n';
+    std::cout.flush();
+    if (!std::cout) return fail(kExitInternal, where, "cannot write the output");
+    return 0;
+  } catch (const std::logic_error& e) {  // InputError, std::invalid_argument from the core, ...
+    return fail(kExitInput, where, e.what());
+  } catch (const nlohmann::json::exception& e) {
+    return fail(kExitInput, where, e.what());
+  } catch (const std::exception& e) {
+    return fail(kExitInternal, where, std::string("internal error: ") + e.what());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tacit: coordination under a tiny radio budget (see docs/cli.md)", "tacit"};
+  app.set_version_flag("--version", "tacit 0.1.0");
+
+  std::string known;
+  for (std::string_view c : tacit::cli::kSolveCommands) {
+    known += (known.empty() ? "" : "|") + std::string(c);
+  }
+  CLI::App* solve = app.add_subcommand(
+      "solve", "Run one algorithm: one JSON document on stdin (or --in), one on stdout");
+  std::string command;
+  std::string in_file;
+  solve->add_option("cmd", command, "Command: " + known)->required();
+  solve->add_option("--in", in_file, "Read the input from FILE instead of stdin ('-' = stdin)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return fail(kExitInput, "tacit", e.what());
+  }
+  if (solve->parsed()) return run_solve(command, in_file);
+  return fail(kExitInput, "tacit", "no command given (try --help)");
+}

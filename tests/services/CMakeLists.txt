@@ -1,0 +1,10 @@
+# Tests of the `tacit` command-line tool: test_cli_* run the built binary as a child process.
+tacit_add_test(test_cli_solve SOURCES test_cli_solve.cpp LIBS nlohmann_json::nlohmann_json)
+tacit_add_test(test_cli_errors SOURCES test_cli_errors.cpp LIBS nlohmann_json::nlohmann_json)
+foreach(t test_cli_solve test_cli_errors)
+  target_compile_definitions(${t} PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
+  add_dependencies(${t} tacit)
+endforeach()
+# In-process: the JSON form of a TeamEvent.
+tacit_add_test(test_cli_event_json SOURCES test_cli_event_json.cpp
+               LIBS tacit_cli_solve tacit_core_codec)
