@@ -1,4 +1,6 @@
 tacit_add_test(test_inproc SOURCES test_inproc.cpp LIBS tacit_transport)
+tacit_add_test(test_bench_support SOURCES test_bench_support.cpp
+               LIBS tacit_bench_stats tacit_child_process)
 
 # The DDS backends: real participants, real RTPS on loopback, peers in separate processes.
 # Every test case uses its own DDS domain id (see the domain_id() helpers), so `ctest -j` runs

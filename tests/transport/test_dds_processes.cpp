@@ -2,6 +2,9 @@
 // opens the same or the other one. Every vendor pair, both directions: payload bytes, sequence,
 // sender, team, stamp and flags intact; own samples dropped, never echoed back.
 #include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "dds_test_util.hpp"
@@ -231,5 +234,31 @@ TEST_CASE("mixed best-effort: fastdds here, cyclonedds echo peer, at least 90% b
 }
 TEST_CASE("mixed best-effort: cyclonedds here, fastdds echo peer, at least 90% back intact") {
   check_echo("cyclonedds", "fastdds", domain(9), false, 100, 0.9);
+}
+#endif
+
+#if defined(TACIT_HAVE_CYCLONEDDS) && defined(TACIT_HAVE_FASTDDS)
+TEST_CASE("the vendors' environment configuration (CYCLONEDDS_URI, Fast DDS profiles) is ignored") {
+  // Both point at an interface that does not exist; this process and the peer (which inherits
+  // the environment) would not find each other if either vendor used them.
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto fast_xml = dir / ("tacit-env-fastdds." + std::to_string(::getpid()) + ".xml");
+  std::ofstream(fast_xml)
+      << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+         "<profiles xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">"
+         "<transport_descriptors><transport_descriptor><transport_id>bad</transport_id>"
+         "<type>UDPv4</type><interfaceWhiteList><address>10.254.254.254</address>"
+         "</interfaceWhiteList></transport_descriptor></transport_descriptors>"
+         "<participant profile_name=\"bad\" is_default_profile=\"true\"><rtps>"
+         "<useBuiltinTransports>false</useBuiltinTransports><userTransports>"
+         "<transport_id>bad</transport_id></userTransports></rtps></participant></profiles>\n";
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", fast_xml.c_str(), 1);
+  ::setenv("CYCLONEDDS_URI",
+           "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface "
+           "address=\"10.254.254.254\"/></Interfaces></General></Domain></CycloneDDS>",
+           1);
+  check_one_way("fastdds", "cyclonedds", domain(10));
+  check_one_way("cyclonedds", "fastdds", domain(11));
+  std::filesystem::remove(fast_xml);
 }
 #endif
