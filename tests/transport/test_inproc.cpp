@@ -74,8 +74,7 @@ TEST_CASE("inproc inbox overflow is counted, not silent") {
   small.qos.inbox_capacity = 3;
   auto a = open(*t, 1, "tacit_team");
   auto b = t->open_channel(small);
-  for (int i = 0; i < 5; ++i)
-    REQUIRE(a->publish(std::vector<std::uint8_t>{1}) == TransportStatus::ok);
+  for (int i = 0; i < 5; ++i) REQUIRE(a->publish(std::vector<std::uint8_t>{1}) == TransportStatus::ok);
   CHECK(b->counters().received == 3);
   CHECK(b->counters().inbox_overflow == 2);
 }
