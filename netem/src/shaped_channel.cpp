@@ -90,12 +90,8 @@ struct ShapedChannel::Impl {
 
   Impl(std::unique_ptr<Channel> inner_channel, const ShaperProfile& p, const Clock& c,
        std::uint64_t seed, const ShapedChannelOptions& o)
-      : inner(std::move(inner_channel)),
-        clock(c),
-        options(o),
-        profile(p),
-        start(c.now_ns()),
-        last_pump(start) {
+      : inner(std::move(inner_channel)), clock(c), options(o), start(c.now_ns()), last_pump(start) {
+    set(p);
     const std::uint64_t identity =
         (static_cast<std::uint64_t>(o.team ? *o.team : kUnknownId) << 32) |
         (o.sender ? *o.sender : kUnknownId);
@@ -117,7 +113,19 @@ struct ShapedChannel::Impl {
     return options.ledger ? options.ledger->used() : local_sent + local_heard;
   }
 
-  ImpairmentParams impairments(TimeNs t) const { return impairments_at(profile, t - start); }
+  /// Impairments in force at time t (resolved once per phase, see resolve_phases()).
+  const ImpairmentParams& impairments(TimeNs t) const {
+    const int index = phase_index_at(profile, t - start);
+    return resolved[static_cast<std::size_t>(index + 1)];
+  }
+
+  void set(const ShaperProfile& p) {
+    profile = p;
+    resolved.clear();
+    resolved.push_back(profile.impairments);
+    for (const ShaperPhase& ph : profile.phases)
+      resolved.push_back(impairments_at(profile, ph.start_ns));
+  }
 
   bool reachable(std::uint16_t from, const ImpairmentParams& imp) const {
     if (auto it = overrides.find(from); it != overrides.end()) return it->second;
@@ -196,7 +204,7 @@ struct ShapedChannel::Impl {
       stamped = true;
     }
     SendItem item{std::move(packet), now, stamp_by_inner};
-    const ImpairmentParams imp = impairments(now);
+    const ImpairmentParams& imp = impairments(now);
     const std::size_t bytes = item.packet.payload.size();
     // 4. sender-side loss: one draw for all receivers
     bool lost = false;
@@ -240,7 +248,7 @@ struct ShapedChannel::Impl {
 
   void arrive(TeamPacket packet, TimeNs arrival, TimeNs now) {
     ++counters.received;
-    const ImpairmentParams imp = impairments(arrival);
+    const ImpairmentParams& imp = impairments(arrival);
     const std::uint32_t link = link_key(packet);
     // 1. partition
     if (!reachable(packet.sender, imp)) {
@@ -344,6 +352,7 @@ struct ShapedChannel::Impl {
   const Clock& clock;
   ShapedChannelOptions options;
   ShaperProfile profile;
+  std::vector<ImpairmentParams> resolved;  ///< [0] base, [i + 1] phase i merged over the base
   const TimeNs start;
   TimeNs last_pump;
   mutable std::mutex mutex;
@@ -483,7 +492,7 @@ void ShapedChannel::set_profile(const ShaperProfile& profile) {
   check_profile_for_identity(profile, impl_->options);  // throws before anything changes
   std::lock_guard lock(impl_->mutex);
   impl_->pump_at(impl_->clock.now_ns());
-  impl_->profile = profile;
+  impl_->set(profile);
 }
 
 ShaperProfile ShapedChannel::profile() const {

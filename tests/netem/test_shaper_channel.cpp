@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <bit>
+#include <thread>
 #include <vector>
 
 #include "netem_test_util.hpp"
@@ -348,4 +349,52 @@ TEST_CASE("counters_as_list names every counter in a stable order") {
         "partitioned", "delayed", "reordered", "duplicated", "corrupted", "queue_overflow",
         "heard_for_budget"})
     CHECK(std::find(names.begin(), names.end(), expected) != names.end());
+}
+
+TEST_CASE("the SPL example profile loses about the 5.9 % its comment states") {
+  ShaperProfile p = load_shaper_profile(std::string(TACIT_SHAPER_PROFILE_DIR) + "/spl.yaml");
+  p.budget.enabled = false;  // measure the channel, not the budget
+  ShapedTeam team(2, p);
+  const std::size_t n = 100'000;
+  std::size_t got = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    team.clock.advance(10 * kMs);
+    REQUIRE(team.robot(1).publish(payload_of(static_cast<std::uint32_t>(i))) ==
+            TransportStatus::ok);
+    got += team.take(2).size();
+  }
+  team.clock.advance(kSec);
+  got += team.take(2).size();
+  const double ge_bad = 0.02 / (0.02 + 0.3);
+  const double expected = ge_bad * 0.8 + (1 - ge_bad) * 0.01;
+  CHECK(1.0 - static_cast<double>(got) / n == Approx(expected).margin(0.01));
+}
+
+TEST_CASE("publish and take from two threads keep every count consistent") {
+  SteadyClock clock;
+  InprocBus bus;
+  TransportConfig cfg;
+  cfg.backend = "inproc";
+  auto transport = make_transport(cfg, {&clock, &bus});
+  ChannelConfig a, b;
+  a.sender = 1;
+  b.sender = 2;
+  b.qos.inbox_capacity = 1u << 20;
+  auto tx = open_shaped_channel(*transport, a, unlimited_profile(), clock, 1);
+  auto rx = open_shaped_channel(*transport, b, unlimited_profile(), clock, 1);
+  const std::size_t n = 20'000;
+  std::size_t received = 0;
+  std::thread reader([&] {
+    std::vector<ReceivedPacket> got;
+    while (received < n) {
+      got.clear();
+      if (rx->wait(std::chrono::milliseconds(50))) received += rx->take(got);
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i)
+    REQUIRE(tx->publish(payload_of(static_cast<std::uint32_t>(i))) == TransportStatus::ok);
+  reader.join();
+  CHECK(received == n);
+  CHECK(rx->shaper_counters().delivered == n);
+  CHECK(tx->shaper_counters().sent == n);
 }
