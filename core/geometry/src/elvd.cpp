@@ -1,0 +1,1172 @@
+#include "tacit/core/elvd.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+
+#include <boost/polygon/voronoi.hpp>
+
+#include "geometry_util.hpp"
+#include "tacit/core/point_voronoi.hpp"
+
+namespace tacit {
+namespace {
+
+using geometry_detail::clip_to_bounds;
+using geometry_detail::less_xy;
+using Pair = std::array<std::size_t, 2>;
+using Triple = std::array<std::size_t, 3>;
+
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+/// Two distances closer than this are a tie (m of ELVD distance).
+constexpr double kTie = 1e-7;
+/// Newton tolerance on the distance equations.
+constexpr double kSolveTol = 1e-11;
+/// Spacing of the extra seed generators placed along long site segments.
+constexpr double kGeneratorSpacing = 1.0;
+/// Up to this many seed generators the Delaunay triangles are found by brute force.
+constexpr std::size_t kBruteForceDelaunay = 16;
+/// The ELVD distance is 2-Lipschitz in P, so the difference of two distances is 4-Lipschitz.
+constexpr double kLipschitz = 4.0;
+/// Safety factor on Lipschitz steps (the traced arc is slightly longer than its chord).
+constexpr double kStepSafety = 0.8;
+/// Distance from a singular point of a bisector at which the trace jumps across it.
+constexpr double kSingularJump = 1e-4;
+
+inline double len(Vec2 v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+inline Vec2 unit_or_zero(Vec2 v) {
+  const double n = len(v);
+  return n > 0.0 ? Vec2{v.x / n, v.y / n} : Vec2{};
+}
+inline Vec2 perp(Vec2 v) { return {-v.y, v.x}; }
+Pair ordered(std::size_t a, std::size_t b) { return a < b ? Pair{a, b} : Pair{b, a}; }
+
+/// A deduplicated site: foci a = F_i, b = F_{i+1}.
+struct Site {
+  Vec2 a, b;
+  double sep = 0.0;  // |ab|
+  bool point = true;
+  std::size_t input = 0;  // input index
+};
+
+inline double site_dist(const Site& s, Vec2 p) {
+  if (s.point) return 2.0 * len(p - s.a);
+  return len(p - s.a) + len(p - s.b) - s.sep;
+}
+inline Vec2 site_grad(const Site& s, Vec2 p) {
+  if (s.point) return unit_or_zero(p - s.a) * 2.0;
+  return unit_or_zero(p - s.a) + unit_or_zero(p - s.b);
+}
+/// Distance, its gradient and a bound of its second directional derivative (the Hessian of |P - F|
+/// has norm 1 / |P - F|) at once.
+inline double site_dist_grad_curv(const Site& s, Vec2 p, Vec2& grad, double& curv) {
+  const Vec2 u = p - s.a;
+  const double lu = len(u);
+  const Vec2 gu = lu > 0.0 ? u / lu : Vec2{};
+  if (s.point) {
+    grad = gu * 2.0;
+    curv = lu > 0.0 ? 2.0 / lu : std::numeric_limits<double>::infinity();
+    return 2.0 * lu;
+  }
+  const Vec2 v = p - s.b;
+  const double lv = len(v);
+  grad = gu + (lv > 0.0 ? v / lv : Vec2{});
+  curv = (lu > 0.0 && lv > 0.0) ? 1.0 / lu + 1.0 / lv : std::numeric_limits<double>::infinity();
+  return lu + lv - s.sep;
+}
+/// Distance and its gradient at once (shares the square roots).
+inline double site_dist_grad(const Site& s, Vec2 p, Vec2& grad) {
+  const Vec2 u = p - s.a;
+  const double lu = len(u);
+  const Vec2 gu = lu > 0.0 ? u / lu : Vec2{};
+  if (s.point) {
+    grad = gu * 2.0;
+    return 2.0 * lu;
+  }
+  const Vec2 v = p - s.b;
+  const double lv = len(v);
+  grad = gu + (lv > 0.0 ? v / lv : Vec2{});
+  return lu + lv - s.sep;
+}
+
+/// The points where both distances vanish, i.e. where the two site segments cross, touch or
+/// overlap: the singular points of their bisector (two branches cross there). Returned as a
+/// segment (both ends equal for a single point), or nullopt. Point sites have none (a point site
+/// on another segment is an isolated point of the bisector, never on a traced arc).
+std::optional<std::pair<Vec2, Vec2>> common_zero_set(const Site& A, const Site& B) {
+  if (A.point || B.point) return std::nullopt;
+  const Vec2 p = A.a, r = A.b - A.a, q = B.a, sv = B.b - B.a;
+  const double rxs = r.cross(sv);
+  const double rl = len(r), sl = len(sv);
+  constexpr double kEps = 1e-9;
+  if (std::abs(rxs) > 1e-12 * rl * sl) {
+    const double t = (q - p).cross(sv) / rxs;
+    const double u = (q - p).cross(r) / rxs;
+    if (t < -kEps / rl || t > 1 + kEps / rl || u < -kEps / sl || u > 1 + kEps / sl) {
+      return std::nullopt;
+    }
+    const Vec2 x = p + r * std::clamp(t, 0.0, 1.0);
+    return std::make_pair(x, x);
+  }
+  if (std::abs((q - p).cross(r)) > kEps * rl) return std::nullopt;  // parallel, not collinear
+  const double t0 = (q - p).dot(r) / (rl * rl), t1 = (q + sv - p).dot(r) / (rl * rl);
+  const double lo = std::max(0.0, std::min(t0, t1)), hi = std::min(1.0, std::max(t0, t1));
+  if (lo > hi) return std::nullopt;
+  return std::make_pair(p + r * lo, p + r * hi);
+}
+
+Vec2 closest_on_segment(Vec2 p, Vec2 s0, Vec2 s1) {
+  const Vec2 d = s1 - s0;
+  const double l2 = d.squared_norm();
+  if (l2 == 0.0) return s0;
+  return s0 + d * std::clamp((p - s0).dot(d) / l2, 0.0, 1.0);
+}
+
+struct Node {
+  Vec2 p;
+  std::vector<std::size_t> tie;  // internal site ids, sorted
+  double d = 0.0;
+};
+
+struct BNode {
+  Vec2 p;
+  Pair pair{};
+  Vec2 inward;  // inward normal of the side it lies on
+};
+
+/// Where a traced arc starts: a branch of a node or a boundary node.
+struct End {
+  Vec2 start;  // first point on the arc (slightly away from a node; the boundary node itself)
+  Vec2 dir;    // unit tangent pointing along the arc
+  Pair pair{};
+  std::size_t node = kNone;   // node index, or kNone
+  std::size_t bnode = kNone;  // boundary node index, or kNone
+  bool done = false;
+};
+
+struct Nearest {
+  std::size_t first = kNone;
+  double d1 = std::numeric_limits<double>::infinity();
+  double d2 = std::numeric_limits<double>::infinity();  // second smallest distance
+};
+
+/// The three nearest sites at a point (i1 nearest, i2 second; d1 <= d2 <= d3).
+struct Top3 {
+  std::size_t i1 = kNone, i2 = kNone;
+  double d1 = std::numeric_limits<double>::infinity();
+  double d2 = std::numeric_limits<double>::infinity();
+  double d3 = std::numeric_limits<double>::infinity();
+};
+
+struct ArcResult {
+  std::vector<Vec2> points;
+  std::size_t to_node = kNone;
+  std::size_t to_bnode = kNone;
+  bool ok = false;
+};
+
+class Builder {
+ public:
+  Builder(std::vector<Site> sites, const Bounds& bounds, const ElvdOptions& opt)
+      : s_(std::move(sites)), b_(bounds), opt_(opt) {}
+
+  Elvd run(std::span<const AsymmetricSite> input);
+
+ private:
+  // --- evaluation -----------------------------------------------------------------------------
+  bool budget_left() const { return evals_ < opt_.max_evaluations; }
+  double d(std::size_t i, Vec2 p) {
+    ++evals_;
+    return site_dist(s_[i], p);
+  }
+  Nearest nearest(Vec2 p) {
+    Nearest n;
+    evals_ += s_.size();
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const double di = site_dist(s_[i], p);
+      if (di < n.d1) {
+        n.d2 = n.d1;
+        n.d1 = di;
+        n.first = i;
+      } else if (di < n.d2) {
+        n.d2 = di;
+      }
+    }
+    return n;
+  }
+
+  Top3 nearest3(Vec2 p) {
+    Top3 t;
+    evals_ += s_.size();
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const double di = site_dist(s_[i], p);
+      if (di < t.d1) {
+        t.d3 = t.d2;
+        t.d2 = t.d1;
+        t.i2 = t.i1;
+        t.d1 = di;
+        t.i1 = i;
+      } else if (di < t.d2) {
+        t.d3 = t.d2;
+        t.d2 = di;
+        t.i2 = i;
+      } else if (di < t.d3) {
+        t.d3 = di;
+      }
+    }
+    return t;
+  }
+
+  // --- nodes ----------------------------------------------------------------------------------
+  std::optional<Vec2> solve_triple(const Triple& t, Vec2 seed);
+  /// kNone if p is a valid node of t (no site nearer), else the nearest intruding site.
+  std::size_t intruder(Vec2 p, const Triple& t);
+  std::size_t add_node(Vec2 p);
+  void seed_nodes();
+  void seed_triples(std::span<const std::size_t> labels, Vec2 seed);
+  void try_triple(Triple t, Vec2 seed, int depth);
+
+  // --- boundary -------------------------------------------------------------------------------
+  void scan_boundary();
+
+  // --- tracing --------------------------------------------------------------------------------
+  void make_node_ends(std::size_t node);
+  void make_bnode_end(std::size_t bnode);
+  bool correct(Vec2& p, std::size_t a, std::size_t b);
+  ArcResult trace(const End& e);
+  std::size_t arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b);
+  void mark_arrival(std::size_t node, Pair pair, Vec2 from);
+  void trace_all();
+
+  std::vector<Site> s_;
+  Bounds b_;
+  ElvdOptions opt_;
+  std::size_t evals_ = 0;
+  bool complete_ = true;
+  std::vector<Node> nodes_;
+  std::vector<BNode> bnodes_;
+  std::vector<End> ends_;
+  std::vector<std::vector<std::size_t>> node_ends_;  // ends of each node
+  std::vector<std::pair<Triple, Vec2>> tried_;  // solved (triple, solution)
+  double seed_margin_ = 2.0;  // seeds farther outside the bounds than this are skipped
+  struct Arc {
+    Pair pair;
+    std::size_t from_node, to_node;
+    std::vector<Vec2> points;
+  };
+  std::vector<Arc> arcs_;
+  // Reused buffers of trace() (one arc at a time).
+  std::vector<char> scratch_tie_;
+  std::vector<double> scratch_gap_, scratch_rate_, scratch_curv_, scratch_ga_, scratch_gb_;
+};
+
+// ------------------------------------------------------------------------------------------------
+// Nodes: Newton on d_a = d_b = d_c.
+
+std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed) {
+  const Site& A = s_[t[0]];
+  const Site& B = s_[t[1]];
+  const Site& C = s_[t[2]];
+  Vec2 p = seed, ga, gb, gc;
+  auto residual = [&](Vec2 q, double& r1, double& r2) {
+    evals_ += 3;
+    const double da = site_dist_grad(A, q, ga);
+    r1 = da - site_dist_grad(B, q, gb);
+    r2 = da - site_dist_grad(C, q, gc);
+  };
+  double r1, r2;
+  residual(p, r1, r2);
+  for (int it = 0; it < 60; ++it) {
+    const double norm = std::max(std::abs(r1), std::abs(r2));
+    if (norm < kSolveTol) return p;
+    const Vec2 j1 = ga - gb;
+    const Vec2 j2 = ga - gc;
+    const double det = j1.x * j2.y - j1.y * j2.x;
+    if (!(std::abs(det) > 1e-14)) return std::nullopt;
+    Vec2 step{-(j2.y * r1 - j1.y * r2) / det, -(-j2.x * r1 + j1.x * r2) / det};
+    const double sl = len(step);
+    if (sl > 2.0) step = step * (2.0 / sl);
+    // Backtracking on the residual norm (the gradients of the accepted point are kept).
+    double lambda = 1.0;
+    double q1, q2;
+    Vec2 q = p + step;
+    residual(q, q1, q2);
+    while (std::max(std::abs(q1), std::abs(q2)) >= norm && lambda > 1e-4) {
+      lambda *= 0.5;
+      q = p + step * lambda;
+      residual(q, q1, q2);
+    }
+    if (lambda <= 1e-4) return std::nullopt;
+    p = q;
+    r1 = q1;
+    r2 = q2;
+    if (!is_finite(p) || len(p) > 1e5) return std::nullopt;
+  }
+  if (std::max(std::abs(r1), std::abs(r2)) < 1e-9) return p;
+  return std::nullopt;
+}
+
+std::size_t Builder::intruder(Vec2 p, const Triple& t) {
+  const double dt = (d(t[0], p) + d(t[1], p) + d(t[2], p)) / 3.0;
+  std::size_t worst = kNone;
+  double worst_d = dt - kTie;
+  for (std::size_t l = 0; l < s_.size(); ++l) {
+    if (l == t[0] || l == t[1] || l == t[2]) continue;
+    const double dl = d(l, p);
+    if (dl < worst_d) {
+      worst_d = dl;
+      worst = l;
+    }
+  }
+  return worst;
+}
+
+std::size_t Builder::add_node(Vec2 p) {
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    if (len(nodes_[i].p - p) <= opt_.merge_distance) {
+      // Same node found again (e.g. from another triple of a >= 4-site node): merge site lists.
+      Node& n = nodes_[i];
+      for (std::size_t l = 0; l < s_.size(); ++l) {
+        if (std::abs(d(l, p) - n.d) <= kTie * 10.0 &&
+            !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
+          n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), l), l);
+        }
+      }
+      return i;
+    }
+  }
+  Node n;
+  n.p = p;
+  const Nearest nn = nearest(p);
+  n.d = nn.d1;
+  for (std::size_t l = 0; l < s_.size(); ++l) {
+    if (d(l, p) <= nn.d1 + kTie * 10.0) n.tie.push_back(l);
+  }
+  nodes_.push_back(std::move(n));
+  node_ends_.emplace_back();
+  return nodes_.size() - 1;
+}
+
+void Builder::try_triple(Triple t, Vec2 seed, int depth) {
+  std::sort(t.begin(), t.end());
+  if (t[0] == t[1] || t[1] == t[2]) return;
+  std::optional<Vec2> p = solve_triple(t, seed);
+  if (!p) {
+    // Second chance from the centroid of the three segment midpoints.
+    Vec2 c{};
+    for (std::size_t i : t) c += (s_[i].a + s_[i].b) * 0.5;
+    p = solve_triple(t, c / 3.0);
+    if (!p) return;
+  }
+  // A triple can have several equidistant points (e.g. a site whose region is squeezed between
+  // two others has two nodes with them), so it is solved from every seed; a (triple, solution)
+  // seen before is not processed again, which also ends flip cycles.
+  for (const auto& [tt, q] : tried_) {
+    if (tt == t && len(q - *p) < 1e-6) return;
+  }
+  tried_.emplace_back(t, *p);
+  const std::size_t bad = intruder(*p, t);
+  if (bad == kNone) {
+    if (b_.strictly_contains(*p)) add_node(*p);
+    return;
+  }
+  // The triple's equidistant point is inside another site's region: the diagram is locally
+  // different from the seed's ("flip"). Try the triples that include the intruder.
+  if (depth >= 6) return;
+  try_triple({bad, t[1], t[2]}, *p, depth + 1);
+  try_triple({t[0], bad, t[2]}, *p, depth + 1);
+  try_triple({t[0], t[1], bad}, *p, depth + 1);
+}
+
+void Builder::seed_triples(std::span<const std::size_t> labels, Vec2 seed) {
+  const Vec2 lo{b_.xmin - seed_margin_, b_.ymin - seed_margin_};
+  const Vec2 hi{b_.xmax + seed_margin_, b_.ymax + seed_margin_};
+  if (seed.x < lo.x || seed.x > hi.x || seed.y < lo.y || seed.y > hi.y) return;
+  const std::size_t m = std::min<std::size_t>(labels.size(), 6);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t j = i + 1; j < m; ++j) {
+      for (std::size_t k = j + 1; k < m; ++k) {
+        try_triple({labels[i], labels[j], labels[k]}, seed, 0);
+      }
+    }
+  }
+}
+
+void Builder::seed_nodes() {
+  // Generators: both foci of every site, and points every <= kGeneratorSpacing between them on
+  // long segments, labelled with their site. The point Voronoi vertices (Delaunay circumcentres)
+  // of the generators that touch >= 3 different sites give seeds and triples for Newton.
+  std::vector<Vec2> gen;
+  std::vector<std::size_t> label;
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    seed_margin_ = std::max(seed_margin_, 2.0 + s_[i].sep);
+    const int k = s_[i].point ? 0 : static_cast<int>(std::ceil(s_[i].sep / kGeneratorSpacing));
+    for (int j = 0; j < std::max(k, 1); ++j) {
+      gen.push_back(s_[i].a + (s_[i].b - s_[i].a) * ((j + 0.5) / std::max(k, 1)));
+      label.push_back(i);
+    }
+  }
+  if (gen.size() <= kBruteForceDelaunay) {
+    // Few generators (a typical match): empty-circumcircle test on all triples is cheaper than
+    // building Boost's diagram.
+    const std::size_t g = gen.size();
+    for (std::size_t i = 0; i < g; ++i) {
+      for (std::size_t j = i + 1; j < g; ++j) {
+        if (label[j] == label[i]) continue;
+        for (std::size_t k = j + 1; k < g; ++k) {
+          if (label[k] == label[i] || label[k] == label[j]) continue;
+          const Vec2 ab = gen[j] - gen[i], ac = gen[k] - gen[i];
+          const double den = 2.0 * ab.cross(ac);
+          if (std::abs(den) < 1e-12) continue;
+          const double ab2 = ab.squared_norm(), ac2 = ac.squared_norm();
+          const Vec2 c = gen[i] + Vec2{(ac.y * ab2 - ab.y * ac2) / den,
+                                       (ab.x * ac2 - ac.x * ab2) / den};
+          const double r2 = (c - gen[i]).squared_norm() * (1.0 - 1e-12);
+          bool empty = true;
+          for (std::size_t l = 0; l < g && empty; ++l) {
+            if (l != i && l != j && l != k && (gen[l] - c).squared_norm() < r2) empty = false;
+          }
+          if (!empty) continue;
+          std::size_t ids[3] = {label[i], label[j], label[k]};
+          std::sort(ids, ids + 3);
+          seed_triples(ids, c);
+          if (!budget_left()) {
+            complete_ = false;
+            return;
+          }
+        }
+      }
+    }
+    return;
+  }
+
+  using IPoint = boost::polygon::point_data<std::int32_t>;
+  constexpr double kScale = 1.0 / kPointVoronoiResolution;
+  std::vector<std::pair<IPoint, std::size_t>> ig;
+  for (std::size_t i = 0; i < gen.size(); ++i) {
+    ig.emplace_back(IPoint(static_cast<std::int32_t>(std::llround(gen[i].x * kScale)),
+                           static_cast<std::int32_t>(std::llround(gen[i].y * kScale))),
+                    label[i]);
+  }
+  std::sort(ig.begin(), ig.end(), [](const auto& x, const auto& y) {
+    if (x.first.x() != y.first.x()) return x.first.x() < y.first.x();
+    if (x.first.y() != y.first.y()) return x.first.y() < y.first.y();
+    return x.second < y.second;
+  });
+  std::vector<IPoint> pts;
+  std::vector<std::size_t> label_begin;  // labels of pts[k]: ig[label_begin[k] .. [k+1])
+  for (std::size_t k = 0; k < ig.size(); ++k) {
+    if (pts.empty() || !(pts.back() == ig[k].first)) {
+      pts.push_back(ig[k].first);
+      label_begin.push_back(k);
+    }
+  }
+  label_begin.push_back(ig.size());
+  if (pts.size() < 3) return;
+
+  boost::polygon::voronoi_diagram<double> vd;
+  boost::polygon::construct_voronoi(pts.begin(), pts.end(), &vd);
+  std::vector<std::size_t> labels;
+  for (const auto& v : vd.vertices()) {
+    labels.clear();
+    const auto* e = v.incident_edge();
+    do {
+      const std::size_t k = e->cell()->source_index();
+      for (std::size_t q = label_begin[k]; q < label_begin[k + 1]; ++q) {
+        labels.push_back(ig[q].second);
+      }
+      e = e->rot_next();
+    } while (e != v.incident_edge());
+    std::sort(labels.begin(), labels.end());
+    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+    if (labels.size() < 3) continue;
+    seed_triples(labels, {v.x() / kScale, v.y() / kScale});
+    if (!budget_left()) {
+      complete_ = false;
+      return;
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Boundary: walk the four sides; the nearest site cannot change over a stretch where the two
+// endpoint gaps (second-nearest minus nearest) sum to more than 4 x its length.
+
+void Builder::scan_boundary() {
+  const Vec2 c[4] = {{b_.xmin, b_.ymin}, {b_.xmax, b_.ymin}, {b_.xmax, b_.ymax}, {b_.xmin, b_.ymax}};
+  const Vec2 inward[4] = {{0, 1}, {-1, 0}, {0, -1}, {1, 0}};
+  struct Item {
+    double s0, s1;
+    Top3 n0, n1;
+  };
+  // Gap from the nearer of {x, y} to the nearest other site, at a sample whose nearest site is x
+  // or y.
+  auto third_gap = [](const Top3& t, std::size_t x, std::size_t y) {
+    const bool second_in = t.i2 == x || t.i2 == y;
+    return (second_in ? t.d3 : t.d2) - t.d1;
+  };
+  std::vector<Item> stack;
+  for (int side = 0; side < 4; ++side) {
+    const Vec2 p0 = c[side], p1 = c[(side + 1) % 4];
+    const double length = len(p1 - p0);
+    const Vec2 u = (p1 - p0) / length;
+    auto at = [&](double s) { return p0 + u * s; };
+    stack.clear();
+    stack.push_back({0.0, length, nearest3(p0), nearest3(p1)});
+    while (!stack.empty()) {
+      if (!budget_left()) {
+        complete_ = false;
+        return;
+      }
+      const Item it = stack.back();
+      stack.pop_back();
+      const double l = it.s1 - it.s0;
+      const std::size_t a = it.n0.i1, bb = it.n1.i1;
+      if (a == bb) {
+        // The nearest site cannot change over a stretch where the two endpoint gaps (second
+        // nearest minus nearest) sum to more than 4 x its length (4-Lipschitz differences).
+        if ((it.n0.d2 - it.n0.d1) + (it.n1.d2 - it.n1.d1) > kLipschitz * l * 1.001) continue;
+        if (l <= opt_.boundary_tolerance) continue;  // a region narrower than the tolerance
+      } else if (l <= opt_.boundary_tolerance ||
+                 third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001) {
+        // Only a and bb can be nearest on this stretch: their crossing, by regula falsi
+        // (Illinois) on d_a - d_bb, negative at s0 and positive at s1.
+        double lo = it.s0, hi = it.s1;
+        double flo = d(a, at(lo)) - d(bb, at(lo)), fhi = d(a, at(hi)) - d(bb, at(hi));
+        int side_kept = 0;
+        for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) {
+          double x = (flo < 0.0 && fhi > 0.0) ? (lo * fhi - hi * flo) / (fhi - flo)
+                                                : 0.5 * (lo + hi);
+          if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+          const Vec2 q = at(x);
+          const double fx = d(a, q) - d(bb, q);
+          if (fx == 0.0) {
+            lo = hi = x;
+            break;
+          }
+          if (fx < 0.0) {
+            lo = x;
+            flo = fx;
+            if (side_kept == -1) fhi *= 0.5;
+            side_kept = -1;
+          } else {
+            hi = x;
+            fhi = fx;
+            if (side_kept == 1) flo *= 0.5;
+            side_kept = 1;
+          }
+        }
+        bnodes_.push_back({at(0.5 * (lo + hi)), ordered(a, bb), inward[side]});
+        continue;
+      }
+      const double mid = 0.5 * (it.s0 + it.s1);
+      const Top3 nm = nearest3(at(mid));
+      stack.push_back({mid, it.s1, nm, it.n1});  // popped second: keeps the walk ordered
+      stack.push_back({it.s0, mid, it.n0, nm});
+    }
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Tracing.
+
+bool Builder::correct(Vec2& p, std::size_t a, std::size_t b) {
+  const Site& A = s_[a];
+  const Site& B = s_[b];
+  Vec2 ga, gb;
+  for (int it = 0; it < 12; ++it) {
+    evals_ += 2;
+    const double g = site_dist_grad(A, p, ga) - site_dist_grad(B, p, gb);
+    if (std::abs(g) < kSolveTol) return true;
+    const Vec2 gr = ga - gb;
+    const double g2 = gr.squared_norm();
+    if (!(g2 > 1e-20)) return false;
+    p -= gr * (g / g2);
+  }
+  evals_ += 2;
+  return std::abs(site_dist(A, p) - site_dist(B, p)) < 1e-9;
+}
+
+void Builder::make_node_ends(std::size_t ni) {
+  const Node n = nodes_[ni];
+  // Probe radius: small against the gaps of the sites not tied at the node (so no other site can
+  // enter between the node and the probe), and against the distance to other nodes.
+  double rho = 0.02;
+  for (std::size_t l = 0; l < s_.size(); ++l) {
+    if (std::binary_search(n.tie.begin(), n.tie.end(), l)) continue;
+    rho = std::min(rho, kStepSafety * (d(l, n.p) - n.d) / kLipschitz);
+  }
+  for (std::size_t j = 0; j < nodes_.size(); ++j) {
+    if (j != ni) rho = std::min(rho, 0.3 * len(nodes_[j].p - n.p));
+  }
+  rho = std::max(rho, 1e-8);
+  for (std::size_t x = 0; x < n.tie.size(); ++x) {
+    for (std::size_t y = x + 1; y < n.tie.size(); ++y) {
+      const std::size_t a = n.tie[x], b = n.tie[y];
+      const Vec2 g = site_grad(s_[a], n.p) - site_grad(s_[b], n.p);
+      if (!(g.squared_norm() > 1e-16)) continue;
+      const Vec2 t = unit_or_zero(perp(g));
+      for (double sign : {1.0, -1.0}) {
+        Vec2 q = n.p + t * (sign * rho);
+        if (!correct(q, a, b)) continue;
+        // The branch exists if a and b are the two nearest sites there.
+        const double da = d(a, q);
+        bool nearest_pair = true;
+        for (std::size_t l = 0; l < s_.size() && nearest_pair; ++l) {
+          if (l != a && l != b && d(l, q) <= da) nearest_pair = false;
+        }
+        if (!nearest_pair || !b_.strictly_contains(q)) continue;
+        const Vec2 dir = unit_or_zero(q - n.p);
+        bool dup = false;
+        for (std::size_t e : node_ends_[ni]) {
+          if (ends_[e].pair == Pair{a, b} && ends_[e].dir.dot(dir) > 0.9999) dup = true;
+        }
+        if (dup) continue;
+        node_ends_[ni].push_back(ends_.size());
+        ends_.push_back({q, dir, Pair{a, b}, ni, kNone, false});
+      }
+    }
+  }
+}
+
+void Builder::make_bnode_end(std::size_t bi) {
+  const BNode& bn = bnodes_[bi];
+  const Vec2 g = site_grad(s_[bn.pair[0]], bn.p) - site_grad(s_[bn.pair[1]], bn.p);
+  Vec2 t = unit_or_zero(perp(g));
+  if (t.dot(bn.inward) < 0.0) t = -t;
+  ends_.push_back({bn.p, t, bn.pair, kNone, bi, false});
+}
+
+std::size_t Builder::arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b) {
+  // Exit point of the chord, then the exact crossing on that side by bisection.
+  const Vec2 dv = outside - inside;
+  const auto clip = clip_to_bounds(inside, dv, 0.0, 1.0, b_);
+  Vec2 x = clip ? inside + dv * clip->second : inside;
+  const Pair pair = ordered(a, b);
+  const double h = len(dv);
+  std::size_t best = kNone;
+  double best_d = std::max(2.0 * h, 1e-3);
+  for (std::size_t i = 0; i < bnodes_.size(); ++i) {
+    if (bnodes_[i].pair != pair) continue;
+    const double dd = len(bnodes_[i].p - x);
+    if (dd < best_d) {
+      best_d = dd;
+      best = i;
+    }
+  }
+  if (best != kNone) return best;
+  // The scan did not see this crossing (a region touching the bounds over less than its
+  // tolerance): add it. Side and its direction from the exit point.
+  Vec2 inward{0, 1}, u{1, 0};
+  const double dist_side[4] = {x.y - b_.ymin, b_.xmax - x.x, b_.ymax - x.y, x.x - b_.xmin};
+  const int side = static_cast<int>(std::min_element(dist_side, dist_side + 4) - dist_side);
+  const Vec2 inw[4] = {{0, 1}, {-1, 0}, {0, -1}, {1, 0}};
+  inward = inw[side];
+  u = perp(inward);
+  auto clamp = [&](Vec2 p) {
+    return Vec2{std::clamp(p.x, b_.xmin, b_.xmax), std::clamp(p.y, b_.ymin, b_.ymax)};
+  };
+  x = clamp(x);
+  Vec2 lo = clamp(x - u * (2.0 * h)), hi = clamp(x + u * (2.0 * h));
+  double glo = d(a, lo) - d(b, lo), ghi = d(a, hi) - d(b, hi);
+  if ((glo <= 0.0) != (ghi <= 0.0)) {
+    for (int k = 0; k < 60; ++k) {
+      const Vec2 mid = (lo + hi) * 0.5;
+      const double gm = d(a, mid) - d(b, mid);
+      if ((gm <= 0.0) == (glo <= 0.0)) {
+        lo = mid;
+        glo = gm;
+      } else {
+        hi = mid;
+      }
+    }
+    x = (lo + hi) * 0.5;
+  }
+  bnodes_.push_back({x, pair, inward});
+  return bnodes_.size() - 1;
+}
+
+ArcResult Builder::trace(const End& e) {
+  ArcResult r;
+  const std::size_t a = e.pair[0], b = e.pair[1];
+  const std::size_t n = s_.size();
+  const Vec2 origin = e.node != kNone ? nodes_[e.node].p : bnodes_[e.bnode].p;
+  std::vector<char>& start_tie = scratch_tie_;
+  start_tie.assign(n, 0);
+  if (e.node != kNone) {
+    for (std::size_t l : nodes_[e.node].tie) start_tie[l] = 1;
+  }
+  r.points.reserve(32);
+  r.points.push_back(origin);
+  Vec2 p = e.start, t = e.dir;
+  if (e.node != kNone) r.points.push_back(p);
+  const auto singular = common_zero_set(s_[a], s_[b]);
+
+  // gap[l] is a lower bound of d_l - d_a at p, exact whenever it is below `refresh`: far sites
+  // are not evaluated at every step, their bound only drops by 4 x the distance moved. Sites with
+  // a gap above `refresh` cannot limit a step (0.2 x refresh > max_step).
+  // A skipped site (gap >= refresh) allows steps up to 0.2 x refresh; refresh follows the step
+  // length, so steps can grow by at most that factor between exact evaluations.
+  double refresh = 12.0 * opt_.max_step;
+  constexpr double kArc = 1.1;  // accepted steps: arc length <= 1.1 x chord
+  // For sites with an exact gap also its rate of change along the tangent and a curvature bound,
+  // for the quadratic step rule below.
+  std::vector<double>& gap = scratch_gap_;
+  std::vector<double>& rate = scratch_rate_;
+  std::vector<double>& curv = scratch_curv_;
+  gap.assign(n, -std::numeric_limits<double>::infinity());
+  rate.assign(n, 0.0);
+  curv.assign(n, 0.0);
+  double curv_a = 0.0, curv_b = 0.0;
+  auto update = [&](Vec2 q, Vec2 tq, double moved) {
+    Vec2 ga_q, gb_q, gl;
+    evals_ += 2;
+    const double da = site_dist_grad_curv(s_[a], q, ga_q, curv_a);
+    site_dist_grad_curv(s_[b], q, gb_q, curv_b);
+    std::size_t m = kNone;
+    double gmin = std::numeric_limits<double>::infinity();
+    for (std::size_t l = 0; l < n; ++l) {
+      if (l == a || l == b) continue;
+      double v = gap[l] - kLipschitz * kArc * moved;
+      if (v < refresh) {
+        ++evals_;
+        v = site_dist_grad_curv(s_[l], q, gl, curv[l]) - da;
+        rate[l] = (gl - ga_q).dot(tq);
+      }
+      gap[l] = v;
+      if (v < gmin) {
+        gmin = v;
+        m = l;
+      }
+    }
+    return m;
+  };
+  // Exact gaps at q into out (for the rare certifications); returns the argmin.
+  auto full_gaps = [&](Vec2 q, std::vector<double>& out) {
+    out.assign(n, std::numeric_limits<double>::infinity());
+    const double da = d(a, q);
+    std::size_t m = kNone;
+    for (std::size_t l = 0; l < n; ++l) {
+      if (l == a || l == b) continue;
+      out[l] = d(l, q) - da;
+      if (m == kNone || out[l] < out[m]) m = l;
+    }
+    return m;
+  };
+  // Finishes the arc at node (a, b, m) solved from q; true on success.
+  auto finish_at_node = [&](std::size_t m, Vec2 q) {
+    const auto x = solve_triple({a, b, m}, q);
+    if (!x || !b_.strictly_contains(*x)) return false;
+    if (intruder(*x, {a, b, m}) != kNone) return false;
+    const std::size_t ni = add_node(*x);
+    r.points.push_back(nodes_[ni].p);
+    r.to_node = ni;
+    r.ok = true;
+    return true;
+  };
+
+  auto focus_scale = [&](Vec2 q) {
+    double r = std::numeric_limits<double>::infinity();
+    for (const Site* st : {&s_[a], &s_[b]}) {
+      if (!st->point) r = std::min({r, len(q - st->a), len(q - st->b)});
+    }
+    return r;
+  };
+  std::size_t m = update(p, t, 0.0);
+  double kappa = 0.0;  // curvature of the arc, estimated from the last step
+  std::size_t prev_m = kNone;
+  double prev_gm = 0.0, last_moved = 0.0;
+  std::size_t last_try_site = kNone;
+  double last_try_gap = 0.0;
+  std::vector<double>& ga = scratch_ga_;  // scratch for certifications
+  std::vector<double>& gb = scratch_gb_;
+  const Vec2 out_normal[4] = {{0, -1}, {1, 0}, {0, 1}, {-1, 0}};
+  // A bisector arc inside the bounds is far shorter than this; longer means the trace is lost
+  // (e.g. circling a closed loop).
+  const double max_length = 50.0 * ((b_.xmax - b_.xmin) + (b_.ymax - b_.ymin));
+  double length = 0.0;
+  for (int step = 0; step < 1000000; ++step) {
+    if (!budget_left() || length > max_length) return r;
+    // Step length: no site may enter within it (Lipschitz), except the sites tied at the start
+    // node, which move away from the start at first (allowed to grow geometrically).
+    //   Rigorous: gap_l is 4-Lipschitz, so h <= gap_l / 4 is always safe.
+    //   Quadratic: along the arc gap_l(s) >= gap_l - r s - K s^2 / 2 with r its current rate of
+    //   decrease and K a bound of its second derivative (site Hessians, doubled for the change
+    //   over the step, plus 4 x the arc curvature); h stays below that model's first zero. This
+    //   is what lets the steps grow away from nodes and shrink quickly towards them.
+    const double traveled = len(p - origin);
+    const double kappa_term = 6.0 * kappa;
+    double h = opt_.max_step;
+    for (std::size_t l = 0; l < n; ++l) {
+      if (l == a || l == b || gap[l] >= refresh) continue;
+      const double g = std::max(gap[l], 0.0);
+      const double r_dec = std::max(0.0, -rate[l]);
+      const double k = 2.0 * (curv[l] + std::max(curv_a, curv_b)) + kappa_term;
+      const double disc = r_dec * r_dec + 2.0 * k * g;
+      const double quad = std::isfinite(disc) && disc > 0.0 ? 2.0 * g / (r_dec + std::sqrt(disc))
+                                                              : 0.0;
+      // K holds while every focus involved stays at more than half its distance (0.5 / curv is
+      // at most half the distance to the nearest focus).
+      const double valid = 0.5 / std::max({curv[l], curv_a, curv_b});
+      double hl = std::max(kStepSafety * g / kLipschitz, kStepSafety * std::min(quad, valid));
+      if (start_tie[l]) hl = std::max(hl, 0.5 * traveled);
+      h = std::min(h, hl);
+    }
+    // The bisector itself bends on the scale of the distance to the foci of a segment site a or b
+    // (the bisector of two point sites is straight); a step much longer than that could let the
+    // corrector land on another branch.
+    h = std::min(h, std::max(0.5 * focus_scale(p), 1e-4));
+    // The arc cannot leave the bounds within the distance to their boundary: without this a long
+    // step could cut across a small cap of the arc outside the bounds and miss the exit. Sides
+    // the arc clearly heads away from do not limit the step.
+    const double to_side[4] = {p.y - b_.ymin, b_.xmax - p.x, b_.ymax - p.y, p.x - b_.xmin};
+    for (int k = 0; k < 4; ++k) {
+      if (t.dot(out_normal[k]) > -0.5) {
+        h = std::min(h, std::max(kStepSafety * to_side[k], opt_.boundary_tolerance));
+      }
+    }
+    h = std::max(h, 1e-9);
+
+    // A node ahead (the gap of site m shrinks and would vanish within two steps): try to reach it
+    // directly (Newton on the triple), certified below.
+    const bool approaching = m != kNone && m == prev_m && gap[m] >= 0.0 && gap[m] < prev_gm &&
+                             last_moved > 0.0 &&
+                             gap[m] / ((prev_gm - gap[m]) / last_moved) < 2.0 * opt_.max_step;
+    if (approaching && h < opt_.max_step && !start_tie[m] &&
+        (m != last_try_site || gap[m] < 0.5 * last_try_gap)) {
+      last_try_site = m;
+      last_try_gap = gap[m];
+      const auto x = solve_triple({a, b, m}, p);
+      if (x && (*x - p).dot(t) > 0.0 && len(*x - p) < 2.0 && b_.strictly_contains(*x) &&
+          intruder(*x, {a, b, m}) == kNone) {
+        // Certify the chord p -> x: sample it, put the samples on the bisector and check that no
+        // site other than m can come nearer than a, b in between (Lipschitz on each piece).
+        const double chord = len(*x - p);
+        const int pieces = std::max(2, static_cast<int>(std::ceil(chord / opt_.max_step)));
+        std::vector<Vec2> fill;
+        full_gaps(p, ga);
+        bool ok = true;
+        Vec2 prev = p;
+        for (int k = 1; k <= pieces && ok; ++k) {
+          const Vec2 lin = p + (*x - p) * (double(k) / pieces);
+          Vec2 q = lin;
+          if (k < pieces && (!correct(q, a, b) || len(q - lin) > 0.3 * chord)) {
+            ok = false;
+            break;
+          }
+          full_gaps(q, gb);
+          const double piece = len(q - prev) * 1.2;
+          for (std::size_t l = 0; l < n && ok; ++l) {
+            if (l == a || l == b) continue;
+            if (l == m) {
+              if (k < pieces && gb[l] <= 0.0) ok = false;
+              continue;
+            }
+            if (ga[l] + gb[l] < kLipschitz * piece) ok = false;
+          }
+          ga.swap(gb);
+          prev = q;
+          if (k < pieces) fill.push_back(q);
+        }
+        if (ok) {
+          r.points.insert(r.points.end(), fill.begin(), fill.end());
+          const std::size_t ni = add_node(*x);
+          r.points.push_back(nodes_[ni].p);
+          r.to_node = ni;
+          r.ok = true;
+          return r;
+        }
+      }
+    }
+
+    // Singular point ahead (the two site segments cross there and so do two branches of the
+    // bisector): approach it with halving steps, then jump across it by reflection, which keeps
+    // the arc on its own branch (the branches are straight lines through it, to first order).
+    Vec2 q, tn;
+    bool stepped = false;
+    bool jumped = false;
+    if (singular) {
+      const Vec2 x = closest_on_segment(p, singular->first, singular->second);
+      const double delta = len(p - x);
+      if ((x - p).dot(t) > 0.0 && delta <= 1.5 * h) {
+        if (delta > kSingularJump) {
+          h = std::min(h, 0.5 * delta);
+        } else {
+          // Reflected point, put back on the bisector by a 1-D search across the straight
+          // continuation (a free Newton correction this close to the singular point could slide
+          // onto the other branch).
+          const Vec2 dir = delta > 1e-9 ? (x - p) / delta : t;
+          const double r0 = std::max(delta, 0.5 * kSingularJump);
+          const Vec2 c0 = x + dir * r0, nrm = perp(dir);
+          auto g_at = [&](double u) {
+            const Vec2 y = c0 + nrm * u;
+            return d(a, y) - d(b, y);
+          };
+          double lo = -0.5 * r0, hi = 0.5 * r0;
+          double glo = g_at(lo), ghi = g_at(hi);
+          if ((glo < 0.0) != (ghi < 0.0)) {
+            for (int k = 0; k < 60 && hi - lo > 1e-13; ++k) {
+              const double mid = 0.5 * (lo + hi);
+              const double gm = g_at(mid);
+              if ((gm < 0.0) == (glo < 0.0)) {
+                lo = mid;
+                glo = gm;
+              } else {
+                hi = mid;
+              }
+            }
+            q = c0 + nrm * (0.5 * (lo + hi));
+            tn = unit_or_zero(perp(site_grad(s_[a], q) - site_grad(s_[b], q)));
+            if (tn.dot(dir) < 0.0) tn = -tn;
+            stepped = jumped = tn.dot(dir) > 0.7;
+          }
+        }
+      }
+    }
+    // Predictor-corrector step. The step is accepted when the corrected point continues the arc
+    // smoothly (chord and new tangent close to the current tangent); otherwise shorter steps are
+    // tried, then longer ones.
+    const double h0 = h;
+    double shrink = 1.0, grow = 1.0;
+    for (int tries = 0; tries < 44 && !stepped; ++tries) {
+      if (tries < 34) {
+        h = h0 * shrink;
+        shrink *= 0.5;
+      } else {
+        grow *= 2.0;
+        h = h0 * grow;
+      }
+      if (h < 1e-10 || h > std::max(4.0 * h0, 1e-3)) continue;
+      q = p + t * h;
+      if (!correct(q, a, b)) continue;
+      const Vec2 chord = q - p;
+      const double cl = len(chord);
+      if (!(cl > 0.0) || chord.dot(t) < 0.9 * cl || cl > 2.0 * h) continue;
+      tn = unit_or_zero(perp(site_grad(s_[a], q) - site_grad(s_[b], q)));
+      if (tn.dot(t) < 0.0) tn = -tn;
+      if (tn.dot(t) < 0.7) continue;
+      stepped = true;
+    }
+    if (!stepped) return r;  // cannot follow the bisector
+
+    if (!b_.contains(q)) {
+      const std::size_t bi = arrive_boundary(p, q, a, b);
+      r.points.push_back(bnodes_[bi].p);
+      r.to_bnode = bi;
+      r.ok = true;
+      return r;
+    }
+    const double moved = len(q - p);
+    prev_m = m;
+    prev_gm = m != kNone ? gap[m] : 0.0;
+    std::size_t mq = update(q, tn, jumped ? moved * 2.0 : moved);
+    if (mq != kNone && gap[mq] < 0.0) {
+      // A site came nearer within the step: bisect the step length to the entry point.
+      double lo = 0.0, hi = h;
+      Vec2 x = q;
+      for (int k = 0; k < 50 && hi - lo > 1e-12 && !jumped; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        Vec2 y = p + t * mid;
+        if (!correct(y, a, b)) break;
+        const std::size_t my = full_gaps(y, ga);
+        if (my != kNone && ga[my] < 0.0) {
+          hi = mid;
+          x = y;
+          mq = my;
+        } else {
+          lo = mid;
+        }
+      }
+      mq = full_gaps(x, ga);
+      if (finish_at_node(mq, x)) return r;
+      // The entering site may be one whose equidistant point is just before x.
+      for (std::size_t l = 0; l < n; ++l) {
+        if (l != a && l != b && l != mq && std::abs(ga[l]) < 1e-6 && finish_at_node(l, x)) {
+          return r;
+        }
+      }
+      return r;  // could not resolve the junction
+    }
+    length += moved;
+    last_moved = moved;
+    refresh = std::min(12.0 * opt_.max_step, std::max(10.0 * moved, 0.5));
+    // Turning angle from the tangent change: |t - tn| = 2 sin(angle / 2) ~ angle (<= 45 deg).
+    kappa = jumped ? 0.0 : len(tn - t) * 1.1 / std::max(moved, 1e-12);
+    p = q;
+    t = tn;
+    m = mq;
+    r.points.push_back(p);
+  }
+  return r;
+}
+
+void Builder::mark_arrival(std::size_t ni, Pair pair, Vec2 from) {
+  const Vec2 dir = unit_or_zero(from - nodes_[ni].p);
+  std::size_t best = kNone;
+  double best_dot = -2.0;
+  for (std::size_t e : node_ends_[ni]) {
+    if (ends_[e].done || ends_[e].pair != pair) continue;
+    const double dot = ends_[e].dir.dot(dir);
+    if (dot > best_dot) {
+      best_dot = dot;
+      best = e;
+    }
+  }
+  if (best != kNone) ends_[best].done = true;
+}
+
+void Builder::trace_all() {
+  for (std::size_t i = 0; i < bnodes_.size(); ++i) make_bnode_end(i);
+  std::size_t ends_made_for = 0;  // nodes_[0 .. ends_made_for) have their ends
+  auto make_pending_ends = [&]() {
+    while (ends_made_for < nodes_.size()) make_node_ends(ends_made_for++);
+  };
+  make_pending_ends();
+  std::size_t bnodes_with_end = bnodes_.size();
+  for (std::size_t ei = 0; ei < ends_.size(); ++ei) {
+    if (ends_[ei].done) continue;
+    if (!budget_left()) {
+      complete_ = false;
+      return;
+    }
+    ends_[ei].done = true;
+    const End e = ends_[ei];
+    ArcResult r = trace(e);
+    if (!r.ok) {
+      complete_ = false;
+      continue;
+    }
+    if (r.to_node != kNone) {
+      make_pending_ends();  // a node discovered by this trace gets its ends first
+      const Vec2 from = r.points.size() >= 2 ? r.points[r.points.size() - 2] : e.start;
+      mark_arrival(r.to_node, e.pair, from);
+    } else if (r.to_bnode != kNone) {
+      if (r.to_bnode >= bnodes_with_end) {
+        // A new boundary node found by this trace: its (only) end is this arc.
+        while (bnodes_with_end < bnodes_.size()) make_bnode_end(bnodes_with_end++);
+      }
+      for (auto& other : ends_) {
+        if (other.bnode == r.to_bnode) other.done = true;
+      }
+    }
+    const std::size_t from_node = e.node;
+    arcs_.push_back({e.pair, from_node, r.to_node, std::move(r.points)});
+  }
+}
+
+Elvd Builder::run(std::span<const AsymmetricSite> input) {
+  Elvd out;
+  out.foci.reserve(input.size());
+  for (const auto& site : input) out.foci.push_back(site_foci(site));
+  if (s_.size() >= 2) {
+    if (s_.size() >= 3) seed_nodes();
+    scan_boundary();
+    if (opt_.trace_bisectors) trace_all();
+  }
+
+  // Nodes sorted by (x, y); remap.
+  std::vector<std::size_t> order(nodes_.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t x, std::size_t y) { return less_xy(nodes_[x].p, nodes_[y].p); });
+  std::vector<std::size_t> rank(nodes_.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Node& n = nodes_[order[i]];
+    rank[order[i]] = i;
+    out.nodes.push_back(n.p);
+    std::vector<std::size_t> ids;
+    for (std::size_t l : n.tie) ids.push_back(s_[l].input);
+    std::sort(ids.begin(), ids.end());
+    out.node_sites.push_back(std::move(ids));
+    out.node_distance.push_back(n.d);
+  }
+
+  std::vector<std::size_t> border(bnodes_.size());
+  for (std::size_t i = 0; i < border.size(); ++i) border[i] = i;
+  std::sort(border.begin(), border.end(),
+            [&](std::size_t x, std::size_t y) { return less_xy(bnodes_[x].p, bnodes_[y].p); });
+  for (std::size_t i : border) {
+    out.boundary_nodes.push_back(bnodes_[i].p);
+    out.boundary_node_sites.push_back(ordered(s_[bnodes_[i].pair[0]].input,
+                                              s_[bnodes_[i].pair[1]].input));
+  }
+
+  for (auto& arc : arcs_) {
+    const Pair sites = ordered(s_[arc.pair[0]].input, s_[arc.pair[1]].input);
+    if (arc.from_node != kNone && arc.to_node != kNone && arc.from_node != arc.to_node) {
+      const std::size_t x = rank[arc.from_node], y = rank[arc.to_node];
+      out.edges.push_back({ordered(x, y), sites});
+    }
+    out.bisector_polylines.push_back({sites, std::move(arc.points)});
+  }
+  std::sort(out.edges.begin(), out.edges.end(), [](const ElvdEdge& x, const ElvdEdge& y) {
+    return std::tie(x.nodes, x.sites) < std::tie(y.nodes, y.sites);
+  });
+  out.edges.erase(std::unique(out.edges.begin(), out.edges.end(),
+                              [](const ElvdEdge& x, const ElvdEdge& y) {
+                                return x.nodes == y.nodes && x.sites == y.sites;
+                              }),
+                  out.edges.end());
+  out.complete = complete_;
+  return out;
+}
+
+void require_positive(double v, const char* name) {
+  if (!std::isfinite(v) || !(v > 0.0)) {
+    throw std::invalid_argument(std::string("elliptical_line_voronoi: option ") + name +
+                                " must be finite and > 0");
+  }
+}
+
+}  // namespace
+
+Elvd elliptical_line_voronoi(std::span<const AsymmetricSite> sites, const Bounds& bounds,
+                             const ElvdOptions& options) {
+  geometry_detail::require_valid_bounds(bounds, "elliptical_line_voronoi");
+  require_positive(options.merge_distance, "merge_distance");
+  require_positive(options.boundary_tolerance, "boundary_tolerance");
+  require_positive(options.max_step, "max_step");
+  if (options.max_evaluations == 0) {
+    throw std::invalid_argument("elliptical_line_voronoi: option max_evaluations must be > 0");
+  }
+  std::vector<Site> internal;
+  internal.reserve(sites.size());
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    SiteFoci foci;
+    try {
+      foci = site_foci(sites[i]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("elliptical_line_voronoi: site " + std::to_string(i) + ": " +
+                                  e.what());
+    }
+    for (const Vec2 p : {foci.first, foci.second}) {
+      if (std::abs(p.x) > kPointVoronoiMaxCoordinate ||
+          std::abs(p.y) > kPointVoronoiMaxCoordinate) {
+        throw std::invalid_argument("elliptical_line_voronoi: site " + std::to_string(i) +
+                                    " has a focus beyond the coordinate limit of 1000 m");
+      }
+    }
+    Site s;
+    s.a = foci.first;
+    s.b = foci.second;
+    s.sep = len(s.b - s.a);
+    s.point = s.sep == 0.0;
+    if (s.point) s.b = s.a;
+    s.input = i;
+    bool duplicate = false;
+    for (const Site& o : internal) {
+      if (len(o.a - s.a) <= 1e-6 && len(o.b - s.b) <= 1e-6) duplicate = true;
+    }
+    if (!duplicate) internal.push_back(s);
+  }
+  Builder builder(std::move(internal), bounds, options);
+  return builder.run(sites);
+}
+
+}  // namespace tacit

@@ -1,0 +1,6 @@
+tacit_add_test(test_point_voronoi SOURCES test_point_voronoi.cpp LIBS tacit_core_geometry)
+tacit_add_test(test_confocal_distance SOURCES test_confocal_distance.cpp LIBS tacit_core_geometry)
+tacit_add_test(test_elvd SOURCES test_elvd.cpp LIBS tacit_core_geometry)
+tacit_add_test(test_elvd_bruteforce SOURCES test_elvd_bruteforce.cpp LIBS tacit_core_geometry)
+tacit_add_test(test_voronoi_correction SOURCES test_voronoi_correction.cpp LIBS tacit_core_geometry)
+tacit_add_test(test_voronoi_nodes SOURCES test_voronoi_nodes.cpp LIBS tacit_core_geometry)
