@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -26,6 +27,7 @@
 
 #include "tacit/core/codec.hpp"
 #include "tacit/netem/shaper.hpp"
+#include "tacit/transport/inproc.hpp"
 #include "tacit/transport/transport.hpp"
 
 extern char** environ;
@@ -65,8 +67,9 @@ nlohmann::json run_robot(const Options& o, std::uint16_t robot, const std::strin
          std::chrono::steady_clock::now() - start < std::chrono::duration<double>(o.match_timeout))
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const bool matched = channel->matched_peers() >= 1;
-  // Both sides start at about the same time once matched; give the other side a moment.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Matching is not symmetric in time: our reader may match the peer's writer before the peer's
+  // reader matches ours (cross-vendor up to ~1 s, docs/dds-interop.md). Settle before sending.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
 
   std::uint64_t attempted = 0, ok = 0, decoded = 0, decode_rejects = 0;
   std::map<std::string, std::uint64_t> status_counts;
@@ -233,10 +236,14 @@ int main(int argc, char** argv) {
       print_table(reports);
       const auto team_sent = mine["shaper"]["sent"].get<std::uint64_t>() +
                              theirs["shaper"]["sent"].get<std::uint64_t>();
-      std::printf("team: %llu sent of a %s budget; each side counts its own sends and what it "
-                  "hears (GameController style)\n",
+      const auto limit = mine["budget_used"].get<std::uint64_t>() +
+                         mine["budget_remaining"].get<std::uint64_t>();
+      std::printf("team: %llu packets sent against a budget of %llu. Each shaper counts its own "
+                  "sends plus what it hears,\nas the GameController's count is seen from a "
+                  "robot; packets lost on the way are not heard, so the team can overshoot.\n"
+                  "tacit's agent (core BudgetManager, per-robot shares) rules that out.\n",
                   static_cast<unsigned long long>(team_sent),
-                  o.shaper.empty() ? "1200" : "profile");
+                  static_cast<unsigned long long>(limit));
     }
     return (mine["matched"].get<bool>() && theirs["matched"].get<bool>()) ? 0 : 1;
   } catch (const std::exception& e) {
