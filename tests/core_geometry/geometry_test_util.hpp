@@ -15,7 +15,9 @@
 
 namespace tacit::test {
 
-inline Bounds spl_bounds() { return Bounds::of_field(FieldDimensions{}); }
+inline Bounds spl_bounds() {
+  return Bounds::of_field(FieldDimensions{});
+}
 
 /// n uniformly random points in [xmin - margin, xmax + margin] x [...].
 inline std::vector<Vec2> random_points(std::uint32_t seed, std::size_t n, const Bounds& b,
@@ -33,9 +35,9 @@ inline std::vector<Vec2> random_points(std::uint32_t seed, std::size_t n, const 
 
 /// n random asymmetric sites: positions as random_points, a random heading, and f uniform in
 /// [0, f_max] (exactly 0 with probability p_point).
-inline std::vector<AsymmetricSite> random_sites(std::uint32_t seed, std::size_t n,
-                                                const Bounds& b, double f_max,
-                                                double p_point = 0.0, double margin = 0.0) {
+inline std::vector<AsymmetricSite> random_sites(std::uint32_t seed, std::size_t n, const Bounds& b,
+                                                double f_max, double p_point = 0.0,
+                                                double margin = 0.0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(b.xmin - margin, b.xmax + margin);
   std::uniform_real_distribution<double> uy(b.ymin - margin, b.ymax + margin);

@@ -90,7 +90,8 @@ TEST_CASE("elvd: 0 and 1 sites give an empty diagram") {
   CHECK(none.boundary_nodes.empty());
   CHECK(none.bisector_polylines.empty());
   CHECK(none.complete);
-  const Elvd one = elliptical_line_voronoi(std::vector<AsymmetricSite>{{{1, 1}, {1, 0}, 1.0}}, kBox);
+  const Elvd one =
+      elliptical_line_voronoi(std::vector<AsymmetricSite>{{{1, 1}, {1, 0}, 1.0}}, kBox);
   CHECK(one.nodes.empty());
   CHECK(one.boundary_nodes.empty());
   CHECK(one.bisector_polylines.empty());
@@ -170,8 +171,8 @@ TEST_CASE("elvd: an area of interest pushes the bisector away from the obstacle"
   // A at the origin looking at B = (4, 0) with f = 1: on the axis, d_A = 2(x - 1) and
   // d_B = 2(4 - x), so the bisector crosses the axis at x = 2.5 instead of 2.
   const AsymmetricSite b_site{{4, 0}, {0, 0}, 0.0};
-  for (const auto& [dir, expected] : std::vector<std::pair<Vec2, double>>{
-           {{1, 0}, 2.5}, {{0, 0}, 2.0}, {{-1, 0}, 2.0}}) {
+  for (const auto& [dir, expected] :
+       std::vector<std::pair<Vec2, double>>{{{1, 0}, 2.5}, {{0, 0}, 2.0}, {{-1, 0}, 2.0}}) {
     const std::vector<AsymmetricSite> sites{{{0, 0}, dir, 1.0}, b_site};
     ElvdOptions fine;  // dense polylines, as for pictures
     fine.max_step = 0.05;
@@ -181,7 +182,8 @@ TEST_CASE("elvd: an area of interest pushes the bisector away from the obstacle"
     const double x = crossing_x(e.bisector_polylines[0].points, 0.0);
     CHECK_THAT(x, WithinAbs(expected, 1e-3));
     // Exactly: the crossing is where the two distances are equal on the axis.
-    CHECK_THAT(site_distance({expected, 0}, sites[0]), WithinAbs(site_distance({expected, 0}, sites[1]), 1e-12));
+    CHECK_THAT(site_distance({expected, 0}, sites[0]),
+               WithinAbs(site_distance({expected, 0}, sites[1]), 1e-12));
     check_invariants(e, sites, kBox);
   }
   // Sideways interest: the bisector bends towards B on A's side of interest (+y) only.

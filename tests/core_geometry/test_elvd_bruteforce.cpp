@@ -92,7 +92,8 @@ Stats verify(const std::vector<AsymmetricSite>& sites, const Bounds& b, double h
         const double slack = 4.0 * cell.size * std::sqrt(0.5);
         const double dmin = test::min_distance(centre, foci);
         std::size_t candidates = 0;
-        for (std::size_t k = 0; k < sites.size(); ++k) candidates += dist(centre, k) <= dmin + slack;
+        for (std::size_t k = 0; k < sites.size(); ++k)
+          candidates += dist(centre, k) <= dmin + slack;
         if (candidates < 3) continue;
         if (cell.size <= 1e-4) {
           leaves.push_back(cell);

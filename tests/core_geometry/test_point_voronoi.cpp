@@ -18,8 +18,8 @@ namespace {
 const Bounds kBox{-5.0, -5.0, 5.0, 5.0};
 
 bool on_boundary(Vec2 p, const Bounds& b, double tol = 1e-9) {
-  const bool inside = p.x >= b.xmin - tol && p.x <= b.xmax + tol && p.y >= b.ymin - tol &&
-                      p.y <= b.ymax + tol;
+  const bool inside =
+      p.x >= b.xmin - tol && p.x <= b.xmax + tol && p.y >= b.ymin - tol && p.y <= b.ymax + tol;
   const bool on = std::abs(p.x - b.xmin) <= tol || std::abs(p.x - b.xmax) <= tol ||
                   std::abs(p.y - b.ymin) <= tol || std::abs(p.y - b.ymax) <= tol;
   return inside && on;
@@ -160,11 +160,9 @@ TEST_CASE("point_voronoi: a node exactly on the boundary is a boundary node") {
 TEST_CASE("point_voronoi: invalid input throws std::invalid_argument") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  CHECK_THROWS_AS(point_voronoi(std::vector<Vec2>{{0, 0}, {nan, 1}}, kBox),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(point_voronoi(std::vector<Vec2>{{0, 0}, {nan, 1}}, kBox), std::invalid_argument);
   CHECK_THROWS_AS(point_voronoi(std::vector<Vec2>{{inf, 0}}, kBox), std::invalid_argument);
-  CHECK_THROWS_AS(point_voronoi(std::vector<Vec2>{{0, 0}, {2000, 0}}, kBox),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(point_voronoi(std::vector<Vec2>{{0, 0}, {2000, 0}}, kBox), std::invalid_argument);
   CHECK_THROWS_AS(point_voronoi(std::vector<Vec2>{{0, 0}}, Bounds{1, 0, 0, 1}),
                   std::invalid_argument);
   CHECK_THROWS_AS(point_voronoi(std::vector<Vec2>{{0, 0}}, Bounds{0, 0, nan, 1}),
@@ -183,14 +181,14 @@ TEST_CASE("point_voronoi: random sites match the brute-force diagram") {
     const std::vector<Vec2> ref = brute_force_nodes(sites, field);
     REQUIRE(v.nodes.size() == ref.size());
     for (Vec2 r : ref) CHECK(has_point(v.nodes, r, 1e-9));
-    CHECK(std::is_sorted(v.nodes.begin(), v.nodes.end(), [](Vec2 a, Vec2 b) {
-      return a.x < b.x || (a.x == b.x && a.y < b.y);
-    }));
+    CHECK(std::is_sorted(v.nodes.begin(), v.nodes.end(),
+                         [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }));
     // Every node is equidistant from its sites and no site is nearer.
     for (std::size_t i = 0; i < v.nodes.size(); ++i) {
       REQUIRE(v.node_sites[i].size() >= 3);
       const double r = distance(v.nodes[i], sites[v.node_sites[i][0]]);
-      for (std::size_t s : v.node_sites[i]) CHECK_THAT(distance(v.nodes[i], sites[s]), WithinAbs(r, 1e-9));
+      for (std::size_t s : v.node_sites[i])
+        CHECK_THAT(distance(v.nodes[i], sites[s]), WithinAbs(r, 1e-9));
       for (Vec2 s : sites) CHECK(distance(v.nodes[i], s) >= r - 1e-9);
     }
     // Every edge joins two nodes sharing two sites; its midpoint is on their bisector and no
@@ -217,8 +215,10 @@ TEST_CASE("point_voronoi: random sites match the brute-force diagram") {
     }
     // Walking the boundary finely: every change of nearest site has a boundary node near it.
     const double step = 1e-3;
-    const Vec2 c[4] = {{field.xmin, field.ymin}, {field.xmax, field.ymin},
-                       {field.xmax, field.ymax}, {field.xmin, field.ymax}};
+    const Vec2 c[4] = {{field.xmin, field.ymin},
+                       {field.xmax, field.ymin},
+                       {field.xmax, field.ymax},
+                       {field.xmin, field.ymax}};
     auto nearest = [&](Vec2 p) {
       std::size_t best = 0;
       for (std::size_t k = 1; k < sites.size(); ++k) {

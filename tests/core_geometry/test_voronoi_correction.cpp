@@ -15,14 +15,16 @@ TEST_CASE("voronoi_correction: exact values ahead, behind and to the side of one
   const double alpha = 0.7, d = 1.5;
   const std::vector<AsymmetricSite> o{{{1.0, -2.0}, {0.0, 3.0}, 0.8}};  // axis +y, not unit
   // Ahead on the axis: cos = 1 -> 2 e^(-alpha d).
-  CHECK_THAT(voronoi_correction({1.0, -2.0 + d}, o, alpha), WithinRel(2.0 * std::exp(-alpha * d), 1e-12));
+  CHECK_THAT(voronoi_correction({1.0, -2.0 + d}, o, alpha),
+             WithinRel(2.0 * std::exp(-alpha * d), 1e-12));
   // Behind: cos = -1 -> 0.
   CHECK_THAT(voronoi_correction({1.0, -2.0 - d}, o, alpha), WithinAbs(0.0, 1e-15));
   // To the side: cos = 0 -> e^(-alpha d).
   CHECK_THAT(voronoi_correction({1.0 + d, -2.0}, o, alpha), WithinRel(std::exp(-alpha * d), 1e-12));
   CHECK_THAT(voronoi_correction({1.0 - d, -2.0}, o, alpha), WithinRel(std::exp(-alpha * d), 1e-12));
   // 60 degrees off the axis: (1 + 1/2) e^(-alpha d).
-  const Vec2 v = Vec2{1.0, -2.0} + Vec2::from_polar(d, 3.141592653589793 / 2 - 3.141592653589793 / 3);
+  const Vec2 v =
+      Vec2{1.0, -2.0} + Vec2::from_polar(d, 3.141592653589793 / 2 - 3.141592653589793 / 3);
   CHECK_THAT(voronoi_correction(v, o, alpha), WithinRel(1.5 * std::exp(-alpha * d), 1e-12));
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 
 #include <boost/polygon/voronoi.hpp>
@@ -28,8 +29,10 @@ constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 constexpr double kTie = 1e-7;
 /// Newton tolerance on the distance equations.
 constexpr double kSolveTol = 1e-11;
-/// Spacing of the extra seed generators placed along long site segments.
+/// Longest piece of a site segment represented by one seed generator.
 constexpr double kGeneratorSpacing = 1.0;
+/// Above this many sites, proximity queries use a grid (SiteGrid).
+constexpr std::size_t kGridMinSites = 24;
 /// Up to this many seed generators the Delaunay triangles are found by brute force.
 constexpr std::size_t kBruteForceDelaunay = 16;
 /// The ELVD distance is 2-Lipschitz in P, so the difference of two distances is 4-Lipschitz.
@@ -39,13 +42,19 @@ constexpr double kStepSafety = 0.8;
 /// Distance from a singular point of a bisector at which the trace jumps across it.
 constexpr double kSingularJump = 1e-4;
 
-inline double len(Vec2 v) { return std::sqrt(v.x * v.x + v.y * v.y); }
+inline double len(Vec2 v) {
+  return std::sqrt(v.x * v.x + v.y * v.y);
+}
 inline Vec2 unit_or_zero(Vec2 v) {
   const double n = len(v);
   return n > 0.0 ? Vec2{v.x / n, v.y / n} : Vec2{};
 }
-inline Vec2 perp(Vec2 v) { return {-v.y, v.x}; }
-Pair ordered(std::size_t a, std::size_t b) { return a < b ? Pair{a, b} : Pair{b, a}; }
+inline Vec2 perp(Vec2 v) {
+  return {-v.y, v.x};
+}
+Pair ordered(std::size_t a, std::size_t b) {
+  return a < b ? Pair{a, b} : Pair{b, a};
+}
 
 /// A deduplicated site: foci a = F_i, b = F_{i+1}.
 struct Site {
@@ -128,6 +137,80 @@ Vec2 closest_on_segment(Vec2 p, Vec2 s0, Vec2 s1) {
   return s0 + d * std::clamp((p - s0).dot(d) / l2, 0.0, 1.0);
 }
 
+/// Buckets sites by segment midpoint M for "every site with d(P, s) <= T" queries: since
+/// d(P, s) >= 2 |P - M| - |F F'|, only midpoints within (T + max |F F'|) / 2 of P qualify. Small
+/// site sets are scanned whole.
+class SiteGrid {
+ public:
+  void build(const std::vector<Site>& s) {
+    n_ = s.size();
+    enabled_ = n_ > kGridMinSites;
+    if (!enabled_) return;
+    mid_.resize(n_);
+    double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      mid_[i] = (s[i].a + s[i].b) * 0.5;
+      max_sep_ = std::max(max_sep_, s[i].sep);
+      x0 = std::min(x0, mid_[i].x);
+      x1 = std::max(x1, mid_[i].x);
+      y0 = std::min(y0, mid_[i].y);
+      y1 = std::max(y1, mid_[i].y);
+    }
+    origin_ = {x0, y0};
+    cell_ = std::max({std::sqrt((x1 - x0) * (y1 - y0) / static_cast<double>(n_)), 1e-3,
+                      (std::max(x1 - x0, y1 - y0)) / 256.0});
+    nx_ = static_cast<int>((x1 - x0) / cell_) + 1;
+    ny_ = static_cast<int>((y1 - y0) / cell_) + 1;
+    start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+    for (std::size_t i = 0; i < n_; ++i) ++start_[cell_of(mid_[i]) + 1];
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    items_.resize(n_);
+    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < n_; ++i) items_[fill[cell_of(mid_[i])]++] = i;
+  }
+  /// Calls f(i) for every site i that can have d(p, i) <= t (and possibly a few more).
+  template <class F>
+  void for_within(Vec2 p, double t, F&& f) const {
+    if (!enabled_) {
+      for (std::size_t i = 0; i < n_; ++i) f(i);
+      return;
+    }
+    const double r = 0.5 * (t + max_sep_);
+    if (!(r >= 0.0)) return;
+    auto clampi = [](double v, int hi) {
+      return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(hi)));
+    };
+    const int ix0 = clampi((p.x - r - origin_.x) / cell_, nx_ - 1);
+    const int ix1 = clampi((p.x + r - origin_.x) / cell_, nx_ - 1);
+    const int iy0 = clampi((p.y - r - origin_.y) / cell_, ny_ - 1);
+    const int iy1 = clampi((p.y + r - origin_.y) / cell_, ny_ - 1);
+    const double r2 = r * r * (1.0 + 1e-12) + 1e-18;
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+        for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) {
+          const std::size_t i = items_[k];
+          if ((mid_[i] - p).squared_norm() <= r2) f(i);
+        }
+      }
+    }
+  }
+
+ private:
+  std::size_t cell_of(Vec2 m) const {
+    const int ix = std::clamp(static_cast<int>((m.x - origin_.x) / cell_), 0, nx_ - 1);
+    const int iy = std::clamp(static_cast<int>((m.y - origin_.y) / cell_), 0, ny_ - 1);
+    return static_cast<std::size_t>(iy) * nx_ + ix;
+  }
+  std::size_t n_ = 0;
+  bool enabled_ = false;
+  std::vector<Vec2> mid_;
+  double max_sep_ = 0.0, cell_ = 1.0;
+  Vec2 origin_;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::size_t> start_, items_;
+};
+
 struct Node {
   Vec2 p;
   std::vector<std::size_t> tie;  // internal site ids, sorted
@@ -148,12 +231,7 @@ struct End {
   std::size_t node = kNone;   // node index, or kNone
   std::size_t bnode = kNone;  // boundary node index, or kNone
   bool done = false;
-};
-
-struct Nearest {
-  std::size_t first = kNone;
-  double d1 = std::numeric_limits<double>::infinity();
-  double d2 = std::numeric_limits<double>::infinity();  // second smallest distance
+  bool failed = false;  // tracing from here failed (and the arc was not reached from elsewhere)
 };
 
 /// The three nearest sites at a point (i1 nearest, i2 second; d1 <= d2 <= d3).
@@ -174,7 +252,9 @@ struct ArcResult {
 class Builder {
  public:
   Builder(std::vector<Site> sites, const Bounds& bounds, const ElvdOptions& opt)
-      : s_(std::move(sites)), b_(bounds), opt_(opt) {}
+      : s_(std::move(sites)), b_(bounds), opt_(opt) {
+    grid_.build(s_);
+  }
 
   Elvd run(std::span<const AsymmetricSite> input);
 
@@ -184,21 +264,6 @@ class Builder {
   double d(std::size_t i, Vec2 p) {
     ++evals_;
     return site_dist(s_[i], p);
-  }
-  Nearest nearest(Vec2 p) {
-    Nearest n;
-    evals_ += s_.size();
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-      const double di = site_dist(s_[i], p);
-      if (di < n.d1) {
-        n.d2 = n.d1;
-        n.d1 = di;
-        n.first = i;
-      } else if (di < n.d2) {
-        n.d2 = di;
-      }
-    }
-    return n;
   }
 
   Top3 nearest3(Vec2 p) {
@@ -227,7 +292,8 @@ class Builder {
   std::optional<Vec2> solve_triple(const Triple& t, Vec2 seed);
   /// kNone if p is a valid node of t (no site nearer), else the nearest intruding site.
   std::size_t intruder(Vec2 p, const Triple& t);
-  std::size_t add_node(Vec2 p);
+  /// Adds (or merges) a validated node whose nearest sites are at distance dist.
+  std::size_t add_node(Vec2 p, double dist);
   void seed_nodes();
   void seed_triples(std::span<const std::size_t> labels, Vec2 seed);
   void try_triple(Triple t, Vec2 seed, int depth);
@@ -245,6 +311,7 @@ class Builder {
   void trace_all();
 
   std::vector<Site> s_;
+  SiteGrid grid_;
   Bounds b_;
   ElvdOptions opt_;
   std::size_t evals_ = 0;
@@ -252,8 +319,8 @@ class Builder {
   std::vector<Node> nodes_;
   std::vector<BNode> bnodes_;
   std::vector<End> ends_;
-  std::vector<std::vector<std::size_t>> node_ends_;  // ends of each node
-  std::vector<std::pair<Triple, Vec2>> tried_;  // solved (triple, solution)
+  std::vector<std::vector<std::size_t>> node_ends_;             // ends of each node
+  std::unordered_map<std::uint64_t, std::vector<Vec2>> tried_;  // solutions of each triple
   double seed_margin_ = 2.0;  // seeds farther outside the bounds than this are skipped
   struct Arc {
     Pair pair;
@@ -263,7 +330,12 @@ class Builder {
   std::vector<Arc> arcs_;
   // Reused buffers of trace() (one arc at a time).
   std::vector<char> scratch_tie_;
-  std::vector<double> scratch_gap_, scratch_rate_, scratch_curv_, scratch_ga_, scratch_gb_;
+  std::vector<double> scratch_ga_, scratch_gb_;
+  struct NearSite {
+    std::size_t l;
+    double gap, rate, curv;
+  };
+  std::vector<NearSite> scratch_near_;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -316,38 +388,39 @@ std::size_t Builder::intruder(Vec2 p, const Triple& t) {
   const double dt = (d(t[0], p) + d(t[1], p) + d(t[2], p)) / 3.0;
   std::size_t worst = kNone;
   double worst_d = dt - kTie;
-  for (std::size_t l = 0; l < s_.size(); ++l) {
-    if (l == t[0] || l == t[1] || l == t[2]) continue;
+  grid_.for_within(p, dt, [&](std::size_t l) {
+    if (l == t[0] || l == t[1] || l == t[2]) return;
     const double dl = d(l, p);
-    if (dl < worst_d) {
+    if (dl < worst_d || (dl == worst_d && worst != kNone && l < worst)) {
       worst_d = dl;
       worst = l;
     }
-  }
+  });
   return worst;
 }
 
-std::size_t Builder::add_node(Vec2 p) {
+std::size_t Builder::add_node(Vec2 p, double dist) {
+  const double tol = kTie * 10.0;
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     if (len(nodes_[i].p - p) <= opt_.merge_distance) {
       // Same node found again (e.g. from another triple of a >= 4-site node): merge site lists.
       Node& n = nodes_[i];
-      for (std::size_t l = 0; l < s_.size(); ++l) {
-        if (std::abs(d(l, p) - n.d) <= kTie * 10.0 &&
-            !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
+      grid_.for_within(p, n.d + tol, [&](std::size_t l) {
+        if (std::abs(d(l, p) - n.d) <= tol && !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
           n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), l), l);
         }
-      }
+      });
       return i;
     }
   }
   Node n;
   n.p = p;
-  const Nearest nn = nearest(p);
-  n.d = nn.d1;
-  for (std::size_t l = 0; l < s_.size(); ++l) {
-    if (d(l, p) <= nn.d1 + kTie * 10.0) n.tie.push_back(l);
-  }
+  n.d = dist;
+  grid_.for_within(p, dist + tol, [&](std::size_t l) {
+    const double dl = d(l, p);
+    if (dl <= dist + tol) n.tie.push_back(l);
+  });
+  std::sort(n.tie.begin(), n.tie.end());
   nodes_.push_back(std::move(n));
   node_ends_.emplace_back();
   return nodes_.size() - 1;
@@ -367,13 +440,15 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
   // A triple can have several equidistant points (e.g. a site whose region is squeezed between
   // two others has two nodes with them), so it is solved from every seed; a (triple, solution)
   // seen before is not processed again, which also ends flip cycles.
-  for (const auto& [tt, q] : tried_) {
-    if (tt == t && len(q - *p) < 1e-6) return;
+  auto& solutions = tried_[(static_cast<std::uint64_t>(t[0]) << 42) |
+                           (static_cast<std::uint64_t>(t[1]) << 21) | t[2]];
+  for (const Vec2 q : solutions) {
+    if (len(q - *p) < 1e-6) return;
   }
-  tried_.emplace_back(t, *p);
+  solutions.push_back(*p);
   const std::size_t bad = intruder(*p, t);
   if (bad == kNone) {
-    if (b_.strictly_contains(*p)) add_node(*p);
+    if (b_.strictly_contains(*p)) add_node(*p, d(t[0], *p));
     return;
   }
   // The triple's equidistant point is inside another site's region: the diagram is locally
@@ -399,9 +474,12 @@ void Builder::seed_triples(std::span<const std::size_t> labels, Vec2 seed) {
 }
 
 void Builder::seed_nodes() {
-  // Generators: both foci of every site, and points every <= kGeneratorSpacing between them on
-  // long segments, labelled with their site. The point Voronoi vertices (Delaunay circumcentres)
-  // of the generators that touch >= 3 different sites give seeds and triples for Newton.
+  // Generators: the midpoint of every site's segment (the point itself for a point site; for a
+  // segment longer than kGeneratorSpacing, the midpoints of its pieces of at most that length),
+  // labelled with their site: far away, d(P, s) behaves like 2 |P - M| - f. The point Voronoi
+  // vertices (Delaunay circumcentres) of the generators that touch >= 3 different sites give
+  // seeds and triples for Newton. Seeds need not be complete: tracing (below) walks from every
+  // node and boundary node and finds the rest.
   std::vector<Vec2> gen;
   std::vector<std::size_t> label;
   for (std::size_t i = 0; i < s_.size(); ++i) {
@@ -425,8 +503,8 @@ void Builder::seed_nodes() {
           const double den = 2.0 * ab.cross(ac);
           if (std::abs(den) < 1e-12) continue;
           const double ab2 = ab.squared_norm(), ac2 = ac.squared_norm();
-          const Vec2 c = gen[i] + Vec2{(ac.y * ab2 - ab.y * ac2) / den,
-                                       (ab.x * ac2 - ac.x * ab2) / den};
+          const Vec2 c =
+              gen[i] + Vec2{(ac.y * ab2 - ab.y * ac2) / den, (ab.x * ac2 - ac.x * ab2) / den};
           const double r2 = (c - gen[i]).squared_norm() * (1.0 - 1e-12);
           bool empty = true;
           for (std::size_t l = 0; l < g && empty; ++l) {
@@ -499,7 +577,8 @@ void Builder::seed_nodes() {
 // endpoint gaps (second-nearest minus nearest) sum to more than 4 x its length.
 
 void Builder::scan_boundary() {
-  const Vec2 c[4] = {{b_.xmin, b_.ymin}, {b_.xmax, b_.ymin}, {b_.xmax, b_.ymax}, {b_.xmin, b_.ymax}};
+  const Vec2 c[4] = {
+      {b_.xmin, b_.ymin}, {b_.xmax, b_.ymin}, {b_.xmax, b_.ymax}, {b_.xmin, b_.ymax}};
   const Vec2 inward[4] = {{0, 1}, {-1, 0}, {0, -1}, {1, 0}};
   struct Item {
     double s0, s1;
@@ -541,8 +620,8 @@ void Builder::scan_boundary() {
         double flo = d(a, at(lo)) - d(bb, at(lo)), fhi = d(a, at(hi)) - d(bb, at(hi));
         int side_kept = 0;
         for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) {
-          double x = (flo < 0.0 && fhi > 0.0) ? (lo * fhi - hi * flo) / (fhi - flo)
-                                                : 0.5 * (lo + hi);
+          double x =
+              (flo < 0.0 && fhi > 0.0) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
           if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
           const Vec2 q = at(x);
           const double fx = d(a, q) - d(bb, q);
@@ -597,11 +676,12 @@ void Builder::make_node_ends(std::size_t ni) {
   const Node n = nodes_[ni];
   // Probe radius: small against the gaps of the sites not tied at the node (so no other site can
   // enter between the node and the probe), and against the distance to other nodes.
-  double rho = 0.02;
-  for (std::size_t l = 0; l < s_.size(); ++l) {
-    if (std::binary_search(n.tie.begin(), n.tie.end(), l)) continue;
+  constexpr double kMaxProbe = 0.02;
+  double rho = kMaxProbe;
+  grid_.for_within(n.p, n.d + kMaxProbe * kLipschitz / kStepSafety, [&](std::size_t l) {
+    if (std::binary_search(n.tie.begin(), n.tie.end(), l)) return;
     rho = std::min(rho, kStepSafety * (d(l, n.p) - n.d) / kLipschitz);
-  }
+  });
   for (std::size_t j = 0; j < nodes_.size(); ++j) {
     if (j != ni) rho = std::min(rho, 0.3 * len(nodes_[j].p - n.p));
   }
@@ -618,9 +698,9 @@ void Builder::make_node_ends(std::size_t ni) {
         // The branch exists if a and b are the two nearest sites there.
         const double da = d(a, q);
         bool nearest_pair = true;
-        for (std::size_t l = 0; l < s_.size() && nearest_pair; ++l) {
-          if (l != a && l != b && d(l, q) <= da) nearest_pair = false;
-        }
+        grid_.for_within(q, da, [&](std::size_t l) {
+          if (nearest_pair && l != a && l != b && d(l, q) <= da) nearest_pair = false;
+        });
         if (!nearest_pair || !b_.strictly_contains(q)) continue;
         const Vec2 dir = unit_or_zero(q - n.p);
         bool dup = false;
@@ -629,7 +709,7 @@ void Builder::make_node_ends(std::size_t ni) {
         }
         if (dup) continue;
         node_ends_[ni].push_back(ends_.size());
-        ends_.push_back({q, dir, Pair{a, b}, ni, kNone, false});
+        ends_.push_back({q, dir, Pair{a, b}, ni, kNone, false, false});
       }
     }
   }
@@ -640,7 +720,7 @@ void Builder::make_bnode_end(std::size_t bi) {
   const Vec2 g = site_grad(s_[bn.pair[0]], bn.p) - site_grad(s_[bn.pair[1]], bn.p);
   Vec2 t = unit_or_zero(perp(g));
   if (t.dot(bn.inward) < 0.0) t = -t;
-  ends_.push_back({bn.p, t, bn.pair, kNone, bi, false});
+  ends_.push_back({bn.p, t, bn.pair, kNone, bi, false, false});
 }
 
 std::size_t Builder::arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b) {
@@ -708,55 +788,49 @@ ArcResult Builder::trace(const End& e) {
   if (e.node != kNone) r.points.push_back(p);
   const auto singular = common_zero_set(s_[a], s_[b]);
 
-  // gap[l] is a lower bound of d_l - d_a at p, exact whenever it is below `refresh`: far sites
-  // are not evaluated at every step, their bound only drops by 4 x the distance moved. Sites with
-  // a gap above `refresh` cannot limit a step (0.2 x refresh > max_step).
-  // A skipped site (gap >= refresh) allows steps up to 0.2 x refresh; refresh follows the step
-  // length, so steps can grow by at most that factor between exact evaluations.
+  // The sites that can limit a step: those with gap_l = d_l - d_a < refresh (found through the
+  // grid), with exact gap, its rate of change along the tangent and a curvature bound for the
+  // quadratic step rule below. Any other site has gap >= refresh and allows steps up to
+  // 0.2 x refresh; refresh follows the step length, so steps can grow by at most that factor.
   double refresh = 12.0 * opt_.max_step;
-  constexpr double kArc = 1.1;  // accepted steps: arc length <= 1.1 x chord
-  // For sites with an exact gap also its rate of change along the tangent and a curvature bound,
-  // for the quadratic step rule below.
-  std::vector<double>& gap = scratch_gap_;
-  std::vector<double>& rate = scratch_rate_;
-  std::vector<double>& curv = scratch_curv_;
-  gap.assign(n, -std::numeric_limits<double>::infinity());
-  rate.assign(n, 0.0);
-  curv.assign(n, 0.0);
+  std::vector<NearSite>& near = scratch_near_;
   double curv_a = 0.0, curv_b = 0.0;
-  auto update = [&](Vec2 q, Vec2 tq, double moved) {
+  double gmin = 0.0;        // gap of the returned site
+  double near_bound = 0.0;  // every site not in `near` has a gap >= this
+  auto update = [&](Vec2 q, Vec2 tq) {
+    near_bound = refresh;
     Vec2 ga_q, gb_q, gl;
     evals_ += 2;
     const double da = site_dist_grad_curv(s_[a], q, ga_q, curv_a);
     site_dist_grad_curv(s_[b], q, gb_q, curv_b);
     std::size_t m = kNone;
-    double gmin = std::numeric_limits<double>::infinity();
-    for (std::size_t l = 0; l < n; ++l) {
-      if (l == a || l == b) continue;
-      double v = gap[l] - kLipschitz * kArc * moved;
-      if (v < refresh) {
-        ++evals_;
-        v = site_dist_grad_curv(s_[l], q, gl, curv[l]) - da;
-        rate[l] = (gl - ga_q).dot(tq);
-      }
-      gap[l] = v;
+    gmin = std::numeric_limits<double>::infinity();
+    near.clear();
+    grid_.for_within(q, da + refresh, [&](std::size_t l) {
+      if (l == a || l == b) return;
+      ++evals_;
+      double cl;
+      const double v = site_dist_grad_curv(s_[l], q, gl, cl) - da;
+      if (!(v < refresh)) return;
+      near.push_back({l, v, (gl - ga_q).dot(tq), cl});
       if (v < gmin) {
         gmin = v;
         m = l;
       }
-    }
+    });
     return m;
   };
-  // Exact gaps at q into out (for the rare certifications); returns the argmin.
-  auto full_gaps = [&](Vec2 q, std::vector<double>& out) {
-    out.assign(n, std::numeric_limits<double>::infinity());
+  // Gaps at q into out (for the rare certifications): exact below cap, cap (a lower bound) for
+  // the sites the grid rules out; returns the argmin.
+  auto full_gaps = [&](Vec2 q, std::vector<double>& out, double cap) {
+    out.assign(n, cap);
     const double da = d(a, q);
     std::size_t m = kNone;
-    for (std::size_t l = 0; l < n; ++l) {
-      if (l == a || l == b) continue;
-      out[l] = d(l, q) - da;
+    grid_.for_within(q, da + cap, [&](std::size_t l) {
+      if (l == a || l == b) return;
+      out[l] = std::min(cap, d(l, q) - da);
       if (m == kNone || out[l] < out[m]) m = l;
-    }
+    });
     return m;
   };
   // Finishes the arc at node (a, b, m) solved from q; true on success.
@@ -764,7 +838,7 @@ ArcResult Builder::trace(const End& e) {
     const auto x = solve_triple({a, b, m}, q);
     if (!x || !b_.strictly_contains(*x)) return false;
     if (intruder(*x, {a, b, m}) != kNone) return false;
-    const std::size_t ni = add_node(*x);
+    const std::size_t ni = add_node(*x, d(a, *x));
     r.points.push_back(nodes_[ni].p);
     r.to_node = ni;
     r.ok = true;
@@ -778,7 +852,7 @@ ArcResult Builder::trace(const End& e) {
     }
     return r;
   };
-  std::size_t m = update(p, t, 0.0);
+  std::size_t m = update(p, t);
   double kappa = 0.0;  // curvature of the arc, estimated from the last step
   std::size_t prev_m = kNone;
   double prev_gm = 0.0, last_moved = 0.0;
@@ -803,19 +877,19 @@ ArcResult Builder::trace(const End& e) {
     const double traveled = len(p - origin);
     const double kappa_term = 6.0 * kappa;
     double h = opt_.max_step;
-    for (std::size_t l = 0; l < n; ++l) {
-      if (l == a || l == b || gap[l] >= refresh) continue;
-      const double g = std::max(gap[l], 0.0);
-      const double r_dec = std::max(0.0, -rate[l]);
-      const double k = 2.0 * (curv[l] + std::max(curv_a, curv_b)) + kappa_term;
+    h = std::min(h, kStepSafety * near_bound / kLipschitz);  // the sites not in `near`
+    for (const NearSite& ns : near) {
+      const double g = std::max(ns.gap, 0.0);
+      const double r_dec = std::max(0.0, -ns.rate);
+      const double k = 2.0 * (ns.curv + std::max(curv_a, curv_b)) + kappa_term;
       const double disc = r_dec * r_dec + 2.0 * k * g;
-      const double quad = std::isfinite(disc) && disc > 0.0 ? 2.0 * g / (r_dec + std::sqrt(disc))
-                                                              : 0.0;
+      const double quad =
+          std::isfinite(disc) && disc > 0.0 ? 2.0 * g / (r_dec + std::sqrt(disc)) : 0.0;
       // K holds while every focus involved stays at more than half its distance (0.5 / curv is
       // at most half the distance to the nearest focus).
-      const double valid = 0.5 / std::max({curv[l], curv_a, curv_b});
+      const double valid = 0.5 / std::max({ns.curv, curv_a, curv_b});
       double hl = std::max(kStepSafety * g / kLipschitz, kStepSafety * std::min(quad, valid));
-      if (start_tie[l]) hl = std::max(hl, 0.5 * traveled);
+      if (start_tie[ns.l]) hl = std::max(hl, 0.5 * traveled);
       h = std::min(h, hl);
     }
     // The bisector itself bends on the scale of the distance to the foci of a segment site a or b
@@ -835,13 +909,13 @@ ArcResult Builder::trace(const End& e) {
 
     // A node ahead (the gap of site m shrinks and would vanish within two steps): try to reach it
     // directly (Newton on the triple), certified below.
-    const bool approaching = m != kNone && m == prev_m && gap[m] >= 0.0 && gap[m] < prev_gm &&
+    const bool approaching = m != kNone && m == prev_m && gmin >= 0.0 && gmin < prev_gm &&
                              last_moved > 0.0 &&
-                             gap[m] / ((prev_gm - gap[m]) / last_moved) < 2.0 * opt_.max_step;
+                             gmin / ((prev_gm - gmin) / last_moved) < 2.0 * opt_.max_step;
     if (approaching && h < opt_.max_step && !start_tie[m] &&
-        (m != last_try_site || gap[m] < 0.5 * last_try_gap)) {
+        (m != last_try_site || gmin < 0.5 * last_try_gap)) {
       last_try_site = m;
-      last_try_gap = gap[m];
+      last_try_gap = gmin;
       const auto x = solve_triple({a, b, m}, p);
       if (x && (*x - p).dot(t) > 0.0 && len(*x - p) < 2.0 && b_.strictly_contains(*x) &&
           intruder(*x, {a, b, m}) == kNone) {
@@ -850,7 +924,8 @@ ArcResult Builder::trace(const End& e) {
         const double chord = len(*x - p);
         const int pieces = std::max(2, static_cast<int>(std::ceil(chord / opt_.max_step)));
         std::vector<Vec2> fill;
-        full_gaps(p, ga);
+        const double cap = 10.0 * chord + 1e-9;  // >= 4 x any piece
+        full_gaps(p, ga, cap);
         bool ok = true;
         Vec2 prev = p;
         for (int k = 1; k <= pieces && ok; ++k) {
@@ -860,7 +935,7 @@ ArcResult Builder::trace(const End& e) {
             ok = false;
             break;
           }
-          full_gaps(q, gb);
+          full_gaps(q, gb, cap);
           const double piece = len(q - prev) * 1.2;
           for (std::size_t l = 0; l < n && ok; ++l) {
             if (l == a || l == b) continue;
@@ -876,7 +951,7 @@ ArcResult Builder::trace(const End& e) {
         }
         if (ok) {
           r.points.insert(r.points.end(), fill.begin(), fill.end());
-          const std::size_t ni = add_node(*x);
+          const std::size_t ni = add_node(*x, d(a, *x));
           r.points.push_back(nodes_[ni].p);
           r.to_node = ni;
           r.ok = true;
@@ -964,9 +1039,9 @@ ArcResult Builder::trace(const End& e) {
     }
     const double moved = len(q - p);
     prev_m = m;
-    prev_gm = m != kNone ? gap[m] : 0.0;
-    std::size_t mq = update(q, tn, jumped ? moved * 2.0 : moved);
-    if (mq != kNone && gap[mq] < 0.0) {
+    prev_gm = m != kNone ? gmin : 0.0;
+    std::size_t mq = update(q, tn);
+    if (mq != kNone && gmin < 0.0) {
       // A site came nearer within the step: bisect the step length to the entry point.
       double lo = 0.0, hi = h;
       Vec2 x = q;
@@ -974,7 +1049,7 @@ ArcResult Builder::trace(const End& e) {
         const double mid = 0.5 * (lo + hi);
         Vec2 y = p + t * mid;
         if (!correct(y, a, b)) break;
-        const std::size_t my = full_gaps(y, ga);
+        const std::size_t my = full_gaps(y, ga, near_bound);
         if (my != kNone && ga[my] < 0.0) {
           hi = mid;
           x = y;
@@ -983,7 +1058,7 @@ ArcResult Builder::trace(const End& e) {
           lo = mid;
         }
       }
-      mq = full_gaps(x, ga);
+      mq = full_gaps(x, ga, near_bound);
       if (finish_at_node(mq, x)) return r;
       // The entering site may be one whose equidistant point is just before x.
       for (std::size_t l = 0; l < n; ++l) {
@@ -995,7 +1070,7 @@ ArcResult Builder::trace(const End& e) {
     }
     length += moved;
     last_moved = moved;
-    refresh = std::min(12.0 * opt_.max_step, std::max(10.0 * moved, 0.5));
+    refresh = std::min(12.0 * opt_.max_step, std::max(8.0 * moved, 0.3));
     // Turning angle from the tangent change: |t - tn| = 2 sin(angle / 2) ~ angle (<= 45 deg).
     kappa = jumped ? 0.0 : len(tn - t) * 1.1 / std::max(moved, 1e-12);
     p = q;
@@ -1011,14 +1086,17 @@ void Builder::mark_arrival(std::size_t ni, Pair pair, Vec2 from) {
   std::size_t best = kNone;
   double best_dot = -2.0;
   for (std::size_t e : node_ends_[ni]) {
-    if (ends_[e].done || ends_[e].pair != pair) continue;
+    if ((ends_[e].done && !ends_[e].failed) || ends_[e].pair != pair) continue;
     const double dot = ends_[e].dir.dot(dir);
     if (dot > best_dot) {
       best_dot = dot;
       best = e;
     }
   }
-  if (best != kNone) ends_[best].done = true;
+  if (best != kNone) {
+    ends_[best].done = true;
+    ends_[best].failed = false;  // the arc is known from its other end
+  }
 }
 
 void Builder::trace_all() {
@@ -1039,7 +1117,7 @@ void Builder::trace_all() {
     const End e = ends_[ei];
     ArcResult r = trace(e);
     if (!r.ok) {
-      complete_ = false;
+      ends_[ei].failed = true;  // the arc may still be traced from its other end
       continue;
     }
     if (r.to_node != kNone) {
@@ -1052,11 +1130,17 @@ void Builder::trace_all() {
         while (bnodes_with_end < bnodes_.size()) make_bnode_end(bnodes_with_end++);
       }
       for (auto& other : ends_) {
-        if (other.bnode == r.to_bnode) other.done = true;
+        if (other.bnode == r.to_bnode) {
+          other.done = true;
+          other.failed = false;
+        }
       }
     }
     const std::size_t from_node = e.node;
     arcs_.push_back({e.pair, from_node, r.to_node, std::move(r.points)});
+  }
+  for (const End& e : ends_) {
+    if (e.failed) complete_ = false;  // an arc that could be followed from neither end
   }
 }
 
@@ -1093,8 +1177,8 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
             [&](std::size_t x, std::size_t y) { return less_xy(bnodes_[x].p, bnodes_[y].p); });
   for (std::size_t i : border) {
     out.boundary_nodes.push_back(bnodes_[i].p);
-    out.boundary_node_sites.push_back(ordered(s_[bnodes_[i].pair[0]].input,
-                                              s_[bnodes_[i].pair[1]].input));
+    out.boundary_node_sites.push_back(
+        ordered(s_[bnodes_[i].pair[0]].input, s_[bnodes_[i].pair[1]].input));
   }
 
   for (auto& arc : arcs_) {

@@ -29,8 +29,7 @@ inline std::optional<std::pair<double, double>> clip_to_bounds(Vec2 origin, Vec2
                                                                double thi, const Bounds& b) {
   double t0 = tlo, t1 = thi;
   const double p[4] = {-dir.x, dir.x, -dir.y, dir.y};
-  const double q[4] = {origin.x - b.xmin, b.xmax - origin.x, origin.y - b.ymin,
-                       b.ymax - origin.y};
+  const double q[4] = {origin.x - b.xmin, b.xmax - origin.x, origin.y - b.ymin, b.ymax - origin.y};
   for (int i = 0; i < 4; ++i) {
     if (p[i] == 0.0) {
       if (q[i] < 0.0) return std::nullopt;  // parallel and outside
@@ -48,6 +47,8 @@ inline std::optional<std::pair<double, double>> clip_to_bounds(Vec2 origin, Vec2
 }
 
 /// Lexicographic (x, then y) order of points.
-inline bool less_xy(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+inline bool less_xy(Vec2 a, Vec2 b) {
+  return a.x < b.x || (a.x == b.x && a.y < b.y);
+}
 
 }  // namespace tacit::geometry_detail

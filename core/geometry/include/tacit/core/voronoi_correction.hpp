@@ -13,10 +13,9 @@ namespace tacit {
 
 /// W(v) for the obstacles (o_j = obstacle.at, axis = obstacle.dir). Only the direction of dir is
 /// used (f does not enter the formula). Conventions: a zero dir (no area of interest) and v == o_j
-/// both take cos(theta) = 0, i.e. the isotropic weight e^(-alpha d). An empty obstacle list gives 0.
-/// Returns a value in [0, 2 * obstacles.size()] for alpha >= 0.
-/// Preconditions: v finite, every obstacle's at and dir finite, alpha finite and >= 0; otherwise
-/// throws std::invalid_argument.
+/// both take cos(theta) = 0, i.e. the isotropic weight e^(-alpha d). An empty obstacle list gives
+/// 0. Returns a value in [0, 2 * obstacles.size()] for alpha >= 0. Preconditions: v finite, every
+/// obstacle's at and dir finite, alpha finite and >= 0; otherwise throws std::invalid_argument.
 double voronoi_correction(Vec2 v, std::span<const AsymmetricSite> obstacles, double alpha);
 
 }  // namespace tacit
