@@ -1,1 +1,3 @@
-# examples/ (filled in by its own issue)
+# examples/: the soccer simulator (library tacit_soccer + the tacit-sim tool) and the paper's
+# experiment. See docs/simulator.md.
+add_subdirectory(soccer)

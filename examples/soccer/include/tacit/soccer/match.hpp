@@ -1,0 +1,150 @@
+#pragma once
+// One match of our team (tacit agents) against the scripted opponents, in lockstep over
+// simulated time. Per tick (dt = 1 / tick_hz), for every own robot, in robot order:
+//   1. the shaped channels are pumped (senders first) and every robot takes the team packets
+//      that reached it; each is decoded (tacit::decode_event) and given to its agent;
+//   2. its PerceptionFrame is built from the true world; agent.tick(now, frame, game state,
+//      team packets used so far (the shared ledger, as the GameController reports it));
+//   3. its behaviour turns role + target + beliefs into a walk / kick command;
+//   4. the event it wants to send is encoded (tacit::encode_event) and published on its shaped
+//      channel; the agent is told whether the shaper took it;
+//   5. the roles are recorded (RoleTrace), the optional trace line written;
+// then the opponents decide and the world steps. Events published in tick k are received in
+// tick k+1 at the earliest (plus the shaper's delay), whatever the robot order.
+// Communication: one InprocBus and one ManualClock per match; every robot's inproc channel is
+// wrapped in the netem shaper (tacit/netem/shaper.hpp) with one TeamBudgetLedger for the team
+// (the GameController's count). Everything is deterministic from MatchConfig::seed.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tacit/core/perception.hpp"
+#include "tacit/core/world_types.hpp"
+#include "tacit/soccer/metrics.hpp"
+#include "tacit/soccer/opponents.hpp"
+#include "tacit/soccer/sim_params.hpp"
+#include "tacit/soccer/snapshot_svg.hpp"
+#include "tacit/soccer/world.hpp"
+
+namespace tacit {
+struct ShaperProfile;  // tacit/netem/profile.hpp (kept out of this header, see MatchConfig)
+}
+
+namespace tacit::soccer {
+
+/// What an agent is told when it is created.
+struct AgentSetup {
+  RobotId robot = 1;
+  int team_size = 7;
+  std::uint16_t team = 5;
+  std::string mode;              ///< coordination mode name (e.g. "event-elvd")
+  double match_duration = 1200;  ///< s of playing time
+  int team_budget = 1200;        ///< packets per team per match
+  Pose2 initial_pose;            ///< the robot's true start pose (its kick-off spot)
+  FieldDimensions field;
+};
+
+/// An agent's answer for one tick (mirrors tacit::AgentOutput).
+struct AgentDecision {
+  RoleId role = kNoRole;
+  Vec2 target;
+  std::optional<TeamEvent> event_to_send;
+  std::vector<std::pair<RobotId, RoleId>> team_roles;  ///< what it computed for everyone
+};
+
+/// The agent's own beliefs the behaviour acts on (and the trace compares with the truth).
+struct AgentBelief {
+  Pose2 pose;
+  bool ball_valid = false;
+  Vec2 ball;
+};
+
+/// The coordination agent as the match runner drives it. The real one is TeamAgent
+/// (team_agent_adapter.hpp); tests may plug in trivial agents.
+class MatchAgent {
+ public:
+  virtual ~MatchAgent() = default;
+  /// A decoded team packet from a teammate, received at `now`.
+  virtual void on_event(const TeamEvent& event, double now) = 0;
+  /// One tick. The reference stays valid until the next call.
+  virtual const AgentDecision& tick(double now, const PerceptionFrame& frame, GameState state,
+                                    int team_packets_used) = 0;
+  /// Whether the shaper accepted the event returned by the last tick.
+  virtual void on_event_sent(const TeamEvent& event, bool accepted, double now) = 0;
+  /// Beliefs after the last tick.
+  virtual AgentBelief belief() const = 0;
+  /// The world as this agent believes it, for snapshot_svg (default: itself and the ball).
+  virtual SnapshotScene scene(const FieldDimensions& field) const;
+};
+
+/// Creates the agent of one robot. Throws std::invalid_argument for an unknown mode.
+using AgentFactory =
+    std::function<std::unique_ptr<MatchAgent>(const AgentSetup& setup, std::uint64_t seed)>;
+
+struct MatchConfig {
+  SimParams sim;
+  std::string mode = "event-elvd";
+  std::uint64_t seed = 1;
+  int team_budget = 1200;  ///< copied into shaper.budget.packets (when the budget is enabled)
+  std::uint16_t team = 5;  ///< our team number (SPL team messages: UDP port 10000 + team)
+  /// Per-robot radio (tacit/netem/profile.hpp); nullptr: the default profile (clean channel,
+  /// SPL limits). Held by pointer so this header does not pull in netem's names.
+  std::shared_ptr<const ShaperProfile> shaper;
+  /// Run without a packet budget (the perfect-communication mode): budget.enabled = false.
+  bool unlimited_budget = false;
+  std::string trace_path;        ///< JSON-lines trace file (trace.hpp); empty: none
+  int trace_every = 1;           ///< write every n-th tick (>= 1)
+  bool keep_role_trace = false;  ///< keep the RoleTrace in MatchResult (tests, tools)
+  /// Throws std::invalid_argument (or ShaperProfileError) naming the first bad field.
+  void validate() const;
+};
+
+struct MatchResult {
+  std::string mode;
+  std::uint64_t seed = 0;
+  RoleMetrics roles;
+  std::uint64_t packets_sent = 0;       ///< counted by the team ledger (GameController)
+  std::uint64_t packets_refused = 0;    ///< publish() refused (budget, size, queue)
+  std::uint64_t packets_delivered = 0;  ///< team packets taken by receivers
+  std::uint64_t decode_failures = 0;
+  std::uint64_t encode_failures = 0;
+  int goals_for = 0;
+  int goals_against = 0;
+  double sim_seconds = 0.0;
+  double playing_seconds = 0.0;
+  int falls = 0;      ///< own team
+  int penalties = 0;  ///< own team
+  int kicks = 0;      ///< own team kick motions
+  int kicks_connected = 0;
+  double wall_seconds = 0.0;  ///< not deterministic; informative
+  std::optional<RoleTrace> trace;
+};
+
+/// Read-only view given to a tick observer after step 5 of every tick.
+struct TickView {
+  const SoccerWorld& world;
+  std::span<const std::unique_ptr<MatchAgent>> agents;  ///< index = robot - 1
+  std::span<const AgentDecision* const> decisions;      ///< index = robot - 1
+  std::span<const OpponentIntent> opponent_intents;
+};
+
+/// Called after every tick; returning false ends the match early (the result covers the ticks
+/// run so far).
+using TickObserver = std::function<bool(const TickView&)>;
+
+/// Runs one match. Throws std::invalid_argument / ShaperProfileError / TransportError on bad
+/// configuration, std::runtime_error if the trace file cannot be written; whatever the agent
+/// factory throws. Never throws once the match runs, except for trace I/O errors.
+MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
+                      const TickObserver& observer = {});
+
+/// A seed for stream `stream` derived from `seed` (splitmix64 of both): matches of a series use
+/// derive_seed(base, match_index), robots derive their own from the match seed.
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
+
+}  // namespace tacit::soccer

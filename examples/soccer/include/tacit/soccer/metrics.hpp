@@ -1,0 +1,73 @@
+#pragma once
+// Coordination metrics of one match, from the per-tick role trace.
+//
+// Role overlap (the paper's "multiple role periods"): for each role, the time during which two
+// or more robots of our team hold that role at the same instant. Only playing ticks count; an
+// instant counts once however many robots share the role; penalised robots (off the field) do
+// not count, fallen ones do (they still hold their role). Reported per minute of play:
+//   overlap_s_per_min[role] = (sum of dt over playing ticks with >= 2 holders) / (playing s / 60).
+//   overlap_total_s_per_min = sum over roles of overlap_s_per_min.
+// Agreement: fraction of playing time during which every *active* agent (on the field and not
+// fallen) computed the same assignment for the whole team (AgentOutput::team_roles). Fewer than
+// two active agents count as agreement.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "tacit/core/roles.hpp"
+#include "tacit/core/world_types.hpp"
+
+namespace tacit::soccer {
+
+/// The per-tick record of our team. Roles are tacit::Role values as RoleId (kNoRole = none).
+class RoleTrace {
+ public:
+  /// Throws std::invalid_argument unless 1 <= team_size <= 7.
+  explicit RoleTrace(int team_size);
+
+  /// Appends one tick of duration `dt` (> 0, finite; else std::invalid_argument).
+  /// `roles[i]` is robot i+1's own role; `on_field[i]` false while penalised; `active[i]` false
+  /// while penalised or fallen; `assignments` holds team_size rows of team_size roles: row i is
+  /// what robot i+1 computed for robots 1..n. Every span must have the team size (rows: n*n),
+  /// else std::invalid_argument.
+  void add_tick(double dt, bool playing, std::span<const RoleId> roles,
+                std::span<const bool> on_field, std::span<const bool> active,
+                std::span<const RoleId> assignments);
+
+  int team_size() const { return n_; }
+  std::size_t ticks() const { return dt_.size(); }
+  double dt(std::size_t tick) const { return dt_[tick]; }
+  bool playing(std::size_t tick) const { return playing_[tick] != 0; }
+  RoleId role(std::size_t tick, int robot) const;  ///< robot 1..n
+  bool on_field(std::size_t tick, int robot) const;
+  bool active(std::size_t tick, int robot) const;
+  /// What `robot` computed for `of` at `tick` (robots 1..n).
+  RoleId assigned(std::size_t tick, int robot, int of) const;
+  void reserve(std::size_t ticks);
+
+ private:
+  std::size_t at(std::size_t tick, int robot) const;
+  int n_;
+  std::vector<double> dt_;
+  std::vector<std::uint8_t> playing_;
+  std::vector<std::int8_t> roles_;
+  std::vector<std::uint8_t> on_field_;
+  std::vector<std::uint8_t> active_;
+  std::vector<std::int8_t> assignments_;
+};
+
+struct RoleMetrics {
+  double playing_seconds = 0.0;
+  std::array<double, kRoleCount> overlap_seconds{};    ///< index = tacit::Role value
+  std::array<double, kRoleCount> overlap_s_per_min{};  ///< 0 when nothing was played
+  double overlap_total_s_per_min = 0.0;
+  double agreement_seconds = 0.0;
+  double agreement = 0.0;  ///< agreement_seconds / playing_seconds; 1 when nothing was played
+};
+
+/// Computes the metrics defined in the file comment. Never fails.
+RoleMetrics compute_role_metrics(const RoleTrace& trace);
+
+}  // namespace tacit::soccer

@@ -1,0 +1,246 @@
+#include "tacit/soccer/match.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "tacit/core/codec.hpp"
+#include "tacit/core/roles.hpp"
+#include "tacit/netem/shaper.hpp"
+#include "tacit/soccer/behaviour.hpp"
+#include "tacit/soccer/perception.hpp"
+#include "tacit/soccer/trace.hpp"
+#include "tacit/transport/inproc.hpp"
+
+namespace tacit::soccer {
+namespace {
+
+TimeNs to_ns(double seconds) {
+  return static_cast<TimeNs>(std::llround(seconds * 1e9));
+}
+
+}  // namespace
+
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed ^ (0x9e3779b97f4a7c15ULL * (stream + 1));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+SnapshotScene MatchAgent::scene(const FieldDimensions& field) const {
+  SnapshotScene s;
+  s.field = field;
+  const AgentBelief b = belief();
+  s.teammates.push_back({0, b.pose, "self", true, true});
+  s.ball_valid = b.ball_valid;
+  s.ball = b.ball;
+  return s;
+}
+
+void MatchConfig::validate() const {
+  sim.validate();
+  if (mode.empty()) throw std::invalid_argument("MatchConfig.mode: must not be empty");
+  if (team_budget < 0) throw std::invalid_argument("MatchConfig.team_budget: must be >= 0");
+  if (trace_every < 1) throw std::invalid_argument("MatchConfig.trace_every: must be >= 1");
+  if (shaper) validate_shaper_profile(*shaper, "MatchConfig.shaper");
+}
+
+MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
+                      const TickObserver& observer) {
+  config.validate();
+  if (!factory) throw std::invalid_argument("run_match: no agent factory");
+  const auto wall_start = std::chrono::steady_clock::now();
+  const SimParams& sp = config.sim;
+  const int n = sp.own_players;
+  const std::size_t un = static_cast<std::size_t>(n);
+
+  SoccerWorld world(sp, derive_seed(config.seed, 1));
+  OpponentTeam opponents(sp);
+
+  // Radio: inproc bus + shaper per robot + the team ledger.
+  InprocBus bus;
+  ManualClock clock(0);
+  TransportConfig tc;
+  tc.backend = "inproc";
+  const TransportContext ctx{&clock, &bus};
+  std::unique_ptr<Transport> transport = make_inproc_transport(tc, ctx);
+  TeamBudgetLedger ledger;
+  ShaperProfile profile = config.shaper ? *config.shaper : ShaperProfile{};
+  if (config.unlimited_budget) profile.budget.enabled = false;
+  if (profile.budget.enabled)
+    profile.budget.packets = static_cast<std::uint64_t>(config.team_budget);
+  std::vector<std::unique_ptr<ShapedChannel>> channels;
+  std::vector<std::unique_ptr<MatchAgent>> agents;
+  std::vector<PerceptionModel> perception;
+  perception.reserve(un);
+  for (int r = 1; r <= n; ++r) {
+    ChannelConfig cc;
+    cc.topic = "tacit_team";
+    cc.team = config.team;
+    cc.sender = static_cast<std::uint16_t>(r);
+    channels.push_back(open_shaped_channel(*transport, cc, profile, clock,
+                                           derive_seed(config.seed, 100 + r), &ledger));
+    AgentSetup setup;
+    setup.robot = r;
+    setup.team_size = n;
+    setup.team = config.team;
+    setup.mode = config.mode;
+    setup.match_duration = sp.match_playing_seconds();
+    setup.team_budget = config.team_budget;
+    setup.initial_pose = world.robot(Side::own, r).pose;
+    setup.field = sp.field;
+    agents.push_back(factory(setup, derive_seed(config.seed, 200 + r)));
+    if (!agents.back()) throw std::invalid_argument("run_match: the factory returned no agent");
+    perception.emplace_back(sp, r, derive_seed(config.seed, 300 + r));
+  }
+
+  std::optional<TraceWriter> trace;
+  if (!config.trace_path.empty()) trace.emplace(config.trace_path);
+
+  MatchResult result;
+  result.mode = config.mode;
+  result.seed = config.seed;
+  RoleTrace roles(n);
+  const double dt = sp.dt();
+  roles.reserve(static_cast<std::size_t>(
+      (sp.match_playing_seconds() + sp.game.halves * (sp.game.ready_max_s + sp.game.set_s) + 60) /
+      dt));
+
+  std::vector<RobotCommand> own_cmd(un), opp_cmd(static_cast<std::size_t>(sp.opponent_players));
+  std::vector<const AgentDecision*> decisions(un, nullptr);
+  std::vector<std::optional<double>> head_target(un);
+  std::vector<ReceivedPacket> inbox;
+  inbox.reserve(64);
+  std::array<RoleId, kMaxPlayers> tick_roles{};
+  std::array<bool, kMaxPlayers> on_field{}, active{};
+  std::vector<RoleId> assignments(un * un, kNoRole);
+  std::vector<TraceRobot> trace_robots(un);
+  DecodeOptions decode_options;
+  std::size_t tick_index = 0;
+
+  while (!world.finished()) {
+    const double now = world.time();
+    const GameState state = world.game_state();
+    clock.set(to_ns(now));
+
+    // 1. Radio: senders first, then every robot takes what reached it.
+    for (auto& ch : channels) ch->pump();
+    for (std::size_t i = 0; i < un; ++i) {
+      inbox.clear();
+      channels[i]->take(inbox);
+      for (const ReceivedPacket& p : inbox) {
+        decode_options.expected_sender = static_cast<RobotId>(p.packet.sender);
+        DecodeResult d = decode_event(p.packet.payload, decode_options);
+        if (!d.ok()) {
+          ++result.decode_failures;
+          continue;
+        }
+        ++result.packets_delivered;
+        agents[i]->on_event(d.event, now);
+      }
+    }
+
+    // 2.-3. Perceive, coordinate, behave.
+    const int used = static_cast<int>(std::min<std::uint64_t>(ledger.used(), 1u << 30));
+    for (std::size_t i = 0; i < un; ++i) {
+      const int number = static_cast<int>(i) + 1;
+      const PerceptionFrame& frame = perception[i].observe(world, head_target[i]);
+      decisions[i] = &agents[i]->tick(now, frame, state, used);
+      const AgentBelief b = agents[i]->belief();
+      BehaviourInput in;
+      in.role = decisions[i]->role;
+      in.target = decisions[i]->target;
+      in.believed_pose = b.pose;
+      in.ball_valid = b.ball_valid;
+      in.believed_ball = b.ball;
+      in.game_state = state;
+      in.kickoff_pose = world.kickoff_pose(Side::own, number);
+      own_cmd[i] = own_behaviour(in, sp);
+      head_target[i].reset();
+      if (b.ball_valid &&
+          distance(b.ball, b.pose.position) < sp.perception.head_track_ball_distance) {
+        head_target[i] = normalize_angle((b.ball - b.pose.position).angle() - b.pose.heading);
+      }
+    }
+
+    // 4. Publish the events.
+    for (std::size_t i = 0; i < un; ++i) {
+      const std::optional<TeamEvent>& ev = decisions[i]->event_to_send;
+      if (!ev) continue;
+      bool accepted = false;
+      try {
+        const std::vector<std::uint8_t> payload = encode_event(*ev);
+        accepted = channels[i]->publish(payload) == TransportStatus::ok;
+      } catch (const CodecError&) {
+        ++result.encode_failures;
+      }
+      if (!accepted) ++result.packets_refused;
+      agents[i]->on_event_sent(*ev, accepted, now);
+    }
+
+    // 5. Record.
+    for (std::size_t i = 0; i < un; ++i) {
+      const RobotBody& body = world.robot(Side::own, static_cast<int>(i) + 1);
+      const RoleId role = decisions[i]->role;
+      tick_roles[i] = role_from_id(role) ? role : kNoRole;
+      on_field[i] = body.on_field();
+      active[i] = body.on_field() && body.status != BodyStatus::fallen;
+      for (std::size_t j = 0; j < un; ++j) assignments[i * un + j] = kNoRole;
+      for (const auto& [robot, r] : decisions[i]->team_roles) {
+        if (robot >= 1 && robot <= n && role_from_id(r)) {
+          assignments[i * un + static_cast<std::size_t>(robot - 1)] = r;
+        }
+      }
+    }
+    roles.add_tick(dt, state == GameState::playing, std::span(tick_roles.data(), un),
+                   std::span<const bool>(on_field.data(), un),
+                   std::span<const bool>(active.data(), un), assignments);
+    if (trace && tick_index % static_cast<std::size_t>(config.trace_every) == 0) {
+      const Vec2 ball = world.ball().position;
+      for (std::size_t i = 0; i < un; ++i) {
+        const RobotBody& body = world.robot(Side::own, static_cast<int>(i) + 1);
+        const AgentBelief b = agents[i]->belief();
+        TraceRobot& t = trace_robots[i];
+        t.number = static_cast<int>(i) + 1;
+        t.role = tick_roles[i];
+        t.target = decisions[i]->target;
+        t.status = body.status;
+        t.pose_error = distance(b.pose.position, body.pose.position);
+        t.heading_error = std::abs(normalize_angle(b.pose.heading - body.pose.heading));
+        t.ball_error = b.ball_valid ? std::optional<double>(distance(b.ball, ball)) : std::nullopt;
+      }
+      trace->write(now, state, ball, trace_robots);
+    }
+    ++tick_index;
+
+    if (observer) {
+      const TickView view{world, agents, decisions, opponents.intents()};
+      if (!observer(view)) break;
+    }
+
+    opponents.decide(world, opp_cmd);
+    world.step(own_cmd, opp_cmd);
+  }
+  if (trace) trace->close();
+
+  result.roles = compute_role_metrics(roles);
+  result.packets_sent = ledger.used();
+  result.goals_for = world.score(Side::own);
+  result.goals_against = world.score(Side::opponent);
+  result.sim_seconds = world.time();
+  result.playing_seconds = world.playing_time();
+  for (const RobotBody& r : world.robots(Side::own)) {
+    result.falls += r.falls;
+    result.penalties += r.penalties;
+    result.kicks += r.kicks;
+    result.kicks_connected += r.kicks_connected;
+  }
+  if (config.keep_role_trace) result.trace.emplace(std::move(roles));
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace tacit::soccer

@@ -1,0 +1,121 @@
+#include "tacit/soccer/metrics.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "tacit/soccer/sim_params.hpp"
+
+namespace tacit::soccer {
+
+RoleTrace::RoleTrace(int team_size) : n_(team_size) {
+  if (team_size < 1 || team_size > kMaxPlayers) {
+    throw std::invalid_argument("RoleTrace: team size must be in 1..7, got " +
+                                std::to_string(team_size));
+  }
+}
+
+void RoleTrace::reserve(std::size_t ticks) {
+  const std::size_t n = static_cast<std::size_t>(n_);
+  dt_.reserve(ticks);
+  playing_.reserve(ticks);
+  roles_.reserve(ticks * n);
+  on_field_.reserve(ticks * n);
+  active_.reserve(ticks * n);
+  assignments_.reserve(ticks * n * n);
+}
+
+void RoleTrace::add_tick(double dt, bool playing, std::span<const RoleId> roles,
+                         std::span<const bool> on_field, std::span<const bool> active,
+                         std::span<const RoleId> assignments) {
+  const std::size_t n = static_cast<std::size_t>(n_);
+  if (!std::isfinite(dt) || dt <= 0.0) throw std::invalid_argument("RoleTrace: dt must be > 0");
+  if (roles.size() != n || on_field.size() != n || active.size() != n ||
+      assignments.size() != n * n) {
+    throw std::invalid_argument("RoleTrace::add_tick: spans must have the team size (n, n*n)");
+  }
+  auto check = [](RoleId r) {
+    if (r != kNoRole && !role_from_id(r)) {
+      throw std::invalid_argument("RoleTrace::add_tick: invalid role id " + std::to_string(r));
+    }
+  };
+  for (RoleId r : roles) check(r);
+  for (RoleId r : assignments) check(r);
+  dt_.push_back(dt);
+  playing_.push_back(playing ? 1 : 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    roles_.push_back(static_cast<std::int8_t>(roles[i]));
+    on_field_.push_back(on_field[i] ? 1 : 0);
+    active_.push_back(active[i] && on_field[i] ? 1 : 0);
+  }
+  for (RoleId r : assignments) assignments_.push_back(static_cast<std::int8_t>(r));
+}
+
+std::size_t RoleTrace::at(std::size_t tick, int robot) const {
+  if (tick >= dt_.size() || robot < 1 || robot > n_) {
+    throw std::out_of_range("RoleTrace: tick or robot out of range");
+  }
+  return tick * static_cast<std::size_t>(n_) + static_cast<std::size_t>(robot - 1);
+}
+
+RoleId RoleTrace::role(std::size_t tick, int robot) const {
+  return roles_[at(tick, robot)];
+}
+bool RoleTrace::on_field(std::size_t tick, int robot) const {
+  return on_field_[at(tick, robot)] != 0;
+}
+bool RoleTrace::active(std::size_t tick, int robot) const {
+  return active_[at(tick, robot)] != 0;
+}
+RoleId RoleTrace::assigned(std::size_t tick, int robot, int of) const {
+  const std::size_t row = at(tick, robot);
+  if (of < 1 || of > n_) throw std::out_of_range("RoleTrace: robot out of range");
+  return assignments_[row * static_cast<std::size_t>(n_) + static_cast<std::size_t>(of - 1)];
+}
+
+RoleMetrics compute_role_metrics(const RoleTrace& trace) {
+  RoleMetrics m;
+  const int n = trace.team_size();
+  for (std::size_t t = 0; t < trace.ticks(); ++t) {
+    if (!trace.playing(t)) continue;
+    const double dt = trace.dt(t);
+    m.playing_seconds += dt;
+    std::array<int, kRoleCount> holders{};
+    for (int r = 1; r <= n; ++r) {
+      const RoleId role = trace.role(t, r);
+      if (trace.on_field(t, r) && role != kNoRole) ++holders[static_cast<std::size_t>(role)];
+    }
+    for (std::size_t k = 0; k < kRoleCount; ++k) {
+      if (holders[k] >= 2) m.overlap_seconds[k] += dt;
+    }
+    int first = 0;
+    bool agree = true;
+    for (int r = 1; r <= n && agree; ++r) {
+      if (!trace.active(t, r)) continue;
+      if (first == 0) {
+        first = r;
+        continue;
+      }
+      for (int of = 1; of <= n; ++of) {
+        if (trace.assigned(t, r, of) != trace.assigned(t, first, of)) {
+          agree = false;
+          break;
+        }
+      }
+    }
+    if (agree) m.agreement_seconds += dt;
+  }
+  if (m.playing_seconds > 0.0) {
+    const double minutes = m.playing_seconds / 60.0;
+    for (std::size_t k = 0; k < kRoleCount; ++k) {
+      m.overlap_s_per_min[k] = m.overlap_seconds[k] / minutes;
+      m.overlap_total_s_per_min += m.overlap_s_per_min[k];
+    }
+    m.agreement = m.agreement_seconds / m.playing_seconds;
+  } else {
+    m.agreement = 1.0;
+  }
+  return m;
+}
+
+}  // namespace tacit::soccer

@@ -1,0 +1,162 @@
+#include "tacit/soccer/perception.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tacit::soccer {
+namespace {
+constexpr double kTwoPi = 6.283185307179586;
+}
+
+PerceptionModel::PerceptionModel(const SimParams& params, int number, std::uint64_t seed)
+    : params_(params), number_(number), rng_(seed) {
+  params_.validate();
+  if (number < 1 || number > params_.own_players) {
+    throw std::invalid_argument("PerceptionModel: no own player " + std::to_string(number));
+  }
+  landmarks_ = field_landmarks(params_.field);
+  scan_phase_ = kTwoPi * (number - 1) / kMaxPlayers;
+  frame_.balls.reserve(4);
+  frame_.obstacles.reserve(2 * kMaxPlayers + 2);
+  frame_.landmarks.reserve(landmarks_.size());
+}
+
+bool PerceptionModel::in_view(Vec2 relative, double range) const {
+  const double r = relative.norm();
+  if (r < params_.perception.min_range || r > range) return false;
+  return std::abs(normalize_angle(relative.angle() - head_yaw_)) <=
+         params_.perception.camera_half_fov;
+}
+
+double PerceptionModel::detect_probability(double r, double range, double near, double far) const {
+  const double lo = params_.perception.min_range;
+  const double u = std::clamp((r - lo) / (range - lo), 0.0, 1.0);
+  return near + (far - near) * u;
+}
+
+Vec2 PerceptionModel::noisy(Vec2 relative, double base, double per_metre, double bearing_sigma) {
+  const double r = relative.norm();
+  const double range = std::max(0.0, r + rng_.normal(0.0, base + per_metre * r));
+  const double bearing = relative.angle() + rng_.normal(0.0, bearing_sigma);
+  return Vec2::from_polar(range, bearing);
+}
+
+Vec2 PerceptionModel::random_in_view(double range) {
+  const PerceptionParams& p = params_.perception;
+  const double r = rng_.uniform(p.min_range, range);
+  const double b = head_yaw_ + rng_.uniform(-p.camera_half_fov, p.camera_half_fov);
+  return Vec2::from_polar(r, b);
+}
+
+const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
+                                                std::optional<double> head_target) {
+  const PerceptionParams& p = params_.perception;
+  const RobotBody& me = world.robot(Side::own, number_);
+  const double now = world.time();
+  const bool first = !has_last_;
+  const double dt = first ? 0.0 : std::max(0.0, now - last_time_);
+
+  frame_.time = now;
+  frame_.balls.clear();
+  frame_.obstacles.clear();
+  frame_.landmarks.clear();
+  frame_.external_pose.reset();
+  // The camera sector is centred on the head yaw, which tacit::FieldOfView cannot express
+  // (it is centred on the body axis), so no field of view is reported.
+  frame_.field_of_view.reset();
+  frame_.fallen = me.status == BodyStatus::fallen;
+  frame_.penalized = me.status == BodyStatus::penalized;
+
+  // Odometry from the executed walk since the last frame.
+  frame_.odometry = {};
+  if (!first) {
+    const Vec2 d = last_odometry_.to_local(me.odometry_pose.position);
+    const double dth = normalize_angle(me.odometry_pose.heading - last_odometry_.heading);
+    const double moved = d.norm();
+    if (moved > 0.0 || dth != 0.0) {
+      const double st = p.odometry_translation_noise * moved + p.odometry_floor;
+      const double sr = p.odometry_rotation_noise * std::abs(dth) + p.odometry_floor;
+      frame_.odometry.dx = d.x + rng_.normal(0.0, st);
+      frame_.odometry.dy = d.y + rng_.normal(0.0, st);
+      frame_.odometry.dtheta = dth + rng_.normal(0.0, sr);
+    }
+  }
+  has_last_ = true;
+  last_odometry_ = me.odometry_pose;
+  last_time_ = now;
+
+  // Head.
+  const double amp = p.head_scan_amplitude;
+  const double desired = head_target
+                             ? std::clamp(*head_target, -amp, amp)
+                             : amp * std::sin(kTwoPi * now / p.head_scan_period + scan_phase_);
+  if (first) {
+    head_yaw_ = desired;
+  } else {
+    const double step = p.head_max_speed * dt;
+    head_yaw_ += std::clamp(desired - head_yaw_, -step, step);
+  }
+
+  if (me.placements != last_placements_) {
+    last_placements_ = me.placements;
+    if (p.placement_hint_confidence > 0.0 && !frame_.penalized) {
+      frame_.external_pose = ExternalPose{me.pose, p.placement_hint_confidence};
+    }
+  }
+  if (frame_.fallen || frame_.penalized) return frame_;
+
+  // Ball.
+  const Vec2 ball_rel = me.pose.to_local(world.ball().position);
+  if (in_view(ball_rel, p.ball_range) &&
+      rng_.uniform() < detect_probability(ball_rel.norm(), p.ball_range, p.ball_detect_near,
+                                          p.ball_detect_far)) {
+    frame_.balls.push_back({noisy(ball_rel, p.ball_range_noise_base, p.ball_range_noise_per_metre,
+                                  p.ball_bearing_noise)});
+  }
+  if (rng_.uniform() < p.ball_false_positive_rate) {
+    frame_.balls.push_back({random_in_view(p.ball_range)});
+  }
+
+  // Robots of both teams.
+  for (Side s : {Side::own, Side::opponent}) {
+    for (const RobotBody& r : world.robots(s)) {
+      if (!r.on_field() || (s == Side::own && r.number == number_)) continue;
+      const Vec2 rel = me.pose.to_local(r.pose.position);
+      if (!in_view(rel, p.obstacle_range)) continue;
+      const double range = rel.norm();
+      if (rng_.uniform() >= detect_probability(range, p.obstacle_range, p.obstacle_detect_near,
+                                               p.obstacle_detect_far)) {
+        continue;
+      }
+      ObstacleObservation o;
+      o.relative = noisy(rel, p.obstacle_range_noise_base, p.obstacle_range_noise_per_metre,
+                         p.obstacle_bearing_noise);
+      if (range <= p.kind_range && rng_.uniform() < p.kind_correct_probability) {
+        o.kind = s == Side::own ? ObstacleKind::teammate : ObstacleKind::opponent;
+      }
+      if (r.upright() && range <= p.facing_range && rng_.uniform() < p.facing_probability) {
+        o.facing =
+            normalize_angle(r.pose.heading - me.pose.heading + rng_.normal(0.0, p.facing_noise));
+      }
+      frame_.obstacles.push_back(o);
+    }
+  }
+  if (rng_.uniform() < p.obstacle_false_positive_rate) {
+    frame_.obstacles.push_back({random_in_view(p.obstacle_range), ObstacleKind::unknown, {}});
+  }
+
+  // Landmarks.
+  for (const Landmark& l : landmarks_) {
+    const Vec2 rel = me.pose.to_local(l.position);
+    const double range = l.kind == LandmarkKind::goal_post ? p.goal_post_range : p.landmark_range;
+    if (!in_view(rel, range) || rng_.uniform() >= p.landmark_detect) continue;
+    const Vec2 m = noisy(rel, p.landmark_range_noise_base, p.landmark_range_noise_per_metre,
+                         p.landmark_bearing_noise);
+    frame_.landmarks.push_back(LandmarkObservation::from_relative(l.id, m));
+  }
+  return frame_;
+}
+
+}  // namespace tacit::soccer

@@ -1,0 +1,231 @@
+#include "tacit/soccer/report.hpp"
+
+#include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+#include "tacit/soccer/svg.hpp"
+
+namespace tacit::soccer {
+
+MeanCi mean_ci95(std::span<const double> values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) throw std::invalid_argument("mean_ci95: non-finite value");
+  }
+  MeanCi r;
+  if (values.empty()) return r;
+  const double k = static_cast<double>(values.size());
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  r.mean = sum / k;
+  if (values.size() < 2) return r;
+  double ss = 0.0;
+  for (double v : values) ss += (v - r.mean) * (v - r.mean);
+  const double s = std::sqrt(ss / (k - 1.0));
+  const boost::math::students_t dist(k - 1.0);
+  r.ci95 = boost::math::quantile(dist, 0.975) * s / std::sqrt(k);
+  return r;
+}
+
+const std::array<Role, kRoleCount>& report_roles() {
+  static constexpr std::array<Role, kRoleCount> kOrder = {
+      Role::striker, Role::defender1, Role::jolly, Role::defender2,
+      Role::libero,  Role::supporter, Role::goalie};
+  return kOrder;
+}
+
+ModeSummary summarize(const std::string& mode, std::span<const MatchResult> results) {
+  if (results.empty()) throw std::invalid_argument("summarize: no matches for mode " + mode);
+  ModeSummary s;
+  s.mode = mode;
+  s.matches = static_cast<int>(results.size());
+  std::vector<double> v(results.size());
+  for (std::size_t k = 0; k < kRoleCount; ++k) {
+    for (std::size_t i = 0; i < results.size(); ++i) v[i] = results[i].roles.overlap_s_per_min[k];
+    s.overlap[k] = mean_ci95(v);
+  }
+  for (std::size_t i = 0; i < results.size(); ++i) v[i] = results[i].roles.overlap_total_s_per_min;
+  s.overlap_total = mean_ci95(v);
+  double packets = 0.0, agreement = 0.0, gf = 0.0, ga = 0.0;
+  for (const MatchResult& r : results) {
+    packets += static_cast<double>(r.packets_sent);
+    s.packets_max = std::max(s.packets_max, r.packets_sent);
+    agreement += r.roles.agreement;
+    gf += r.goals_for;
+    ga += r.goals_against;
+  }
+  const double k = static_cast<double>(results.size());
+  s.packets_mean = packets / k;
+  s.agreement = agreement / k;
+  s.goals_for = gf / k;
+  s.goals_against = ga / k;
+  return s;
+}
+
+nlohmann::json results_json(const nlohmann::json& config, std::span<const ModeSummary> modes) {
+  nlohmann::json doc;
+  doc["config"] = config;
+  nlohmann::json m = nlohmann::json::object();
+  std::set<std::string> seen;
+  for (const ModeSummary& s : modes) {
+    if (!seen.insert(s.mode).second) {
+      throw std::invalid_argument("results_json: mode '" + s.mode + "' appears twice");
+    }
+    nlohmann::json roles = nlohmann::json::object();
+    for (Role r : report_roles()) {
+      const MeanCi& c = s.overlap[static_cast<std::size_t>(r)];
+      roles[std::string(tacit::to_string(r))] = {{"overlap_s_per_min", c.mean}, {"ci95", c.ci95}};
+    }
+    m[s.mode] = {{"matches", s.matches},
+                 {"roles", roles},
+                 {"overlap_total_s_per_min", s.overlap_total.mean},
+                 {"packets_per_team", {{"mean", s.packets_mean}, {"max", s.packets_max}}},
+                 {"agreement", s.agreement},
+                 {"goals_for", s.goals_for},
+                 {"goals_against", s.goals_against}};
+  }
+  doc["modes"] = m;
+  return doc;
+}
+
+namespace {
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string results_markdown(std::span<const ModeSummary> modes, const std::string& title) {
+  std::string md = "# " + title + "\n\n";
+  md += "Role overlap in seconds per minute of play (mean ± 95 % CI half-width, Student t).\n\n";
+  md += "| role |";
+  for (const ModeSummary& s : modes) md += " " + s.mode + " |";
+  md += "\n|---|";
+  for (std::size_t i = 0; i < modes.size(); ++i) md += "---:|";
+  md += "\n";
+  for (Role r : report_roles()) {
+    md += "| " + std::string(tacit::to_string(r)) + " |";
+    for (const ModeSummary& s : modes) {
+      const MeanCi& c = s.overlap[static_cast<std::size_t>(r)];
+      md += " " + fixed(c.mean, 3) + " ± " + fixed(c.ci95, 3) + " |";
+    }
+    md += "\n";
+  }
+  auto row = [&](const std::string& name, auto cell) {
+    md += "| " + name + " |";
+    for (const ModeSummary& s : modes) md += " " + cell(s) + " |";
+    md += "\n";
+  };
+  row("**total**", [](const ModeSummary& s) {
+    return fixed(s.overlap_total.mean, 3) + " ± " + fixed(s.overlap_total.ci95, 3);
+  });
+  row("packets per team (mean / max)", [](const ModeSummary& s) {
+    return fixed(s.packets_mean, 1) + " / " + std::to_string(s.packets_max);
+  });
+  row("agreement", [](const ModeSummary& s) { return fixed(s.agreement, 3); });
+  row("goals for / against (per match)", [](const ModeSummary& s) {
+    return fixed(s.goals_for, 2) + " / " + fixed(s.goals_against, 2);
+  });
+  row("matches", [](const ModeSummary& s) { return std::to_string(s.matches); });
+  return md;
+}
+
+namespace {
+
+/// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `target` ticks up to `max`.
+double nice_step(double max, int target) {
+  const double raw = max / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  const double nice = f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0;
+  return nice * mag;
+}
+
+constexpr std::array<const char*, 8> kPalette = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759",
+                                                 "#76b7b2", "#edc948", "#b07aa1", "#9c755f"};
+
+}  // namespace
+
+std::string overlap_svg(std::span<const ModeSummary> modes, const std::string& title) {
+  if (modes.empty()) throw std::invalid_argument("overlap_svg: no modes");
+  const double width = 960, height = 540;
+  const double left = 80, right = 30, top = 60, bottom = 110;
+  const double pw = width - left - right, ph = height - top - bottom;
+  double ymax = 0.0;
+  for (const ModeSummary& s : modes) {
+    for (const MeanCi& c : s.overlap) ymax = std::max(ymax, c.mean + c.ci95);
+  }
+  if (!(ymax > 0.0)) ymax = 1.0;
+  const double step = nice_step(ymax, 5);
+  const double top_value = std::ceil(ymax / step - 1e-9) * step;
+  auto y_of = [&](double v) { return top + ph - ph * std::clamp(v / top_value, 0.0, 1.0); };
+
+  SvgWriter svg(width, height);
+  svg.text(width / 2, 32, title, 18, "middle", R"(font-weight="bold")");
+  // Grid and y ticks.
+  for (double v = 0.0; v <= top_value + 1e-9; v += step) {
+    const double y = y_of(v);
+    svg.line(left, y, left + pw, y, R"(stroke="#dddddd" stroke-width="1")");
+    svg.line(left - 6, y, left, y, R"(stroke="black" stroke-width="1")");
+    svg.text(left - 10, y + 4, svg_number(v, 3), 12, "end");
+  }
+  svg.line(left, top, left, top + ph, R"(stroke="black" stroke-width="1.5")");
+  svg.line(left, top + ph, left + pw, top + ph, R"(stroke="black" stroke-width="1.5")");
+  svg.text(22, top + ph / 2, "role overlap (s per minute of play)", 14, "middle",
+           "transform=\"rotate(-90 22 " + svg_number(top + ph / 2) + ")\"");
+  svg.text(left + pw / 2, top + ph + 45, "role", 14, "middle");
+
+  const auto& roles = report_roles();
+  const double group = pw / static_cast<double>(roles.size());
+  const double bar = group * 0.8 / static_cast<double>(modes.size());
+  for (std::size_t g = 0; g < roles.size(); ++g) {
+    const double gx = left + group * static_cast<double>(g);
+    const double cx = gx + group / 2;
+    svg.line(cx, top + ph, cx, top + ph + 6, R"(stroke="black" stroke-width="1")");
+    svg.text(cx, top + ph + 22, std::string(tacit::to_string(roles[g])), 13, "middle");
+    for (std::size_t m = 0; m < modes.size(); ++m) {
+      const MeanCi& c = modes[m].overlap[static_cast<std::size_t>(roles[g])];
+      const double x = gx + group * 0.1 + bar * static_cast<double>(m);
+      const double y = y_of(c.mean);
+      svg.rect(x, y, bar * 0.92, top + ph - y,
+               "fill=\"" + std::string(kPalette[m % kPalette.size()]) + "\"");
+      if (c.ci95 > 0.0) {
+        const double bx = x + bar * 0.46;
+        const double y0 = y_of(c.mean - c.ci95), y1 = y_of(c.mean + c.ci95);
+        const char* st = R"(stroke="black" stroke-width="1.2")";
+        svg.line(bx, y0, bx, y1, st);
+        svg.line(bx - bar * 0.2, y0, bx + bar * 0.2, y0, st);
+        svg.line(bx - bar * 0.2, y1, bx + bar * 0.2, y1, st);
+      }
+    }
+  }
+  // Legend below the axis label.
+  double lx = left;
+  const double ly = height - 30;
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    svg.rect(lx, ly - 12, 14, 14, "fill=\"" + std::string(kPalette[m % kPalette.size()]) + "\"");
+    const std::string label = modes[m].mode + " (K=" + std::to_string(modes[m].matches) + ")";
+    svg.text(lx + 20, ly, label, 13, "start");
+    lx += 20 + 8.0 * static_cast<double>(label.size()) + 24;
+  }
+  svg.text(width - right, ly + 18, "error bars: 95 % CI of the mean (Student t)", 11, "end",
+           R"(fill="#555555")");
+  return svg.finish();
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::trunc | std::ios::binary);
+  if (!out) throw std::runtime_error("cannot open '" + path + "' for writing");
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error("writing '" + path + "' failed");
+}
+
+}  // namespace tacit::soccer

@@ -1,0 +1,154 @@
+#include "sim_cli.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include "tacit/netem/profile.hpp"
+#include "tacit/soccer/parallel.hpp"
+#include "tacit/soccer/report.hpp"
+#include "tacit/soccer/snapshot_svg.hpp"
+#include "tacit/soccer/team_agent_adapter.hpp"
+
+namespace tacit::soccer {
+namespace {
+
+SimParams sim_params(const CommonOptions& c) {
+  SimParams p;
+  p.own_players = c.team_size;
+  p.opponent_players = c.opponents;
+  p.tick_hz = c.tick_hz;
+  p.game.halves = 2;
+  p.game.half_minutes = c.minutes / 2.0;
+  p.validate();
+  return p;
+}
+
+MatchConfig base_config(const CommonOptions& c, const std::string& mode, std::uint64_t seed) {
+  MatchConfig m;
+  m.sim = sim_params(c);
+  m.mode = mode;
+  m.seed = seed;
+  m.team_budget = c.budget;
+  if (!c.shaper_path.empty()) {
+    m.shaper = std::make_shared<const ShaperProfile>(load_shaper_profile(c.shaper_path));
+  }
+  m.unlimited_budget = mode_has_unlimited_budget(mode);
+  m.validate();
+  return m;
+}
+
+std::string fmt(double v, int decimals = 2) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+int run_match_command(const MatchCommandOptions& o) {
+  try {
+    if (o.modes.empty()) throw std::invalid_argument("--modes: give at least one mode");
+    if (o.matches < 1) throw std::invalid_argument("--matches must be >= 1");
+    std::set<std::string> unique(o.modes.begin(), o.modes.end());
+    if (unique.size() != o.modes.size()) throw std::invalid_argument("--modes: a mode is repeated");
+    std::filesystem::create_directories(o.out_dir);
+    if (!o.trace_dir.empty()) std::filesystem::create_directories(o.trace_dir);
+
+    std::vector<MatchConfig> configs;
+    for (const std::string& mode : o.modes) {
+      for (int k = 0; k < o.matches; ++k) {
+        // The same K seeds for every mode: paired comparison of the modes on the same matches.
+        MatchConfig c =
+            base_config(o.common, mode, derive_seed(o.seed, static_cast<std::uint64_t>(k)));
+        if (!o.trace_dir.empty()) {
+          c.trace_path =
+              (std::filesystem::path(o.trace_dir) / (mode + "-" + std::to_string(k) + ".jsonl"))
+                  .string();
+          c.trace_every = o.trace_every;
+        }
+        configs.push_back(std::move(c));
+      }
+    }
+    std::cerr << "tacit-sim: " << configs.size() << " matches (" << o.modes.size() << " modes x "
+              << o.matches << "), " << o.common.minutes << " min, budget " << o.common.budget
+              << ", jobs " << o.jobs << "\n";
+    const std::vector<MatchResult> results = run_matches(
+        configs, team_agent_factory(), o.jobs,
+        [](std::size_t done, std::size_t total, const MatchResult& r) {
+          std::cerr << "[" << done << "/" << total << "] " << r.mode << " seed " << r.seed
+                    << ": overlap " << fmt(r.roles.overlap_total_s_per_min, 3) << " s/min, striker "
+                    << fmt(r.roles.overlap_s_per_min[static_cast<std::size_t>(Role::striker)], 3)
+                    << ", agreement " << fmt(r.roles.agreement, 3) << ", packets " << r.packets_sent
+                    << ", goals " << r.goals_for << ":" << r.goals_against << ", "
+                    << fmt(r.wall_seconds, 2) << " s wall\n";
+        });
+
+    std::vector<ModeSummary> summaries;
+    for (std::size_t m = 0; m < o.modes.size(); ++m) {
+      const auto first = results.begin() + static_cast<std::ptrdiff_t>(m) * o.matches;
+      summaries.push_back(
+          summarize(o.modes[m], std::span(&*first, static_cast<std::size_t>(o.matches))));
+    }
+    const nlohmann::json config = {
+        {"minutes", o.common.minutes},
+        {"halves", 2},
+        {"budget", o.common.budget},
+        {"seed", o.seed},
+        {"matches", o.matches},
+        {"modes", o.modes},
+        {"team_size", o.common.team_size},
+        {"opponents", o.common.opponents},
+        {"tick_hz", o.common.tick_hz},
+        {"shaper", o.common.shaper_path.empty() ? "default" : o.common.shaper_path},
+        {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
+        {"match_seeds", "derive_seed(seed, k), k = 0..K-1, the same for every mode"}};
+    const std::filesystem::path out(o.out_dir);
+    write_text_file((out / "results.json").string(),
+                    results_json(config, summaries).dump(2) + "\n");
+    const std::string title = "Role overlap, " + fmt(o.common.minutes, 0) + " min, budget " +
+                              std::to_string(o.common.budget) + " packets per team";
+    write_text_file((out / "results.md").string(), results_markdown(summaries, title));
+    write_text_file((out / "overlap.svg").string(), overlap_svg(summaries, title));
+    std::cerr << "tacit-sim: wrote " << (out / "results.json").string() << ", results.md, "
+              << "overlap.svg\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim match: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int run_snapshot_command(const SnapshotCommandOptions& o) {
+  try {
+    if (o.robot < 1 || o.robot > o.common.team_size) {
+      throw std::invalid_argument("--robot must be in 1..team size");
+    }
+    MatchConfig c = base_config(o.common, o.mode, o.seed);
+    std::optional<SnapshotScene> scene;
+    run_match(c, team_agent_factory(), [&](const TickView& v) {
+      if (v.world.time() + 1e-9 < o.at) return true;
+      scene = v.agents[static_cast<std::size_t>(o.robot - 1)]->scene(c.sim.field);
+      for (Side s : {Side::own, Side::opponent}) {
+        for (const RobotBody& r : v.world.robots(s)) {
+          if (r.on_field()) scene->true_robots.push_back(r.pose);
+        }
+      }
+      scene->true_ball = v.world.ball().position;
+      return false;
+    });
+    if (!scene) {
+      throw std::invalid_argument("the match ended before --at " + fmt(o.at, 1) + " s");
+    }
+    write_text_file(o.out_path, snapshot_svg(*scene));
+    std::cerr << "tacit-sim: wrote " << o.out_path << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim snapshot: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace tacit::soccer

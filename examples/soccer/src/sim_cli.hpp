@@ -1,0 +1,42 @@
+#pragma once
+// The commands of tacit-sim (parsed in tacit_sim_main.cpp with CLI11).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tacit::soccer {
+
+struct CommonOptions {
+  double minutes = 20.0;  ///< playing minutes per match (two halves)
+  int budget = 1200;      ///< packets per team per match
+  int team_size = 7;
+  int opponents = 7;
+  double tick_hz = 30.0;
+  std::string shaper_path;  ///< YAML shaper profile; empty: SPL defaults (clean channel)
+};
+
+struct MatchCommandOptions {
+  CommonOptions common;
+  std::vector<std::string> modes;
+  int matches = 10;
+  std::uint64_t seed = 1;
+  int jobs = 1;
+  std::string out_dir;
+  std::string trace_dir;  ///< empty: no traces
+  int trace_every = 1;
+};
+
+struct SnapshotCommandOptions {
+  CommonOptions common;
+  std::string mode = "event-elvd";
+  std::uint64_t seed = 1;
+  double at = 60.0;  ///< simulated seconds since the start of the match
+  int robot = 1;
+  std::string out_path;
+};
+
+/// Both return the process exit code (0 ok, 1 failure) and print errors on stderr.
+int run_match_command(const MatchCommandOptions& options);
+int run_snapshot_command(const SnapshotCommandOptions& options);
+
+}  // namespace tacit::soccer

@@ -1,0 +1,53 @@
+// tacit-sim: the soccer experiment of the paper (section 4) on the 2-D simulator.
+//   tacit-sim match --modes fixed,event,event-vd,event-elvd --matches 10 --minutes 20
+//     --budget 1200 --seed 1 --jobs 2 --out results/ [--trace traces/]
+//   tacit-sim snapshot --mode event-elvd --seed 1 --at 120 --robot 3 --out field.svg
+#include <CLI/CLI.hpp>
+#include <thread>
+
+#include "sim_cli.hpp"
+
+int main(int argc, char** argv) {
+  using namespace tacit::soccer;
+  CLI::App app{"tacit-sim: 2-D SPL soccer simulator for tacit's coordination experiment"};
+  app.require_subcommand(1);
+
+  auto add_common = [](CLI::App* cmd, CommonOptions& c) {
+    cmd->add_option("--minutes", c.minutes, "playing minutes per match (two halves)")
+        ->check(CLI::Range(0.1, 600.0));
+    cmd->add_option("--budget", c.budget, "team packets per match")->check(CLI::Range(1, 1000000));
+    cmd->add_option("--team-size", c.team_size, "own players")->check(CLI::Range(1, 7));
+    cmd->add_option("--opponents", c.opponents, "opponent players")->check(CLI::Range(0, 7));
+    cmd->add_option("--tick-hz", c.tick_hz, "simulation / agent rate")
+        ->check(CLI::Range(1.0, 200.0));
+    cmd->add_option("--shaper", c.shaper_path, "YAML shaper profile (default: clean SPL channel)")
+        ->check(CLI::ExistingFile);
+  };
+
+  MatchCommandOptions match;
+  match.modes = {"fixed", "event", "event-vd", "event-elvd"};
+  match.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* m = app.add_subcommand("match", "run K matches per mode and write the result files");
+  add_common(m, match.common);
+  m->add_option("--modes", match.modes, "comma-separated coordination modes")->delimiter(',');
+  m->add_option("--matches", match.matches, "matches per mode (K)")->check(CLI::Range(1, 100000));
+  m->add_option("--seed", match.seed, "base seed");
+  m->add_option("--jobs", match.jobs, "parallel matches")->check(CLI::Range(1, 256));
+  m->add_option("--out", match.out_dir, "output directory")->required();
+  m->add_option("--trace", match.trace_dir, "directory for one JSON-lines trace per match");
+  m->add_option("--trace-every", match.trace_every, "trace every n-th tick")
+      ->check(CLI::Range(1, 100000));
+
+  SnapshotCommandOptions snap;
+  CLI::App* s = app.add_subcommand("snapshot", "draw the field as one robot believes it (SVG)");
+  add_common(s, snap.common);
+  s->add_option("--mode", snap.mode, "coordination mode");
+  s->add_option("--seed", snap.seed, "match seed");
+  s->add_option("--at", snap.at, "simulated seconds since the start")->check(CLI::Range(0.0, 1e6));
+  s->add_option("--robot", snap.robot, "player number")->check(CLI::Range(1, 7));
+  s->add_option("--out", snap.out_path, "output SVG file")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  if (m->parsed()) return run_match_command(match);
+  return run_snapshot_command(snap);
+}

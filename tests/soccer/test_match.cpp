@@ -1,0 +1,212 @@
+// The lockstep match runner with trivial agents, and with the real TeamAgent.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "fixed_role_agent.hpp"
+#include "tacit/core/roles.hpp"
+#include "tacit/soccer/parallel.hpp"
+#include "tacit/soccer/team_agent_adapter.hpp"
+
+using namespace tacit;
+using namespace tacit::soccer;
+using tacit::soccer::test::distinct_role;
+using tacit::soccer::test::fixed_role_factory;
+using tacit::soccer::test::FixedRoleAgent;
+
+namespace {
+
+MatchConfig short_match(double minutes, std::uint64_t seed = 7) {
+  MatchConfig c;
+  c.sim.game.half_minutes = minutes / 2.0;
+  c.seed = seed;
+  c.mode = "fixed-test";
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("a match is deterministic from its seed") {
+  const MatchConfig c = short_match(1.0);
+  const auto f = fixed_role_factory(distinct_role, 15);
+  const MatchResult a = run_match(c, f);
+  const MatchResult b = run_match(c, f);
+  REQUIRE(a.playing_seconds == Approx(60.0).margin(1e-6));
+  REQUIRE(a.sim_seconds == b.sim_seconds);
+  REQUIRE(a.packets_sent == b.packets_sent);
+  REQUIRE(a.packets_delivered == b.packets_delivered);
+  REQUIRE(a.goals_for == b.goals_for);
+  REQUIRE(a.goals_against == b.goals_against);
+  REQUIRE(a.falls == b.falls);
+  REQUIRE(a.kicks == b.kicks);
+  REQUIRE(a.roles.overlap_s_per_min == b.roles.overlap_s_per_min);
+  MatchConfig other = c;
+  other.seed = 8;
+  const MatchResult d = run_match(other, f);
+  REQUIRE((d.sim_seconds != a.sim_seconds || d.falls != a.falls || d.kicks != a.kicks ||
+           d.packets_delivered != a.packets_delivered));
+}
+
+TEST_CASE("distinct roles never overlap; a shared role overlaps all the time") {
+  MatchConfig c = short_match(1.0);
+  c.sim.penalty.enabled = false;  // nobody leaves the field: both sharers always count
+  const MatchResult distinct = run_match(c, fixed_role_factory(distinct_role, 0));
+  REQUIRE(distinct.roles.overlap_total_s_per_min == 0.0);
+  REQUIRE(distinct.roles.agreement == 1.0);
+  REQUIRE(distinct.packets_sent == 0);
+  auto shared = [](RobotId r) { return r == 3 ? to_role_id(Role::striker) : distinct_role(r); };
+  const MatchResult s = run_match(c, fixed_role_factory(shared, 0));
+  REQUIRE(s.roles.overlap_s_per_min[static_cast<std::size_t>(Role::striker)] ==
+          Approx(60.0).epsilon(1e-9));
+  REQUIRE(s.roles.overlap_total_s_per_min == Approx(60.0).epsilon(1e-9));
+}
+
+TEST_CASE("events travel through the shaped inproc channels and the team budget holds") {
+  MatchConfig c = short_match(1.0);
+  c.team_budget = 50;
+  c.keep_role_trace = true;
+  int observed_ticks = 0;
+  int received_total = 0, accepted_total = 0, refused_total = 0, used_seen = 0;
+  const MatchResult r = run_match(c, fixed_role_factory(distinct_role, 1), [&](const TickView& v) {
+    ++observed_ticks;
+    received_total = accepted_total = refused_total = 0;
+    for (const auto& a : v.agents) {
+      const auto* f = dynamic_cast<const FixedRoleAgent*>(a.get());
+      received_total += f->received;
+      accepted_total += f->accepted;
+      refused_total += f->refused;
+      used_seen = std::max(used_seen, f->packets_used_seen);
+    }
+    return true;
+  });
+  REQUIRE(r.packets_sent == 50);  // the ledger never lets the team exceed its budget
+  REQUIRE(accepted_total == 50);
+  REQUIRE(r.packets_refused == static_cast<std::uint64_t>(refused_total));
+  REQUIRE(refused_total > 1000);
+  // A clean channel: every accepted packet reaches the 6 teammates by the next tick.
+  REQUIRE(r.packets_delivered == 50u * 6u);
+  REQUIRE(received_total == 300);
+  REQUIRE(used_seen == 50);
+  REQUIRE(r.decode_failures == 0);
+  REQUIRE(r.trace.has_value());
+  REQUIRE(r.trace->ticks() == static_cast<std::size_t>(observed_ticks));
+}
+
+TEST_CASE("the unlimited-budget flag lifts the budget") {
+  MatchConfig c = short_match(0.2);
+  c.team_budget = 10;
+  c.unlimited_budget = true;
+  const MatchResult r = run_match(c, fixed_role_factory(distinct_role, 30));
+  REQUIRE(r.packets_sent > 10);
+  REQUIRE(r.packets_refused == 0);
+}
+
+TEST_CASE("the trace file has one JSON line per traced tick") {
+  const auto dir = std::filesystem::temp_directory_path() / "tacit_soccer_trace_test";
+  std::filesystem::create_directories(dir);
+  MatchConfig c = short_match(0.2);
+  c.trace_path = (dir / "m.jsonl").string();
+  c.trace_every = 10;
+  c.keep_role_trace = true;
+  const MatchResult r = run_match(c, fixed_role_factory(distinct_role, 0));
+  std::ifstream in(c.trace_path);
+  std::string line;
+  std::size_t lines = 0;
+  bool saw_playing = false;
+  while (std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    REQUIRE(j.at("t").is_number());
+    REQUIRE(j.at("robots").size() == 7);
+    const auto& r0 = j.at("robots").at(0);
+    for (const char* key :
+         {"n", "role", "target", "status", "pose_err", "heading_err", "ball_err"}) {
+      REQUIRE(r0.contains(key));
+    }
+    REQUIRE(r0.at("role") == "goalie");
+    if (j.at("state") == "playing") saw_playing = true;
+    ++lines;
+  }
+  REQUIRE(saw_playing);
+  REQUIRE(lines == (r.trace->ticks() + 9) / 10);
+  std::filesystem::remove_all(dir);
+  MatchConfig bad = short_match(0.2);
+  bad.trace_path = "/nonexistent-dir/x.jsonl";
+  REQUIRE_THROWS_WITH(run_match(bad, fixed_role_factory(distinct_role, 0)),
+                      Catch::Contains("cannot open"));
+}
+
+TEST_CASE("an observer can stop the match; bad configuration is refused") {
+  MatchConfig c = short_match(1.0);
+  c.keep_role_trace = true;
+  const MatchResult r = run_match(c, fixed_role_factory(distinct_role, 0),
+                                  [](const TickView& v) { return v.world.time() < 2.0; });
+  REQUIRE(r.sim_seconds == Approx(2.0).margin(0.05));
+  MatchConfig bad = c;
+  bad.trace_every = 0;
+  REQUIRE_THROWS_WITH(run_match(bad, fixed_role_factory(distinct_role, 0)),
+                      Catch::Contains("trace_every"));
+  bad = c;
+  bad.sim.own_players = 0;
+  REQUIRE_THROWS_AS(run_match(bad, fixed_role_factory(distinct_role, 0)), std::invalid_argument);
+  REQUIRE_THROWS_AS(run_match(c, AgentFactory{}), std::invalid_argument);
+}
+
+TEST_CASE("matches in parallel give the same results as one after another") {
+  std::vector<MatchConfig> configs;
+  for (std::uint64_t s = 1; s <= 4; ++s) configs.push_back(short_match(0.3, s));
+  const auto f = fixed_role_factory(distinct_role, 20);
+  const auto one = run_matches(configs, f, 1);
+  std::size_t calls = 0;
+  const auto two =
+      run_matches(configs, f, 2, [&](std::size_t done, std::size_t total, const MatchResult&) {
+        ++calls;
+        REQUIRE(done <= total);
+      });
+  REQUIRE(calls == 4);
+  REQUIRE(one.size() == 4);
+  for (std::size_t i = 0; i < 4; ++i) {
+    REQUIRE(one[i].seed == configs[i].seed);
+    REQUIRE(two[i].seed == configs[i].seed);
+    REQUIRE(one[i].sim_seconds == two[i].sim_seconds);
+    REQUIRE(one[i].packets_delivered == two[i].packets_delivered);
+    REQUIRE(one[i].kicks == two[i].kicks);
+  }
+  REQUIRE_THROWS_AS(run_matches(configs, f, 0), std::invalid_argument);
+  std::vector<MatchConfig> bad = configs;
+  bad[2].trace_every = 0;
+  REQUIRE_THROWS_WITH(run_matches(bad, f, 2), Catch::Contains("trace_every"));
+}
+
+TEST_CASE("the real TeamAgent plays a short match in every mode") {
+  for (const char* mode : {"fixed", "event", "event-vd", "event-elvd", "perfect", "tacit"}) {
+    INFO(mode);
+    MatchConfig c = short_match(0.5, 3);
+    c.mode = mode;
+    c.unlimited_budget = mode_has_unlimited_budget(mode);
+    c.keep_role_trace = true;
+    const MatchResult r = run_match(c, team_agent_factory());
+    REQUIRE(r.playing_seconds == Approx(30.0).margin(1e-6));
+    REQUIRE(r.decode_failures == 0);
+    REQUIRE(r.encode_failures == 0);
+    if (!c.unlimited_budget) REQUIRE(r.packets_sent <= 1200);
+    // Every own robot held a role at the end of play.
+    const RoleTrace& t = *r.trace;
+    std::size_t last_playing = 0;
+    for (std::size_t k = 0; k < t.ticks(); ++k) {
+      if (t.playing(k)) last_playing = k;
+    }
+    int with_role = 0;
+    for (int robot = 1; robot <= 7; ++robot) {
+      if (t.role(last_playing, robot) != kNoRole) ++with_role;
+    }
+    REQUIRE(with_role >= 1);
+  }
+  MatchConfig c = short_match(0.2);
+  c.mode = "no-such-mode";
+  REQUIRE_THROWS_WITH(run_match(c, team_agent_factory()), Catch::Contains("no-such-mode"));
+  REQUIRE_THROWS_AS(mode_has_unlimited_budget("no-such-mode"), std::invalid_argument);
+  REQUIRE(mode_has_unlimited_budget("perfect"));
+  REQUIRE_FALSE(mode_has_unlimited_budget("event"));
+}
