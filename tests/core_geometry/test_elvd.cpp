@@ -299,6 +299,26 @@ TEST_CASE("elvd: traced arcs are consistent on random asymmetric sites") {
   }
 }
 
+TEST_CASE("elvd: polyline points are at most about max_step apart") {
+  const Bounds field = test::spl_bounds();
+  for (double step : {0.05, 0.3}) {
+    CAPTURE(step);
+    ElvdOptions opt;
+    opt.max_step = step;
+    for (std::uint32_t seed = 400; seed < 405; ++seed) {
+      const auto sites = test::random_sites(seed, 8, field, 1.0, 0.2);
+      const Elvd e = elliptical_line_voronoi(sites, field, opt);
+      CHECK(e.complete);
+      for (const auto& pl : e.bisector_polylines) {
+        for (std::size_t i = 0; i + 1 < pl.points.size(); ++i) {
+          CHECK(distance(pl.points[i], pl.points[i + 1]) <= 1.3 * step + 1e-9);
+        }
+      }
+      check_invariants(e, sites, field);
+    }
+  }
+}
+
 TEST_CASE("elvd: invalid input throws std::invalid_argument") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();

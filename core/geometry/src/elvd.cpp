@@ -1017,7 +1017,7 @@ ArcResult Builder::trace(const End& e) {
         grow *= 2.0;
         h = h0 * grow;
       }
-      if (h < 1e-10 || h > std::max(4.0 * h0, 1e-3)) continue;
+      if (h < 1e-10 || h > std::min(std::max(4.0 * h0, 1e-3), opt_.max_step)) continue;
       q = p + t * h;
       if (!correct(q, a, b)) continue;
       const Vec2 chord = q - p;

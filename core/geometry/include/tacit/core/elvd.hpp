@@ -24,9 +24,12 @@ struct ElvdOptions {
   /// missed. Boundary nodes themselves are then refined to ~1e-12 m. > 0.
   double boundary_tolerance = 1e-4;
   /// Trace the bisectors: fills `edges` and `bisector_polylines`, and discovers nodes the seeds
-  /// missed by walking the diagram from every known node and boundary node.
+  /// missed by walking the diagram from every known node and boundary node. Without it only the
+  /// seeds (Newton from the generators' Delaunay triangles) give nodes: ~4x faster, but in stress
+  /// tests ~1 % of the nodes were missed (see docs/geometry.md).
   bool trace_bisectors = true;
-  /// Largest tracing step, i.e. the spacing of polyline points on smooth stretches. > 0.
+  /// Largest tracing step, i.e. the largest spacing of polyline points (steps are shorter near
+  /// nodes, sites and the bounds). > 0. For smooth pictures use e.g. 0.05.
   double max_step = 1.0;
   /// Budget in site-distance evaluations (protects against pathological input, e.g. a bisector
   /// running exactly along a side of the bounds). When exhausted, the result is returned with
@@ -74,9 +77,10 @@ struct Elvd {
 
 /// Computes the ELVD of `sites` clipped to `bounds`.
 ///
-/// Every reported node P satisfies: its listed sites agree on d(P, .) to 1e-7 m and no other site
-/// is nearer (both far inside the 1 mm accuracy asked of V). Sites with f == 0 or a zero dir are
-/// point sites (d = 2 x Euclidean), so with f == 0 everywhere the nodes equal point_voronoi()'s.
+/// Every reported node P satisfies: its listed sites agree on d(P, .) to 1e-6 m and no other site
+/// is nearer by more than 1e-7 m (both far inside the 1 mm accuracy asked of V). Sites with f == 0
+/// or a zero dir are point sites (d = 2 x Euclidean), so with f == 0 everywhere the nodes equal
+/// point_voronoi()'s.
 ///
 /// Degenerate input (documented, never throws): 0 or 1 site gives an empty diagram (no nodes, no
 /// boundary nodes). Sites whose two foci both coincide within 1e-6 m with an earlier site's are
@@ -86,7 +90,8 @@ struct Elvd {
 /// Preconditions: every site has finite at and dir, finite f >= 0, and both foci within
 /// kPointVoronoiMaxCoordinate (1000 m) of the origin in x and y; bounds finite with xmin < xmax,
 /// ymin < ymax; options positive. Violations throw std::invalid_argument naming the problem.
-/// Complexity: O(n log n) for the seeds plus O(n) per node validation and per tracing step.
+/// Complexity: O(n log n) for the seeds, O(k) per node validation and per tracing step (k sites
+/// near the point, found through a grid); no O(n^4) part.
 Elvd elliptical_line_voronoi(std::span<const AsymmetricSite> sites, const Bounds& bounds,
                              const ElvdOptions& options = {});
 
