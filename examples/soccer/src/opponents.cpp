@@ -58,9 +58,11 @@ void OpponentTeam::decide(const SoccerWorld& world, std::span<RobotCommand> out)
   if (world.game_state() != GameState::playing) return;
 
   auto upright = [&](int number) { return team[static_cast<std::size_t>(number - 1)].upright(); };
-  auto ball_dist = [&](int number) {
-    return distance(team[static_cast<std::size_t>(number - 1)].pose.position, ball);
-  };
+  std::array<double, kMaxPlayers> dist_to_ball{};
+  for (std::size_t i = 0; i < team.size(); ++i) {
+    dist_to_ball[i] = distance(team[i].pose.position, ball);
+  }
+  auto ball_dist = [&](int number) { return dist_to_ball[static_cast<std::size_t>(number - 1)]; };
 
   // Field players available for roles (player 1 is the keeper).
   order_.clear();

@@ -18,16 +18,20 @@ PerceptionModel::PerceptionModel(const SimParams& params, int number, std::uint6
   }
   landmarks_ = field_landmarks(params_.field);
   scan_phase_ = kTwoPi * (number - 1) / kMaxPlayers;
+  cos_half_fov_ = std::cos(params_.perception.camera_half_fov);
   frame_.balls.reserve(4);
   frame_.obstacles.reserve(2 * kMaxPlayers + 2);
   frame_.landmarks.reserve(landmarks_.size());
 }
 
 bool PerceptionModel::in_view(Vec2 relative, double range) const {
-  const double r = relative.norm();
-  if (r < params_.perception.min_range || r > range) return false;
-  return std::abs(normalize_angle(relative.angle() - head_yaw_)) <=
-         params_.perception.camera_half_fov;
+  // Cheap form of: min_range <= |rel| <= range and |angle(rel) - head_yaw| <= half_fov
+  // (dot product with the view axis instead of atan2; no trigonometry per object).
+  const double r2 = relative.squared_norm();
+  const double lo = params_.perception.min_range;
+  if (r2 < lo * lo || r2 > range * range) return false;
+  if (r2 == 0.0) return true;
+  return relative.x * head_cos_ + relative.y * head_sin_ >= cos_half_fov_ * std::sqrt(r2);
 }
 
 double PerceptionModel::detect_probability(double r, double range, double near, double far) const {
@@ -98,6 +102,8 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
     const double step = p.head_max_speed * dt;
     head_yaw_ += std::clamp(desired - head_yaw_, -step, step);
   }
+  head_cos_ = std::cos(head_yaw_);
+  head_sin_ = std::sin(head_yaw_);
 
   if (me.placements != last_placements_) {
     last_placements_ = me.placements;
@@ -107,8 +113,16 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
   }
   if (frame_.fallen || frame_.penalized) return frame_;
 
+  // Field -> robot frame with one sin/cos per frame.
+  const double hc = std::cos(me.pose.heading), hs = std::sin(me.pose.heading);
+  const Vec2 origin = me.pose.position;
+  auto to_local = [&](Vec2 q) {
+    const Vec2 d = q - origin;
+    return Vec2{hc * d.x + hs * d.y, -hs * d.x + hc * d.y};
+  };
+
   // Ball.
-  const Vec2 ball_rel = me.pose.to_local(world.ball().position);
+  const Vec2 ball_rel = to_local(world.ball().position);
   if (in_view(ball_rel, p.ball_range) &&
       rng_.uniform() < detect_probability(ball_rel.norm(), p.ball_range, p.ball_detect_near,
                                           p.ball_detect_far)) {
@@ -123,7 +137,7 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
   for (Side s : {Side::own, Side::opponent}) {
     for (const RobotBody& r : world.robots(s)) {
       if (!r.on_field() || (s == Side::own && r.number == number_)) continue;
-      const Vec2 rel = me.pose.to_local(r.pose.position);
+      const Vec2 rel = to_local(r.pose.position);
       if (!in_view(rel, p.obstacle_range)) continue;
       const double range = rel.norm();
       if (rng_.uniform() >= detect_probability(range, p.obstacle_range, p.obstacle_detect_near,
@@ -149,7 +163,7 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
 
   // Landmarks.
   for (const Landmark& l : landmarks_) {
-    const Vec2 rel = me.pose.to_local(l.position);
+    const Vec2 rel = to_local(l.position);
     const double range = l.kind == LandmarkKind::goal_post ? p.goal_post_range : p.landmark_range;
     if (!in_view(rel, range) || rng_.uniform() >= p.landmark_detect) continue;
     const Vec2 m = noisy(rel, p.landmark_range_noise_base, p.landmark_range_noise_per_metre,

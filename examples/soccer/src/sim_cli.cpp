@@ -54,9 +54,6 @@ int run_match_command(const MatchCommandOptions& o) {
     if (o.matches < 1) throw std::invalid_argument("--matches must be >= 1");
     std::set<std::string> unique(o.modes.begin(), o.modes.end());
     if (unique.size() != o.modes.size()) throw std::invalid_argument("--modes: a mode is repeated");
-    std::filesystem::create_directories(o.out_dir);
-    if (!o.trace_dir.empty()) std::filesystem::create_directories(o.trace_dir);
-
     std::vector<MatchConfig> configs;
     for (const std::string& mode : o.modes) {
       for (int k = 0; k < o.matches; ++k) {
@@ -72,6 +69,8 @@ int run_match_command(const MatchCommandOptions& o) {
         configs.push_back(std::move(c));
       }
     }
+    std::filesystem::create_directories(o.out_dir);
+    if (!o.trace_dir.empty()) std::filesystem::create_directories(o.trace_dir);
     std::cerr << "tacit-sim: " << configs.size() << " matches (" << o.modes.size() << " modes x "
               << o.matches << "), " << o.common.minutes << " min, budget " << o.common.budget
               << ", jobs " << o.jobs << "\n";
@@ -128,7 +127,7 @@ int run_snapshot_command(const SnapshotCommandOptions& o) {
     }
     MatchConfig c = base_config(o.common, o.mode, o.seed);
     std::optional<SnapshotScene> scene;
-    run_match(c, team_agent_factory(), [&](const TickView& v) {
+    run_match(c, team_agent_factory_for_pictures(), [&](const TickView& v) {
       if (v.world.time() + 1e-9 < o.at) return true;
       scene = v.agents[static_cast<std::size_t>(o.robot - 1)]->scene(c.sim.field);
       for (Side s : {Side::own, Side::opponent}) {

@@ -59,7 +59,7 @@ void field_lines(SvgWriter& svg, const FieldDimensions& f, const Mapper& m) {
 std::string snapshot_svg(const SnapshotScene& scene) {
   const FieldDimensions& f = scene.field;
   const double margin = f.border + 0.3;
-  const double title_h = 40.0, legend_h = 40.0;
+  const double title_h = 40.0, legend_h = 64.0;
   const double w = (f.length + 2 * margin) * kScale;
   const double h = (f.width + 2 * margin) * kScale + title_h + legend_h;
   SvgWriter svg(w, h);
@@ -145,7 +145,8 @@ std::string snapshot_svg(const SnapshotScene& scene) {
     const double s = 6;
     svg.line(p.x - s, p.y - s, p.x + s, p.y + s, R"(stroke="#ffef00" stroke-width="3")");
     svg.line(p.x - s, p.y + s, p.x + s, p.y - s, R"(stroke="#ffef00" stroke-width="3")");
-    svg.text(p.x + 8, p.y + 14, t.label, 11, "start", R"(fill="#ffef00")");
+    svg.text(p.x + 8, p.y + 14, t.label, 11, "start",
+             R"(fill="#ffef00" stroke="#204020" stroke-width="2.5" paint-order="stroke")");
   }
   svg.end_group();
 
@@ -161,7 +162,7 @@ std::string snapshot_svg(const SnapshotScene& scene) {
     svg.line(p.x, p.y, tip.x, tip.y, R"(stroke="black" stroke-width="3")");
     svg.text(p.x, p.y + 5, std::to_string(r.number), 13, "middle", R"(font-weight="bold")");
     svg.text(p.x, p.y - 0.15 * kScale - 6, r.label, 13, "middle",
-             R"(fill="white" stroke="black" stroke-width="0.4")");
+             R"(fill="black" stroke="white" stroke-width="3" paint-order="stroke")");
   }
   svg.end_group();
 
@@ -170,17 +171,22 @@ std::string snapshot_svg(const SnapshotScene& scene) {
     svg.circle(p.x, p.y, 0.07 * kScale, R"(fill="#ff8c00" stroke="black" stroke-width="1.5")");
   }
 
-  // Legend.
-  const double ly = h - legend_h / 2;
+  // Legend (wraps to a second row).
+  double ly = h - legend_h + 24;
   double lx = 20;
   auto entry = [&](const std::string& label, const std::string& shape_style, bool dot) {
+    const double wdt = 24 + 7.5 * static_cast<double>(label.size()) + 18;
+    if (lx + wdt > w - 10) {
+      lx = 20;
+      ly += 24;
+    }
     if (dot) {
       svg.circle(lx + 6, ly - 4, 6, shape_style);
     } else {
       svg.line(lx, ly - 4, lx + 18, ly - 4, shape_style);
     }
     svg.text(lx + 24, ly, label, 13, "start");
-    lx += 24 + 8.0 * static_cast<double>(label.size()) + 20;
+    lx += wdt;
   };
   entry("teammate", R"(fill="#f0f0f0" stroke="black")", true);
   entry("self", R"(fill="#ff5050" stroke="black")", true);

@@ -131,6 +131,12 @@ AgentFactory team_agent_factory() {
   return team_agent_factory(AgentParams{}, BudgetSharing::per_robot);
 }
 
+AgentFactory team_agent_factory_for_pictures() {
+  AgentParams params;
+  params.trace_bisectors = true;
+  return team_agent_factory(params, BudgetSharing::per_robot);
+}
+
 bool mode_has_unlimited_budget(const std::string& mode) {
   return traits_of(parse_mode(mode)).every_tick;
 }

@@ -327,9 +327,10 @@ void SoccerWorld::collide_robots(double h) {
         for (std::size_t ib = sb == sa ? ia + 1 : 0; ib < robots_[sb].size(); ++ib) {
           RobotBody& b = robots_[sb][ib];
           if (!b.on_field()) continue;
-          Vec2 d = b.pose.position - a.pose.position;
-          const double dist = d.norm();
-          if (dist >= min_d) continue;
+          const Vec2 d = b.pose.position - a.pose.position;
+          const double d2 = d.squared_norm();
+          if (d2 >= min_d * min_d) continue;
+          const double dist = std::sqrt(d2);
           const Vec2 n = dist > 1e-9 ? d / dist : Vec2{1.0, 0.0};
           const double overlap = min_d - dist;
           // Pushing is judged on the approach speed before the bodies are separated.
@@ -370,8 +371,9 @@ void SoccerWorld::move_ball(double h) {
     for (RobotBody& r : team) {
       if (!r.on_field()) continue;
       const Vec2 d = ball_.position - r.pose.position;
-      const double dist = d.norm();
-      if (dist >= contact) continue;
+      const double d2 = d.squared_norm();
+      if (d2 >= contact * contact) continue;
+      const double dist = std::sqrt(d2);
       const Vec2 n = dist > 1e-9 ? d / dist : Vec2::from_polar(1.0, r.pose.heading);
       ball_.position = r.pose.position + n * contact;
       const double vn = (ball_.velocity - r.velocity).dot(n);

@@ -68,6 +68,9 @@ class PerceptionModel {
   double last_time_ = 0.0;
   int last_placements_ = 0;
   double head_yaw_ = 0.0;
+  double head_cos_ = 1.0;
+  double head_sin_ = 0.0;
+  double cos_half_fov_ = 1.0;
   double scan_phase_ = 0.0;
 };
 

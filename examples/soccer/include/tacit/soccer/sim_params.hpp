@@ -44,7 +44,7 @@ struct KickParams {
 
 struct FallParams {
   double rate_per_min = 0.25;       ///< spontaneous falls per minute of walking
-  double contact_rate_per_s = 0.3;  ///< extra fall hazard per second of robot-robot contact
+  double contact_rate_per_s = 0.1;  ///< extra fall hazard per second of robot-robot contact
   double down_min = 5.0;            ///< s on the ground, drawn uniformly in [min, max]
   double down_max = 10.0;
   double getup_position_stddev = 0.05;  ///< m: pose displacement by falling and getting up

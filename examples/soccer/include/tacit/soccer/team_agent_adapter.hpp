@@ -17,6 +17,10 @@ namespace tacit::soccer {
 /// A factory of TeamAgents with default AgentParams and per-robot budget sharing.
 AgentFactory team_agent_factory();
 
+/// As team_agent_factory(), with the ELVD bisectors traced (AgentParams::trace_bisectors) so
+/// snapshot pictures can draw the ELVD edges; the assignment does not depend on it.
+AgentFactory team_agent_factory_for_pictures();
+
 /// A factory of TeamAgents. Each agent gets `params` with the field of the match filled in
 /// (local, coordination), the mode parsed from AgentSetup::mode (tacit::mode_from_string),
 /// `sharing` for the budget. The factory throws std::invalid_argument for an unknown mode and
