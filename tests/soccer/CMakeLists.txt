@@ -3,3 +3,23 @@
 foreach(t world perception behaviour opponents metrics report snapshot_svg match)
   tacit_add_test(test_soccer_${t} SOURCES test_${t}.cpp LIBS tacit_soccer LABELS soccer)
 endforeach()
+
+# tacit-sim end to end: a tiny experiment (2 modes x 2 matches, 12 s of play, 2 jobs) and a
+# snapshot; the result files must exist and parse (cmake -E cat fails on a missing file).
+set(_sim_out ${CMAKE_CURRENT_BINARY_DIR}/tacit_sim_smoke)
+add_test(NAME tacit_sim_match_smoke
+         COMMAND tacit-sim match --modes event,event-elvd --matches 2 --minutes 0.2 --jobs 2
+                 --seed 5 --out ${_sim_out} --trace ${_sim_out}/traces --trace-every 15)
+add_test(NAME tacit_sim_match_files
+         COMMAND ${CMAKE_COMMAND} -E cat ${_sim_out}/results.json ${_sim_out}/results.md
+                 ${_sim_out}/overlap.svg ${_sim_out}/traces/event-0.jsonl)
+add_test(NAME tacit_sim_snapshot_smoke
+         COMMAND tacit-sim snapshot --mode event-vd --seed 5 --at 10 --robot 2 --minutes 0.5
+                 --out ${_sim_out}/snapshot.svg)
+add_test(NAME tacit_sim_bad_mode COMMAND tacit-sim match --modes no-such-mode --matches 1
+                                         --out ${_sim_out}/bad)
+set_tests_properties(tacit_sim_match_smoke PROPERTIES FIXTURES_SETUP tacit_sim_files LABELS soccer)
+set_tests_properties(tacit_sim_match_files PROPERTIES FIXTURES_REQUIRED tacit_sim_files
+                     LABELS soccer)
+set_tests_properties(tacit_sim_snapshot_smoke PROPERTIES LABELS soccer)
+set_tests_properties(tacit_sim_bad_mode PROPERTIES WILL_FAIL TRUE LABELS soccer)
