@@ -1,0 +1,22 @@
+# services/tacitd: the per-robot daemon. tacit_daemon holds everything testable (config loader,
+# DaemonCore, logging, sd_notify, the run loop); tacitd is a thin main.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+
+add_library(tacit_daemon STATIC
+  src/agent_config.cpp
+  src/config.cpp
+  src/daemon_core.cpp
+  src/io.cpp
+  src/logging.cpp
+  src/notify.cpp
+  src/run.cpp
+  src/shaped_link.cpp)
+target_include_directories(tacit_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tacit_daemon
+  PUBLIC tacit_core_agent tacit_core_codec tacit_netem tacit_transport
+  PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::LIBSYSTEMD
+          tacit_warnings)
+
+add_executable(tacitd src/main.cpp)
+target_link_libraries(tacitd PRIVATE tacit_daemon CLI11::CLI11 tacit_warnings)

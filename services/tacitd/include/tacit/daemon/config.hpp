@@ -1,0 +1,99 @@
+#pragma once
+// tacitd's robot configuration (one YAML file per robot, docs/tacitd.md lists every key).
+// Loading is a pure function: text in, DaemonConfig out, or a ConfigError naming the file, the
+// line, the key and the reason. Nothing is started while a config is being loaded.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <memory>
+#include "tacit/core/coordination_mode.hpp"
+#include "tacit/core/pose2.hpp"
+
+#include "tacit/core/roles.hpp"
+#include "tacit/transport/transport.hpp"
+
+namespace tacit {
+
+// Defined in tacit/netem/profile.hpp. Only declared here: that header and core's team_agent.hpp
+// cannot be included in one translation unit (both define tacit::BudgetParams), so the daemon
+// keeps netem types and agent types in separate files.
+struct ShaperProfile;
+
+/// A config that cannot be used. what() = "<origin>:<line>:<column>: <key>: <reason>" (line and
+/// column 1-based; 0 when no position applies, e.g. a file that cannot be opened).
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string origin, int line, int column, std::string key, std::string reason);
+  const std::string& origin() const { return origin_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+  const std::string& key() const { return key_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string origin_;
+  int line_;
+  int column_;
+  std::string key_;
+  std::string reason_;
+};
+
+/// spdlog's level names accepted by `log_level` (trace debug info warn error critical off).
+const std::vector<std::string>& known_log_levels();
+
+/// Transport backends a daemon may use: the DDS ones of known_transport_backends() (inproc
+/// cannot cross processes).
+std::vector<std::string> daemon_transport_backends();
+
+struct DaemonConfig {
+  std::string origin;      ///< where it was read from (file path or given name)
+  std::uint16_t team = 0;  ///< team number, 0..255
+  int robot = 1;           ///< player number, 1..team_size
+  int team_size = 7;       ///< 1..20
+  std::string transport = "cyclonedds";
+  std::uint32_t domain = 0;                     ///< DDS domain id, 0..232
+  std::string interface_address = "127.0.0.1";  ///< IPv4 address DDS is confined to
+  std::string topic = "tacit_team";
+  /// Shaper profile file as resolved (relative paths are taken from the config's folder); empty:
+  /// the built-in SPL defaults (ShaperProfile{}).
+  std::string shaper_profile_path;
+  /// Loaded and validated from shaper_profile_path; never null after parsing (the built-in
+  /// defaults when no path is given).
+  std::shared_ptr<const ShaperProfile> shaper_profile;
+  CoordinationMode mode = CoordinationMode::event_elvd;
+  /// Field-role priority order of the attack context (a permutation of the six field roles);
+  /// empty: the coordinator's default.
+  std::vector<Role> roles;
+  double tick_rate = 30.0;            ///< Hz, (0, 1000]
+  std::string log_level = "info";     ///< one of known_log_levels()
+  double match_duration = 1200.0;     ///< s, (0, 1e6]
+  int team_budget = 1200;             ///< packets per team per match, 1..1000000
+  Pose2 initial_pose;                 ///< field frame (m, rad)
+  std::optional<std::uint64_t> seed;  ///< agent + shaper seed; default derived from team/robot
+  std::string stats_file;             ///< JSON statistics written on exit; empty: none
+
+  /// The seed actually used: `seed` or 1000·team + robot.
+  std::uint64_t effective_seed() const;
+};
+
+/// Parses a config from YAML text. `origin` names the source in errors (and is the base folder
+/// for a relative shaper_profile: its parent directory; "" or a name without '/' = current dir).
+/// Every key is checked: unknown keys, wrong types, out-of-range values, an unknown transport
+/// (the message lists the known ones), a missing required key (team, robot, transport) and an
+/// unreadable or invalid shaper profile throw ConfigError. Returns a fully validated config
+/// (to_agent_config() of it does not throw).
+DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string& origin);
+
+/// Reads `path` and parses it; ConfigError with line 0 if the file cannot be read.
+DaemonConfig load_daemon_config(const std::string& path);
+
+/// Throws std::invalid_argument if the TeamAgent would refuse this config (AgentConfig::validate
+/// of to_agent_config(), agent_config.hpp).
+void check_agent_config(const DaemonConfig& config);
+/// The DDS settings (backend, domain, interface; loopback-safe defaults otherwise).
+TransportConfig to_transport_config(const DaemonConfig& config);
+
+}  // namespace tacit

@@ -1,0 +1,68 @@
+#pragma once
+// One tick of the per-robot daemon, without any process concern (no signals, no sleeping, no
+// sd_notify): received team packets → decode → TeamAgent::on_event; perception → tick → role
+// output; event to send → encode → shaped channel → on_event_sent. The executable (main.cpp)
+// drives it on a monotonic clock; tests drive it with an inproc bus and a manual clock.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tacit/core/codec.hpp"
+#include "tacit/core/team_agent.hpp"
+#include "tacit/daemon/budget_view.hpp"
+#include "tacit/daemon/io.hpp"
+#include "tacit/transport/channel.hpp"
+
+namespace tacit {
+
+/// Cumulative counters of the daemon (the agent keeps its own, see TeamAgent::counters()).
+struct DaemonCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t packets_taken = 0;
+  std::uint64_t packets_other_team = 0;  ///< packets of another team on the topic: ignored
+  std::uint64_t events_decoded = 0;      ///< handed to TeamAgent::on_event
+  std::map<std::string, std::uint64_t> decode_rejects;   ///< by to_string(DecodeStatus)
+  std::uint64_t encode_errors = 0;                       ///< encode_event threw (event not sent)
+  std::uint64_t events_published = 0;                    ///< publish returned ok
+  std::map<std::string, std::uint64_t> publish_refused;  ///< by to_string(TransportStatus)
+  std::set<int> heard_from;                              ///< robot ids of decoded events
+};
+
+class DaemonCore {
+ public:
+  /// `channel`, `budget`, `source` and `sink` are not owned and must outlive the core. `team` is
+  /// the own team number (packets of other teams are ignored). Throws std::invalid_argument if the
+  /// agent config is invalid.
+  DaemonCore(const AgentConfig& agent_config, std::uint64_t seed, Channel& channel,
+             const BudgetView& budget, PerceptionSource& source, OutputSink& sink);
+
+  /// One tick at match time `now` (s, non-decreasing) in `game_state`. Never throws for bad
+  /// network input (it is counted); returns the agent's output.
+  AgentOutput step(double now, GameState game_state = GameState::playing);
+
+  /// Status for sd_notify / the status sink.
+  DaemonStatus status(double now) const;
+
+  const DaemonCounters& counters() const { return counters_; }
+  const TeamAgent& agent() const { return agent_; }
+  RoleId role() const { return role_; }
+
+ private:
+  void receive();
+  void send(const TeamEvent& event, double now);
+
+  TeamAgent agent_;
+  Channel& channel_;
+  const BudgetView& budget_;
+  PerceptionSource& source_;
+  OutputSink& sink_;
+  std::uint16_t team_;
+  DaemonCounters counters_;
+  std::vector<ReceivedPacket> inbox_;
+  RoleId role_ = kNoRole;
+};
+
+}  // namespace tacit

@@ -1,0 +1,48 @@
+#pragma once
+// The daemon's team link: the transport (one DDS participant) and the team channel wrapped in
+// the netem shaper. Opaque on purpose: netem's headers cannot share a translation unit with
+// core's team_agent.hpp (see config.hpp), so only this file's source includes them.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tacit/daemon/budget_view.hpp"
+#include "tacit/daemon/config.hpp"
+#include "tacit/transport/channel.hpp"
+#include "tacit/transport/transport.hpp"
+
+namespace tacit {
+
+class ShapedLink final : public BudgetView {
+ public:
+  /// Creates the transport named by config.transport (or the inproc backend when
+  /// context.inproc_bus is set: tests) and opens config.topic with team and robot id, shaped by
+  /// config.shaper_profile and seeded with config.effective_seed(). context.clock is required.
+  /// Throws TransportError (the vendor or the backend refused) or std::runtime_error (profile).
+  ShapedLink(const DaemonConfig& config, const TransportContext& context);
+  ~ShapedLink() override;
+  ShapedLink(const ShapedLink&) = delete;
+  ShapedLink& operator=(const ShapedLink&) = delete;
+
+  /// The shaped team channel.
+  Channel& channel();
+  /// Budget packets counted by the shaper (own sends + heard teammates).
+  std::uint64_t used() const override;
+  /// What is left of the profile's budget (huge when the budget is disabled).
+  std::uint64_t remaining() const override;
+  /// Live reload (SIGHUP). Throws std::runtime_error (ShaperProfileError) and keeps the old
+  /// profile when `profile` is invalid.
+  void set_profile(const ShaperProfile& profile);
+  /// The shaper's counters by name (counters_as_list).
+  std::vector<std::pair<std::string, std::uint64_t>> shaper_counters() const;
+  /// Closes the channel (idempotent).
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tacit

@@ -1,0 +1,271 @@
+#include "tacit/daemon/run.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "tacit/daemon/agent_config.hpp"
+#include "tacit/daemon/logging.hpp"
+#include "tacit/daemon/notify.hpp"
+#include "tacit/daemon/shaped_link.hpp"
+
+namespace tacit {
+namespace {
+
+sigset_t daemon_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+/// Owns a signalfd for the daemon's signals.
+class SignalFd {
+ public:
+  SignalFd() {
+    const sigset_t set = daemon_signals();
+    fd_ = signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC);
+    if (fd_ < 0) throw std::runtime_error(std::string("signalfd: ") + std::strerror(errno));
+  }
+  ~SignalFd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  SignalFd(const SignalFd&) = delete;
+  SignalFd& operator=(const SignalFd&) = delete;
+  int fd() const { return fd_; }
+  /// Next pending signal number, 0 if none.
+  int next() {
+    signalfd_siginfo info{};
+    const ssize_t n = ::read(fd_, &info, sizeof info);
+    return n == static_cast<ssize_t>(sizeof info) ? static_cast<int>(info.ssi_signo) : 0;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+std::string status_line(const DaemonStatus& s) {
+  return "role " + role_name(s.role) + ", budget left " + std::to_string(s.budget_remaining) +
+         ", sent " + std::to_string(s.events_sent) + ", heard " +
+         std::to_string(s.events_received) + ", peers " + std::to_string(s.matched_peers);
+}
+
+nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
+                          const ShapedLink& link, const RunCounters& run, double now,
+                          const std::string& shaper_path) {
+  const DaemonCounters& c = core.counters();
+  const AgentCounters& a = core.agent().counters();
+  nlohmann::json j;
+  j["team"] = config.team;
+  j["robot"] = config.robot;
+  j["transport"] = config.transport;
+  j["domain"] = config.domain;
+  j["mode"] = std::string(to_string(config.mode));
+  j["match_time"] = now;
+  j["role"] = role_name(core.role());
+  j["ticks"] = c.ticks;
+  j["packets_taken"] = c.packets_taken;
+  j["packets_other_team"] = c.packets_other_team;
+  j["events_decoded"] = c.events_decoded;
+  j["decode_rejects"] = c.decode_rejects;
+  j["encode_errors"] = c.encode_errors;
+  j["events_published"] = c.events_published;
+  j["publish_refused"] = c.publish_refused;
+  j["heard_from"] = std::vector<int>(c.heard_from.begin(), c.heard_from.end());
+  j["agent"] = {{"events_received", a.events_received},
+                {"events_applied", a.events_applied},
+                {"events_stale", a.events_stale},
+                {"events_invalid", a.events_invalid},
+                {"sends_wanted", a.sends_wanted},
+                {"sends_held_by_budget", a.sends_held_by_budget},
+                {"sends_accepted", a.sends_accepted},
+                {"sends_refused", a.sends_refused},
+                {"coordination_errors", a.coordination_errors}};
+  nlohmann::json shaper;
+  for (const auto& [name, value] : link.shaper_counters()) shaper[name] = value;
+  j["shaper"] = shaper;
+  j["shaper_profile"] = shaper_path;
+  j["budget_used"] = link.used();
+  j["budget_remaining"] = link.remaining();
+  j["reloads"] = run.reloads;
+  j["reload_errors"] = run.reload_errors;
+  j["watchdog_pings"] = run.watchdog_pings;
+  j["late_ticks"] = run.late_ticks;
+  return j;
+}
+
+/// Writes `j` to `path` atomically (temporary file + rename). Returns false on failure.
+bool write_stats(const std::string& path, const nlohmann::json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) return false;
+    out << j.dump(2) << "\n";
+    if (!out) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  return !ec;
+}
+
+}  // namespace
+
+bool block_daemon_signals() {
+  const sigset_t set = daemon_signals();
+  return sigprocmask(SIG_BLOCK, &set, nullptr) == 0;
+}
+
+int run_daemon(const DaemonConfig& config, const RunOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const std::string stats_file =
+      options.stats_file.empty() ? config.stats_file : options.stats_file;
+  const Notifier notifier;
+  std::unique_ptr<SignalFd> signals;
+  SteadyClock clock;
+  std::unique_ptr<ShapedLink> link;
+  try {
+    signals = std::make_unique<SignalFd>();
+    link = std::make_unique<ShapedLink>(config, TransportContext{&clock, nullptr});
+  } catch (const std::exception& e) {
+    spdlog::error("cannot start: {}", e.what());
+    return kExitRuntimeError;
+  }
+
+  StaticPoseSource source(config.initial_pose);
+  LogRoleSink sink;
+  std::unique_ptr<DaemonCore> core;
+  try {
+    core = std::make_unique<DaemonCore>(to_agent_config(config), config.effective_seed(),
+                                        link->channel(), *link, source, sink);
+  } catch (const std::exception& e) {
+    spdlog::error("cannot start the agent: {}", e.what());
+    return kExitRuntimeError;
+  }
+
+  std::string shaper_path =
+      config.shaper_profile_path.empty() ? "<built-in SPL defaults>" : config.shaper_profile_path;
+  spdlog::info(
+      "started: team {} robot {}/{} transport {} domain {} interface {} mode {} at {} Hz, "
+      "shaper {}",
+      config.team, config.robot, config.team_size, config.transport, config.domain,
+      config.interface_address, to_string(config.mode), config.tick_rate, shaper_path);
+  notifier.ready();
+  if (notifier.watchdog_period())
+    spdlog::info("watchdog: ping every {} ms", notifier.watchdog_period()->count() / 1000);
+
+  RunCounters run;
+  const auto start = Clock::now();
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / config.tick_rate));
+  const auto wd_period = notifier.watchdog_period()
+                             ? std::optional<Clock::duration>(*notifier.watchdog_period())
+                             : std::nullopt;
+  auto next_tick = start;
+  auto next_watchdog = start;
+  auto next_status = start;
+  double match_time = 0.0;
+  int exit_code = kExitOk;
+  bool running = true;
+
+  while (running) {
+    auto now = Clock::now();
+    if (now >= next_tick) {
+      match_time = std::chrono::duration<double>(now - start).count();
+      try {
+        core->step(match_time);
+      } catch (const std::exception& e) {
+        spdlog::critical("tick failed: {}", e.what());
+        exit_code = kExitRuntimeError;
+        break;
+      }
+      next_tick += period;
+      if (next_tick + period < now) {
+        ++run.late_ticks;
+        next_tick = now + period;
+      }
+    }
+    now = Clock::now();
+    if (wd_period && now >= next_watchdog) {
+      if (notifier.watchdog()) ++run.watchdog_pings;
+      next_watchdog = now + *wd_period;
+    }
+    if (now >= next_status) {
+      const DaemonStatus s = core->status(match_time);
+      sink.publish_status(s);
+      notifier.status(status_line(s));
+      next_status = now + std::chrono::seconds(1);
+    }
+    auto wake = next_tick;
+    if (wd_period && next_watchdog < wake) wake = next_watchdog;
+    if (next_status < wake) wake = next_status;
+    const auto wait = wake - Clock::now();
+    const auto ns = std::max<std::int64_t>(
+        0, std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count());
+    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+    pollfd pfd{signals->fd(), POLLIN, 0};
+    const int rc = ppoll(&pfd, 1, &ts, nullptr);
+    if (rc < 0 && errno != EINTR) {
+      spdlog::critical("ppoll failed: {}", std::strerror(errno));
+      exit_code = kExitRuntimeError;
+      break;
+    }
+    if (rc <= 0) continue;
+    for (int sig = signals->next(); sig != 0; sig = signals->next()) {
+      if (sig == SIGTERM || sig == SIGINT) {
+        spdlog::info("{}: stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+        running = false;
+      } else if (sig == SIGHUP) {
+        notifier.reloading();
+        try {
+          const DaemonConfig fresh = load_daemon_config(options.config_path);
+          link->set_profile(*fresh.shaper_profile);
+          set_daemon_log_level(fresh.log_level);
+          shaper_path = fresh.shaper_profile_path.empty() ? "<built-in SPL defaults>"
+                                                          : fresh.shaper_profile_path;
+          ++run.reloads;
+          spdlog::info("SIGHUP: reloaded shaper profile {} and log level {} (reload {})",
+                       shaper_path, fresh.log_level, run.reloads);
+          if (fresh.robot != config.robot || fresh.team != config.team ||
+              fresh.transport != config.transport || fresh.domain != config.domain ||
+              fresh.mode != config.mode)
+            spdlog::warn(
+                "SIGHUP: identity, transport and mode changes need a restart; kept "
+                "the running ones");
+        } catch (const std::exception& e) {
+          ++run.reload_errors;
+          spdlog::error("SIGHUP: reload failed, keeping the old settings ({} errors): {}",
+                        run.reload_errors, e.what());
+        }
+        notifier.reloaded();
+      }
+    }
+  }
+
+  notifier.stopping();
+  link->close();
+  spdlog::info("stopped at t={:.2f}: {} ticks, sent {}, heard {} from {} robots, role {}",
+               match_time, core->counters().ticks, core->counters().events_published,
+               core->counters().events_decoded, core->counters().heard_from.size(),
+               role_name(core->role()));
+  if (!stats_file.empty()) {
+    if (!write_stats(stats_file, stats_json(config, *core, *link, run, match_time, shaper_path)))
+      spdlog::error("cannot write the statistics file {}", stats_file);
+  }
+  core.reset();
+  link.reset();
+  return exit_code;
+}
+
+}  // namespace tacit
