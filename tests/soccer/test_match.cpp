@@ -34,6 +34,8 @@ TEST_CASE("a match is deterministic from its seed") {
   const MatchResult a = run_match(c, f);
   const MatchResult b = run_match(c, f);
   REQUIRE(a.playing_seconds == Approx(60.0).margin(1e-6));
+  // The runner's trace and the world agree on what was playing time.
+  REQUIRE(a.roles.playing_seconds == Approx(a.playing_seconds).margin(1e-9));
   REQUIRE(a.sim_seconds == b.sim_seconds);
   REQUIRE(a.packets_sent == b.packets_sent);
   REQUIRE(a.packets_delivered == b.packets_delivered);

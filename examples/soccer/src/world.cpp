@@ -464,16 +464,9 @@ void SoccerWorld::step(std::span<const RobotCommand> own, std::span<const RobotC
   if (state_ == GameState::finished) return;
   const double dt = params_.dt();
 
-  // Referee timing.
-  if (state_ == GameState::ready &&
-      (everyone_placed() || time_ - state_since_ >= params_.game.ready_max_s)) {
-    place_stragglers();
-    ball_.position = {};
-    ball_.velocity = {};
-    enter_state(GameState::set);
-  } else if (state_ == GameState::set && time_ - state_since_ >= params_.game.set_s) {
-    enter_state(GameState::playing);
-  }
+  // The state at the start of the step holds for the whole step (what the runner recorded).
+  const GameState at_start = state_;
+  const bool was_playing = at_start == GameState::playing;
 
   update_statuses();
   for (auto& team : robots_) {
@@ -500,7 +493,6 @@ void SoccerWorld::step(std::span<const RobotCommand> own, std::span<const RobotC
   }
   apply_hazards(dt);
 
-  const bool was_playing = state_ == GameState::playing;
   // Times are tick counts times dt (no drift from summing dt).
   ++ticks_;
   time_ = static_cast<double>(ticks_) * dt;
@@ -521,6 +513,18 @@ void SoccerWorld::step(std::span<const RobotCommand> own, std::span<const RobotC
         enter_state(GameState::finished);
       }
     }
+  }
+
+  // Referee timing, deciding the state of the next step (not in a step that changed it).
+  if (state_ != at_start) return;
+  if (state_ == GameState::ready &&
+      (everyone_placed() || time_ - state_since_ >= params_.game.ready_max_s - 1e-9)) {
+    place_stragglers();
+    ball_.position = {};
+    ball_.velocity = {};
+    enter_state(GameState::set);
+  } else if (state_ == GameState::set && time_ - state_since_ >= params_.game.set_s - 1e-9) {
+    enter_state(GameState::playing);
   }
 }
 

@@ -121,8 +121,11 @@ class SoccerWorld {
   SoccerWorld(const SimParams& params, std::uint64_t seed);
 
   /// Advances one tick. `own` / `opponent` hold one command per robot, index = number - 1; a
-  /// span of the wrong size throws std::invalid_argument. Commands of robots that cannot act
-  /// (fallen, kicking, penalized, or not in ready/playing) are ignored.
+  /// span of the wrong size or a non-finite command throws std::invalid_argument. Commands of
+  /// robots that cannot act (fallen, kicking, penalized, or not in ready/playing) are ignored.
+  /// The game state read before step() is the state of the whole step: a step that starts in
+  /// playing counts as playing time even if a goal ends it; ready -> set -> playing transitions
+  /// happen at the end of a step.
   void step(std::span<const RobotCommand> own, std::span<const RobotCommand> opponent);
 
   const SimParams& params() const { return params_; }
