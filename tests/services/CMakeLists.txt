@@ -8,3 +8,8 @@ endforeach()
 # In-process: the JSON form of a TeamEvent.
 tacit_add_test(test_cli_event_json SOURCES test_cli_event_json.cpp
                LIBS tacit_cli_solve tacit_core_codec)
+# tacitd (services/tacitd): config loader and DaemonCore in-process; the binary as child processes.
+if(TARGET tacit_daemon)
+  tacit_add_test(test_tacitd_config SOURCES test_tacitd_config.cpp LIBS tacit_daemon)
+  target_compile_definitions(test_tacitd_config PRIVATE TACIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
