@@ -103,6 +103,10 @@ TEST_CASE("results.json has exactly the documented schema and parses back") {
   REQUIRE(modes.at("event").at("roles").at("striker").at("overlap_s_per_min").get<double>() ==
           Approx(2.0));
   REQUIRE(modes.at("event-elvd").at("packets_per_team").at("max") == 1000);
+  // Order as written: modes as given, keys as in the schema.
+  REQUIRE(text.find("\"event\"") < text.find("\"event-elvd\""));
+  REQUIRE(text.find("\"matches\"") < text.find("\"goals_against\""));
+  REQUIRE(text.find("\"striker\"") < text.find("\"goalie\""));
   std::vector<ModeSummary> dup = {s[0], s[0]};
   REQUIRE_THROWS_AS(results_json(config, dup), std::invalid_argument);
 }

@@ -66,27 +66,37 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   return s;
 }
 
-nlohmann::json results_json(const nlohmann::json& config, std::span<const ModeSummary> modes) {
-  nlohmann::json doc;
-  doc["config"] = config;
-  nlohmann::json m = nlohmann::json::object();
+nlohmann::ordered_json results_json(const nlohmann::json& config,
+                                    std::span<const ModeSummary> modes) {
+  using ojson = nlohmann::ordered_json;
+  ojson doc;
+  doc["config"] = ojson::parse(config.dump());
+  ojson m = ojson::object();
   std::set<std::string> seen;
   for (const ModeSummary& s : modes) {
     if (!seen.insert(s.mode).second) {
       throw std::invalid_argument("results_json: mode '" + s.mode + "' appears twice");
     }
-    nlohmann::json roles = nlohmann::json::object();
+    ojson roles = ojson::object();
     for (Role r : report_roles()) {
       const MeanCi& c = s.overlap[static_cast<std::size_t>(r)];
-      roles[std::string(tacit::to_string(r))] = {{"overlap_s_per_min", c.mean}, {"ci95", c.ci95}};
+      ojson entry;
+      entry["overlap_s_per_min"] = c.mean;
+      entry["ci95"] = c.ci95;
+      roles[std::string(tacit::to_string(r))] = entry;
     }
-    m[s.mode] = {{"matches", s.matches},
-                 {"roles", roles},
-                 {"overlap_total_s_per_min", s.overlap_total.mean},
-                 {"packets_per_team", {{"mean", s.packets_mean}, {"max", s.packets_max}}},
-                 {"agreement", s.agreement},
-                 {"goals_for", s.goals_for},
-                 {"goals_against", s.goals_against}};
+    ojson packets;
+    packets["mean"] = s.packets_mean;
+    packets["max"] = s.packets_max;
+    ojson mode;
+    mode["matches"] = s.matches;
+    mode["roles"] = roles;
+    mode["overlap_total_s_per_min"] = s.overlap_total.mean;
+    mode["packets_per_team"] = packets;
+    mode["agreement"] = s.agreement;
+    mode["goals_for"] = s.goals_for;
+    mode["goals_against"] = s.goals_against;
+    m[s.mode] = mode;
   }
   doc["modes"] = m;
   return doc;

@@ -55,9 +55,11 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
 /// Roles in report order: the six field roles in priority order, then the goalie.
 const std::array<Role, kRoleCount>& report_roles();
 
-/// The results.json document (schema in the file comment). Modes keep the given order.
-/// Throws std::invalid_argument if two summaries have the same mode name.
-nlohmann::json results_json(const nlohmann::json& config, std::span<const ModeSummary> modes);
+/// The results.json document (schema in the file comment). Keys keep the order of the schema
+/// and modes the given order (ordered_json). Throws std::invalid_argument if two summaries have
+/// the same mode name.
+nlohmann::ordered_json results_json(const nlohmann::json& config,
+                                    std::span<const ModeSummary> modes);
 
 /// The results.md document.
 std::string results_markdown(std::span<const ModeSummary> modes, const std::string& title);
