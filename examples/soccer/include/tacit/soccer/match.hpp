@@ -138,8 +138,9 @@ struct TickView {
 using TickObserver = std::function<bool(const TickView&)>;
 
 /// Runs one match. Throws std::invalid_argument / ShaperProfileError / TransportError on bad
-/// configuration, std::runtime_error if the trace file cannot be written; whatever the agent
-/// factory throws. Never throws once the match runs, except for trace I/O errors.
+/// configuration, std::runtime_error if the trace file cannot be opened or written, and
+/// whatever the agent factory or an agent throws (the simulator itself does not throw once the
+/// match runs).
 MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
                       const TickObserver& observer = {});
 
