@@ -1,13 +1,88 @@
 // tacit-bench: benchmarks of tacit, one subcommand per area (see docs/performance.md).
+// All command-line wiring lives in this file, the only one that includes CLI11 (a CLI11
+// translation unit costs 10-20 s to compile here); the areas' code is in bench/<area>/.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "transport/transport_bench.hpp"
+
+namespace {
+
+/// Path of this executable (the transport benchmark spawns itself as the pong).
+std::string self_executable() {
+  char self[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) throw std::runtime_error("cannot find my own executable (/proc/self/exe)");
+  self[n] = '\0';
+  return self;
+}
+
+/// `transport` and the hidden `transport-pong`; `exit_code` receives the result of the one run.
+void add_transport_commands(CLI::App& app, int& exit_code) {
+  using namespace tacit::bench;
+  auto opts = std::make_shared<TransportBenchOptions>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "transport", "round trips of 128-byte samples to a pong process over a real transport");
+  const std::vector<std::string> backends{"cyclonedds", "fastdds", "inproc"};
+  cmd->add_option("--transport", opts->transport, "this process's backend")
+      ->check(CLI::IsMember(backends));
+  cmd->add_option("--peer-transport", opts->peer_transport, "the pong's backend (default: same)")
+      ->check(CLI::IsMember(backends));
+  cmd->add_option("--shaper", opts->shaper,
+                  "netem shaper profile (YAML) for a second, shaped path in the same run");
+  cmd->add_option("--samples", opts->samples, "measured round trips per path");
+  cmd->add_option("--warmup", opts->warmup, "unmeasured round trips per path first");
+  cmd->add_option("--blocks", opts->blocks, "the paths alternate in this many blocks");
+  cmd->add_option("--window", opts->window, "samples in flight in the throughput phase");
+  cmd->add_option("--size", opts->size, "payload bytes (max 128)");
+  cmd->add_option("--domain", opts->domain, "DDS domain id");
+  cmd->add_option("--seed", opts->seed, "shaper seed");
+  cmd->add_option("--timeout-ms", opts->timeout_ms, "a slower round trip counts as lost");
+  cmd->add_flag("--json", *json, "print JSON instead of the table");
+  cmd->callback([opts, json, &exit_code] {
+    try {
+      const auto report = run_transport_bench(*opts, self_executable());
+      std::fputs((*json ? report_json(report).dump(2) + "\n" : format_report(report)).c_str(),
+                 stdout);
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tacit-bench transport: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+
+  auto pong_transport = std::make_shared<std::string>("cyclonedds");
+  auto pong_domain = std::make_shared<std::uint32_t>(201);
+  auto pong_topics = std::make_shared<std::vector<std::string>>();
+  CLI::App* pong = app.add_subcommand("transport-pong", "");
+  pong->group("");  // hidden: spawned by `transport`
+  pong->add_option("--transport", *pong_transport)->check(CLI::IsMember(backends));
+  pong->add_option("--domain", *pong_domain);
+  pong->add_option("--topic", *pong_topics)->required();
+  pong->callback([pong_transport, pong_domain, pong_topics, &exit_code] {
+    try {
+      exit_code = run_transport_pong(*pong_transport, *pong_domain, *pong_topics);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tacit-bench transport-pong: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tacit-bench: benchmarks (results are ratios against a baseline of the same run)"};
   app.require_subcommand(1);
   int exit_code = 0;
-  tacit::bench::add_transport_commands(app, exit_code);
+  add_transport_commands(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

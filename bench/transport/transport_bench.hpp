@@ -3,7 +3,6 @@
 // spawned peer process (pong, the hidden `tacit-bench transport-pong` mode) over a real
 // transport on loopback; with --shaper also through the netem shaper in the same run, so that
 // its own cost is a ratio against the unshaped path measured under the same machine noise.
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -77,9 +76,5 @@ int run_transport_pong(const std::string& transport, std::uint32_t domain,
 
 std::string format_report(const TransportBenchReport& report);
 nlohmann::json report_json(const TransportBenchReport& report);
-
-/// Adds the `transport` and hidden `transport-pong` subcommands to `app`; `exit_code` receives
-/// the result of the one that ran.
-void add_transport_commands(CLI::App& app, int& exit_code);
 
 }  // namespace tacit::bench

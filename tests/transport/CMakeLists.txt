@@ -18,7 +18,7 @@ endif()
 
 add_executable(tacit-transport-peer peer/transport_peer.cpp)
 target_include_directories(tacit-transport-peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(tacit-transport-peer PRIVATE tacit_transport CLI11::CLI11
+target_link_libraries(tacit-transport-peer PRIVATE tacit_transport
                       nlohmann_json::nlohmann_json tacit_warnings)
 
 set(_tacit_dds_test_defs

@@ -1,28 +1,30 @@
 // tacit-transport-peer: one channel in its own process, for the multi-process transport tests.
+// Usage: tacit-transport-peer '<json>' with the members of Options below as keys, e.g.
+//   tacit-transport-peer '{"transport":"fastdds","domain":140,"mode":"echo","sender":2}'
+// (a JSON argument rather than flags keeps CLI11, 10-20 s per TU, out of this test helper).
 // Output (stdout, one line each, flushed): "PEER READY", "PEER MATCHED <n>", "PEER SENT <n>",
 // "PEER HEARD_ALL", "PEER RESULT <json>", or "PEER ERROR <message>" (exit status 2).
 // A closed stdin means "stop".
 //
 // Modes:
 //   echo  republish every packet from another sender (publish_packet: our team/sender, their
-//         sequence, send stamp, flags and payload) until stdin closes or --timeout-ms passes.
-//   send  wait for --expect-peers matched peers (and with --wait-go for a line "GO" on stdin),
-//         publish --count pattern packets (tacit::test::pattern_payload) every --interval-us,
+//         sequence, send stamp, flags and payload) until stdin closes or timeout_ms passes.
+//   send  wait for expect_peers matched peers (and with wait_go for a line "GO" on stdin),
+//         publish count pattern packets (tacit::test::pattern_payload) every interval_us,
 //         print "PEER SENT <n>", then linger until stdin closes (reliable repairs go on).
-//   count wait for peers, then receive until --count packets arrived (or timeout), checking each
+//   count wait for peers, then receive until count packets arrived (or timeout), checking each
 //         payload against the pattern of its sender and sequence.
-//   mesh  publish a pattern packet every --interval-us; print HEARD_ALL once packets from
-//         --expect-peers distinct senders arrived; run until stdin closes or timeout.
+//   mesh  publish a pattern packet every interval_us; print HEARD_ALL once packets from
+//         expect_peers distinct senders arrived; run until stdin closes or timeout.
 #include <poll.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -218,32 +220,47 @@ int run(const Options& o) {
   return 0;
 }
 
+/// Options from the JSON argument; unknown keys and wrong types are errors.
+Options parse_options(const std::string& text) {
+  const auto j = nlohmann::json::parse(text);
+  if (!j.is_object()) throw std::invalid_argument("the argument must be a JSON object");
+  const std::set<std::string> known{"transport",    "domain",      "topic",     "team",
+                                    "sender",       "mode",        "reliable",  "no_multicast",
+                                    "wait_go",      "vendor_xml",  "count",     "size",
+                                    "expect_peers", "interval_us", "timeout_ms"};
+  for (const auto& [key, value] : j.items())
+    if (!known.count(key)) throw std::invalid_argument("unknown option '" + key + "'");
+  Options o;
+  o.transport = j.value("transport", o.transport);
+  o.domain = j.value("domain", o.domain);
+  o.topic = j.value("topic", o.topic);
+  o.team = j.value("team", o.team);
+  o.sender = j.value("sender", o.sender);
+  o.mode = j.value("mode", o.mode);
+  o.reliable = j.value("reliable", o.reliable);
+  o.no_multicast = j.value("no_multicast", o.no_multicast);
+  o.wait_go = j.value("wait_go", o.wait_go);
+  o.vendor_xml = j.value("vendor_xml", o.vendor_xml);
+  o.count = j.value("count", o.count);
+  o.size = j.value("size", o.size);
+  o.expect_peers = j.value("expect_peers", o.expect_peers);
+  o.interval_us = j.value("interval_us", o.interval_us);
+  o.timeout_ms = j.value("timeout_ms", o.timeout_ms);
+  if (o.size > tacit::kMaxTeamPayload) throw std::invalid_argument("size over 128");
+  const std::set<std::string> modes{"echo", "send", "count", "mesh"};
+  if (!modes.count(o.mode)) throw std::invalid_argument("unknown mode '" + o.mode + "'");
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  Options o;
-  CLI::App app{"tacit-transport-peer: one transport channel in its own process (tests)"};
-  app.add_option("--transport", o.transport, "cyclonedds | fastdds");
-  app.add_option("--domain", o.domain, "DDS domain id");
-  app.add_option("--topic", o.topic);
-  app.add_option("--team", o.team);
-  app.add_option("--sender", o.sender);
-  app.add_option("--mode", o.mode, "echo | send | count | mesh")
-      ->check(CLI::IsMember({"echo", "send", "count", "mesh"}));
-  app.add_flag("--reliable", o.reliable, "reliable QoS (default best-effort)");
-  app.add_flag("--no-multicast", o.no_multicast, "unicast discovery only");
-  app.add_flag("--wait-go", o.wait_go, "send: after MATCHED, wait for a line GO on stdin");
-  app.add_option("--vendor-xml", o.vendor_xml, "vendor XML file");
-  app.add_option("--count", o.count, "packets to send / to receive");
-  app.add_option("--size", o.size, "maximum payload size")->check(CLI::Range(0, 128));
-  app.add_option("--expect-peers", o.expect_peers,
-                 "matched peers (send, count) or distinct "
-                 "senders heard (mesh) to wait for");
-  app.add_option("--interval-us", o.interval_us, "pause between sends");
-  app.add_option("--timeout-ms", o.timeout_ms, "hard limit on the run");
-  CLI11_PARSE(app, argc, argv);
+  if (argc != 2) {
+    std::fputs("usage: tacit-transport-peer '<json options>' (see the source's header)\n", stderr);
+    return 2;
+  }
   try {
-    return run(o);
+    return run(parse_options(argv[1]));
   } catch (const std::exception& e) {
     say(std::string("ERROR ") + e.what());
     return 2;

@@ -31,35 +31,21 @@ struct PeerArgs {
 };
 
 inline std::vector<std::string> peer_argv(const PeerArgs& a) {
-  std::vector<std::string> v{TACIT_TRANSPORT_PEER,
-                             "--transport",
-                             a.transport,
-                             "--domain",
-                             std::to_string(a.domain),
-                             "--mode",
-                             a.mode,
-                             "--team",
-                             std::to_string(a.team),
-                             "--sender",
-                             std::to_string(a.sender),
-                             "--count",
-                             std::to_string(a.count),
-                             "--size",
-                             std::to_string(a.size),
-                             "--expect-peers",
-                             std::to_string(a.expect_peers),
-                             "--interval-us",
-                             std::to_string(a.interval_us),
-                             "--timeout-ms",
-                             std::to_string(a.timeout_ms)};
-  if (a.reliable) v.push_back("--reliable");
-  if (a.no_multicast) v.push_back("--no-multicast");
-  if (a.wait_go) v.push_back("--wait-go");
-  if (!a.vendor_xml.empty()) {
-    v.push_back("--vendor-xml");
-    v.push_back(a.vendor_xml);
-  }
-  return v;
+  nlohmann::json j{{"transport", a.transport},
+                   {"domain", a.domain},
+                   {"mode", a.mode},
+                   {"team", a.team},
+                   {"sender", a.sender},
+                   {"reliable", a.reliable},
+                   {"no_multicast", a.no_multicast},
+                   {"wait_go", a.wait_go},
+                   {"count", a.count},
+                   {"size", a.size},
+                   {"expect_peers", a.expect_peers},
+                   {"interval_us", a.interval_us},
+                   {"timeout_ms", a.timeout_ms}};
+  if (!a.vendor_xml.empty()) j["vendor_xml"] = a.vendor_xml;
+  return {TACIT_TRANSPORT_PEER, j.dump()};
 }
 
 /// A running peer.
