@@ -231,12 +231,15 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
         try {
           const DaemonConfig fresh = load_daemon_config(options.config_path);
           link->set_profile(*fresh.shaper_profile);
-          set_daemon_log_level(fresh.log_level);
+          // The reload line shows under the more verbose of the old and the new level.
+          if (spdlog::level::from_str(fresh.log_level) < spdlog::default_logger()->level())
+            set_daemon_log_level(fresh.log_level);
           shaper_path = fresh.shaper_profile_path.empty() ? "<built-in SPL defaults>"
                                                           : fresh.shaper_profile_path;
           ++run.reloads;
           spdlog::info("SIGHUP: reloaded shaper profile {} and log level {} (reload {})",
                        shaper_path, fresh.log_level, run.reloads);
+          set_daemon_log_level(fresh.log_level);
           if (fresh.robot != config.robot || fresh.team != config.team ||
               fresh.transport != config.transport || fresh.domain != config.domain ||
               fresh.mode != config.mode)

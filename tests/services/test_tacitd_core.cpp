@@ -1,0 +1,114 @@
+// DaemonCore in one process: two robots on an inproc bus with a manual clock exchange events
+// through their shaped links; bad packets on the topic are counted, never applied.
+#include <catch2/catch.hpp>
+
+#include <memory>
+
+#include "tacit/daemon/agent_config.hpp"
+#include "tacit/daemon/config.hpp"
+#include "tacit/daemon/daemon_core.hpp"
+#include "tacit/daemon/shaped_link.hpp"
+#include "tacit/transport/inproc.hpp"
+
+namespace {
+
+tacit::DaemonConfig robot_config(int robot, const std::string& extra = "") {
+  return tacit::parse_daemon_config("team: 5\nrobot: " + std::to_string(robot) +
+                                        "\nteam_size: 3\ntransport: cyclonedds\nmode: perfect\n"
+                                        "initial_pose: {x: " +
+                                        std::to_string(-1.0 * robot) + ", y: 0.5}\n" + extra,
+                                    "robot.yaml");
+}
+
+struct CollectSink final : tacit::OutputSink {
+  std::vector<tacit::RoleReport> roles;
+  int statuses = 0;
+  void publish_role(const tacit::RoleReport& r) override { roles.push_back(r); }
+  void publish_status(const tacit::DaemonStatus&) override { ++statuses; }
+};
+
+struct Robot {
+  tacit::DaemonConfig config;
+  tacit::ShapedLink link;
+  tacit::StaticPoseSource source;
+  CollectSink sink;
+  tacit::DaemonCore core;
+  Robot(const tacit::DaemonConfig& c, tacit::InprocBus& bus, const tacit::Clock& clock)
+      : config(c),
+        link(c, tacit::TransportContext{&clock, &bus}),
+        source(c.initial_pose),
+        core(tacit::to_agent_config(c), c.effective_seed(), link.channel(), link, source, sink) {}
+};
+
+}  // namespace
+
+TEST_CASE("two daemon cores hear each other's events and report roles") {
+  tacit::ManualClock clock;
+  tacit::InprocBus bus;
+  Robot r1(robot_config(1), bus, clock);
+  Robot r2(robot_config(2), bus, clock);
+  for (int i = 0; i < 30; ++i) {
+    const double t = i / 30.0;
+    r1.core.step(t);
+    r2.core.step(t);
+    clock.advance(33'333'333);
+  }
+  // perfect mode sends every tick; the inproc bus delivers synchronously and the built-in SPL
+  // profile neither loses nor delays. A core takes its inbox before it sends: r2 (stepping second)
+  // hears r1's event of the same round, r1 hears r2's of the round before, so r1 misses the last.
+  CHECK(r1.core.counters().ticks == 30);
+  CHECK(r1.core.counters().events_published == 30);
+  CHECK(r2.core.counters().events_published == 30);
+  CHECK(r1.core.counters().events_decoded == 29);
+  CHECK(r2.core.counters().events_decoded == 30);
+  CHECK(r1.core.counters().heard_from == std::set<int>{2});
+  CHECK(r2.core.counters().heard_from == std::set<int>{1});
+  CHECK(r1.core.counters().decode_rejects.empty());
+  CHECK(r1.core.agent().counters().events_applied > 0);
+  REQUIRE(r1.sink.roles.size() == 30);
+  CHECK(r1.sink.roles.back().robot == 1);
+  CHECK(r1.core.role() == tacit::to_role_id(tacit::Role::goalie));
+  CHECK(r2.core.role() != tacit::kNoRole);
+  CHECK(r2.core.role() != r1.core.role());
+  // Budget: each shaper counted its own 30 sends plus what it heard.
+  CHECK(r1.link.used() == 59);
+  CHECK(r2.link.used() == 60);
+  CHECK(r1.core.status(1.0).budget_used == 59);
+  CHECK(r1.core.status(1.0).events_sent == 30);
+}
+
+TEST_CASE("garbage, foreign-team and forged packets are counted and not applied") {
+  tacit::ManualClock clock;
+  tacit::InprocBus bus;
+  Robot r1(robot_config(1), bus, clock);
+  auto raw_transport = tacit::make_inproc_transport({}, {&clock, &bus});
+  tacit::ChannelConfig cc;
+  cc.team = 5;
+  cc.sender = 2;
+  auto raw = raw_transport->open_channel(cc);
+  tacit::ChannelConfig other = cc;
+  other.team = 6;
+  auto foreign = raw_transport->open_channel(other);
+
+  const std::vector<std::uint8_t> garbage = {0x7f, 1, 2, 3};
+  REQUIRE(raw->publish(garbage) == tacit::TransportStatus::ok);
+  const std::vector<std::uint8_t> short_one = {1};
+  REQUIRE(raw->publish(short_one) == tacit::TransportStatus::ok);
+  tacit::TeamEvent forged;
+  forged.sender = 3;  // the packet says robot 2
+  REQUIRE(raw->publish(tacit::encode_event(forged)) == tacit::TransportStatus::ok);
+  tacit::TeamEvent fine;
+  fine.sender = 2;
+  REQUIRE(foreign->publish(tacit::encode_event(fine)) == tacit::TransportStatus::ok);
+  REQUIRE(raw->publish(tacit::encode_event(fine)) == tacit::TransportStatus::ok);
+
+  REQUIRE_NOTHROW(r1.core.step(0.0));
+  const auto& c = r1.core.counters();
+  CHECK(c.packets_taken == 5);
+  CHECK(c.packets_other_team == 1);
+  CHECK(c.decode_rejects.at("bad_version") == 1);
+  CHECK(c.decode_rejects.at("truncated") == 1);
+  CHECK(c.decode_rejects.at("unexpected_sender") == 1);
+  CHECK(c.events_decoded == 1);
+  CHECK(c.heard_from == std::set<int>{2});
+}
