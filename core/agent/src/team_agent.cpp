@@ -103,6 +103,9 @@ void TeamAgent::on_event(const TeamEvent& event) {
 
 TeammatePrediction TeamAgent::hint_for(RobotId robot) const {
   TeammatePrediction hint;
+  // Consistent inputs: every robot predicts robot j from j's own events alone (toward the walk
+  // target j reported), so all models of j are the same function of the same events.
+  if (traits_.consistent_inputs) return hint;
   if (robot == config_.robot) {
     if (have_assignment_ && role_ != kNoRole) {
       hint.has_walk_target = true;
@@ -176,13 +179,13 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
     events.clear();
   }
 
-  // f: with consistent inputs this robot stands in the DWM as its teammates model it.
+  // f: with consistent inputs this robot stands in the DWM as its teammates model it — its
+  // pose, ball and obstacles as last sent and predicted by δ — so every robot that heard the same
+  // events merges the same models into the same DWM.
   const TeammatePrediction self_hint = hint_for(config_.robot);
   const TeammateModel& as_seen = self_as_seen_.predict(now, self_hint);
   if (traits_.consistent_inputs) {
     LocalModel shared = as_local_model(as_seen, config_.robot, now);
-    shared.ball = lm.ball;  // world knowledge is still our own; only our state is shared
-    shared.obstacles = lm.obstacles;
     dwm_ = merge_world_model(shared, teammates_, config_.params.merge);
   } else {
     dwm_ = merge_world_model(lm, teammates_, config_.params.merge);

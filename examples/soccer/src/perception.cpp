@@ -67,9 +67,6 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
   frame_.obstacles.clear();
   frame_.landmarks.clear();
   frame_.external_pose.reset();
-  // The camera sector is centred on the head yaw, which tacit::FieldOfView cannot express
-  // (it is centred on the body axis), so no field of view is reported.
-  frame_.field_of_view.reset();
   frame_.fallen = me.status == BodyStatus::fallen;
   frame_.penalized = me.status == BodyStatus::penalized;
 
@@ -104,6 +101,8 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
   }
   head_cos_ = std::cos(head_yaw_);
   head_sin_ = std::sin(head_yaw_);
+  // The obstacle sector of the camera, so the tracker can tell a miss from "not looked at".
+  frame_.field_of_view = FieldOfView{head_yaw_, p.camera_half_fov, p.min_range, p.obstacle_range};
 
   if (me.placements != last_placements_) {
     last_placements_ = me.placements;

@@ -1,5 +1,5 @@
 // tacit-sim: the soccer experiment of the paper (section 4) on the 2-D simulator.
-//   tacit-sim match --modes fixed,event,event-vd,event-elvd --matches 10 --minutes 20
+//   tacit-sim match --modes fixed,event,event-vd,event-elvd,perfect,tacit --matches 10 --minutes 20
 //     --budget 1200 --seed 1 --jobs 2 --out results/ [--trace traces/]
 //   tacit-sim snapshot --mode event-elvd --seed 1 --at 120 --robot 3 --out field.svg
 #include <CLI/CLI.hpp>
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   };
 
   MatchCommandOptions match;
-  match.modes = {"fixed", "event", "event-vd", "event-elvd"};
+  match.modes = {"fixed", "event", "event-vd", "event-elvd", "perfect", "tacit"};
   match.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* m = app.add_subcommand("match", "run K matches per mode and write the result files");
   add_common(m, match.common);

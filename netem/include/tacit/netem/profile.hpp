@@ -115,7 +115,7 @@ struct ShaperPhase {
 };
 
 /// RoboCup SPL: packets per team per match, counted as the GameController does.
-struct BudgetParams {
+struct ShaperBudget {
   bool enabled = true;           ///< false: unlimited (the "perfect communication" lower bound)
   std::uint64_t packets = 1200;  ///< >= 0 (0: every send is refused while enabled)
 };
@@ -135,7 +135,7 @@ struct RateParams {
 /// Every parameter of the shaper. Default-constructed: clean channel, budget 1200, size limit
 /// 128, refuse oversize.
 struct ShaperProfile {
-  BudgetParams budget;
+  ShaperBudget budget;
   SizeParams size;
   RateParams rate;
   /// Packets the send queue holds (rate limit); a send beyond returns queue_full. Also bounds

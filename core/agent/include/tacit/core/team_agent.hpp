@@ -13,10 +13,15 @@
 // the seed. The caller moves bytes: it decodes received packets into on_event(), and encodes and
 // publishes AgentOutput::event_to_send, reporting the outcome with on_event_sent().
 //
-// Consistent inputs (mode tacit): every robot coordinates on what *all* robots know — its own
-// state as the teammates model it (δ applied to its own sent events) instead of its private LM,
-// and the persistence taken from the roles reported in events — so that robots that heard the
-// same events compute the same assignment. Its own behaviour still uses its LM.
+// Consistent inputs (modes tacit and perfect): every robot coordinates on what *all* robots know:
+//  - itself as the teammates model it (δ applied to its own sent events: pose, ball, obstacles)
+//    instead of its private LM;
+//  - every teammate predicted from that teammate's own events alone (toward the walk target it
+//    reported), not toward the target this robot computes for it;
+//  - persistence from the roles reported in events.
+// Robots that heard the same events then compute bit-identical DWMs and the same assignment.
+// Its own behaviour (where to walk, the ball it plays) still uses its LM; the event policy keeps
+// the shared model within thresholds of the LM.
 #include <cstdint>
 #include <optional>
 #include <span>
