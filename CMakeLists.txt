@@ -47,3 +47,6 @@ if(TACIT_BUILD_TESTS)
   include(Catch)
   add_subdirectory(tests)
 endif()
+
+# Install rules and the CMake package (find_package(tacit) → tacit::core): cmake/install.cmake.
+include(cmake/install.cmake)

@@ -137,7 +137,7 @@ stats_file: /tmp/x.json
   CHECK(t.interface_address == "10.0.0.7");
 }
 
-TEST_CASE("unknown key: named with its line and column, known keys listed") {
+TEST_CASE("unknown key is named with its line and column and the known keys") {
   const ConfigError e = error_of(kMinimal + "colour: red\n");
   CHECK(e.origin() == "robot.yaml");
   CHECK(e.line() == 4);
@@ -243,7 +243,7 @@ TEST_CASE("out-of-range values name the range") {
   CHECK(e.key() == "topic");
 }
 
-TEST_CASE("missing required keys, empty text, YAML syntax errors") {
+TEST_CASE("missing required keys and empty text and YAML syntax errors") {
   CHECK(error_of("team: 1\ntransport: fastdds\n").key() == "robot");
   CHECK(error_of("robot: 1\ntransport: fastdds\n").key() == "team");
   CHECK(error_of("team: 1\nrobot: 1\n").key() == "transport");
@@ -254,7 +254,7 @@ TEST_CASE("missing required keys, empty text, YAML syntax errors") {
   CHECK(syntax.line() >= 1);
 }
 
-TEST_CASE("missing file: ConfigError naming the file, line 0") {
+TEST_CASE("missing file gives a ConfigError naming the file at line 0") {
   const std::string path = "/nonexistent/tacitd/robot-9.yaml";
   try {
     tacit::load_daemon_config(path);
@@ -267,7 +267,7 @@ TEST_CASE("missing file: ConfigError naming the file, line 0") {
   }
 }
 
-TEST_CASE("shaper profile: relative to the config's folder, and validated at load time") {
+TEST_CASE("shaper profile is relative to the config folder and validated at load time") {
   const TempDir dir;
   dir.write("clean.yaml", "budget:\n  enabled: true\n  packets: 77\n");
   dir.write("bad.yaml", "budget:\n  packets: -5\n");

@@ -77,7 +77,7 @@ TEST_CASE("two daemon cores hear each other's events and report roles") {
   CHECK(r1.core.status(1.0).events_sent == 30);
 }
 
-TEST_CASE("garbage, foreign-team and forged packets are counted and not applied") {
+TEST_CASE("garbage and foreign-team and forged packets are counted and not applied") {
   tacit::ManualClock clock;
   tacit::InprocBus bus;
   Robot r1(robot_config(1), bus, clock);

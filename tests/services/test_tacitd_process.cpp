@@ -203,7 +203,7 @@ void require_all_heard(const std::vector<nlohmann::json>& stats) {
 
 }  // namespace
 
-TEST_CASE("bad config files: exit 2 with the reason on stderr, nothing started") {
+TEST_CASE("bad config files exit 2 with the reason on stderr and start nothing") {
   TempDir dir("badcfg");
   require_config_error(dir, "unknown-key.yaml", config_text(1, "cyclonedds", 90) + "colour: red\n",
                        "colour: unknown key");
@@ -216,7 +216,8 @@ TEST_CASE("bad config files: exit 2 with the reason on stderr, nothing started")
   require_config_error(dir, "range.yaml", config_text(1, "fastdds", 300), "out of range [0, 232]");
 }
 
-TEST_CASE("--check: 0 for a valid config, 2 for an invalid one; command line errors exit 2") {
+TEST_CASE(
+    "check flag gives 0 for a valid config and 2 for an invalid one and bad command lines exit 2") {
   TempDir dir("check");
   const std::string good = dir.write("good.yaml", config_text(2, "fastdds", 91));
   Daemon ok({"--config", good, "--check"}, dir.file("ok"));
@@ -231,7 +232,8 @@ TEST_CASE("--check: 0 for a valid config, 2 for an invalid one; command line err
 }
 
 TEST_CASE(
-    "sd_notify: READY=1, WATCHDOG=1 at half of WATCHDOG_USEC, STATUS; SIGTERM exits 0 in 2 s") {
+    "sd_notify sends READY and WATCHDOG at half of WATCHDOG_USEC and STATUS and SIGTERM exits 0 "
+    "within 2 s") {
   TempDir dir("notify");
   const std::string sock_path = dir.file("notify.sock");
   const int sock = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
@@ -275,7 +277,7 @@ TEST_CASE(
   CHECK(d.err().find("<6>robot 1: SIGTERM: stopping") != std::string::npos);
 }
 
-TEST_CASE("SIGHUP reloads the shaper profile and the log level; a bad file keeps the old ones") {
+TEST_CASE("SIGHUP reloads the shaper profile and the log level and a bad file keeps the old ones") {
   TempDir dir("sighup");
   const std::string profile = dir.write("profile.yaml", kNoBudgetProfile);
   const std::string cfg_text = config_text(1, "cyclonedds", 93, "shaper_profile: profile.yaml\n");
