@@ -154,7 +154,7 @@ void require_config_error(const TempDir& dir, const std::string& name, const std
 }
 
 /// Runs daemons for the given transports as robots 1..n of one team, lets them talk, stops them
-/// with SIGTERM and returns their statistics.
+/// with SIGTERM (the last one with SIGINT), requires exit 0 and returns their statistics.
 std::vector<nlohmann::json> run_team(const std::string& tag,
                                      const std::vector<std::string>& transports, int domain) {
   TempDir dir(tag);
@@ -174,13 +174,18 @@ std::vector<nlohmann::json> run_team(const std::string& tag,
   // Matching takes up to about 1 s across vendors (docs/dds-interop.md); perfect mode sends at
   // every tick (20 Hz), so a few seconds give each pair many chances.
   std::this_thread::sleep_for(4s);
-  for (auto& d : daemons) d->signal(SIGTERM);
+  // The last robot is stopped with SIGINT (Ctrl-C in a foreground run), the others with SIGTERM.
+  for (std::size_t i = 0; i < daemons.size(); ++i)
+    daemons[i]->signal(i + 1 == daemons.size() ? SIGINT : SIGTERM);
   std::vector<nlohmann::json> stats;
   for (std::size_t i = 0; i < daemons.size(); ++i) {
     const auto rc = daemons[i]->wait(5s);
     INFO("robot " << i + 1 << " stderr: " << daemons[i]->err());
     REQUIRE(rc.has_value());
     CHECK(*rc == 0);
+    CHECK(daemons[i]->err().find(i + 1 == daemons.size()
+                                     ? "SIGINT: stopping"
+                                     : "SIGTERM: stopping") != std::string::npos);
     stats.push_back(
         nlohmann::json::parse(slurp(dir.file("stats-" + std::to_string(i + 1) + ".json"))));
   }
