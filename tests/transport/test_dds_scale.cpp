@@ -1,5 +1,6 @@
 // Many participants on one host (a team of 7 + simulator + tools = 12), unicast-only discovery,
 // and no shared-memory files left behind by Fast DDS.
+#include <algorithm>
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -161,23 +162,40 @@ void check_mesh(const std::string& local, const std::vector<std::string>& peers,
   CHECK(new_entries(shm_before, vendor_shm_files()).empty());
 }
 
+/// The backends built in, in a fixed order.
+std::vector<std::string> built_backends() {
+  std::vector<std::string> b;
+#ifdef TACIT_HAVE_CYCLONEDDS
+  b.push_back("cyclonedds");
+#endif
+#ifdef TACIT_HAVE_FASTDDS
+  b.push_back("fastdds");
+#endif
+  return b;
+}
+
+/// `n` peers, the first half on one backend and the rest on the other (all on the one backend
+/// when only one is built).
+std::vector<std::string> split_peers(std::size_t n, bool first_is_cyclone) {
+  auto b = built_backends();
+  if (!first_is_cyclone) std::reverse(b.begin(), b.end());
+  std::vector<std::string> peers;
+  for (std::size_t i = 0; i < n; ++i) peers.push_back(b[(i < n / 2) ? 0 : b.size() - 1]);
+  return peers;
+}
+
 }  // namespace
 
-#if defined(TACIT_HAVE_CYCLONEDDS) && defined(TACIT_HAVE_FASTDDS)
-TEST_CASE("12 participants on one host (6 cyclonedds + 6 fastdds) all hear each other") {
-  check_mesh("cyclonedds",
-             {"cyclonedds", "cyclonedds", "cyclonedds", "cyclonedds", "cyclonedds", "fastdds",
-              "fastdds", "fastdds", "fastdds", "fastdds", "fastdds"},
-             domain(0), true);
+TEST_CASE("12 participants on one host (6 + 6 of the two vendors) all hear each other") {
+  // This process on the first backend, 5 more on it and 6 on the other one.
+  const auto b = built_backends();
+  check_mesh(b.front(), split_peers(11, true), domain(0), true);
 }
 
 TEST_CASE("12 participants without multicast (unicast discovery) all hear each other") {
-  check_mesh("fastdds",
-             {"fastdds", "fastdds", "fastdds", "fastdds", "fastdds", "cyclonedds", "cyclonedds",
-              "cyclonedds", "cyclonedds", "cyclonedds", "cyclonedds"},
-             domain(1), false);
+  const auto b = built_backends();
+  check_mesh(b.back(), split_peers(11, false), domain(1), false);
 }
-#endif
 
 #ifdef TACIT_HAVE_FASTDDS
 TEST_CASE("fastdds leaves no shared-memory files in /dev/shm, also when killed") {
