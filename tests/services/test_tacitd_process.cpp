@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <cstring>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -177,9 +178,13 @@ std::vector<nlohmann::json> run_team(const std::string& tag,
   // The last robot is stopped with SIGINT (Ctrl-C in a foreground run), the others with SIGTERM.
   for (std::size_t i = 0; i < daemons.size(); ++i)
     daemons[i]->signal(i + 1 == daemons.size() ? SIGINT : SIGTERM);
+  const auto stop_deadline = std::chrono::steady_clock::now() + 2s;
   std::vector<nlohmann::json> stats;
   for (std::size_t i = 0; i < daemons.size(); ++i) {
-    const auto rc = daemons[i]->wait(5s);
+    // Every daemon stops within 2 s of the signal (closing the DDS participant included).
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        stop_deadline - std::chrono::steady_clock::now());
+    const auto rc = daemons[i]->wait(std::max(left, std::chrono::milliseconds(0)));
     INFO("robot " << i + 1 << " stderr: " << daemons[i]->err());
     REQUIRE(rc.has_value());
     CHECK(*rc == 0);
