@@ -8,10 +8,13 @@ function(tacit_add_test name)
   add_executable(${name} ${T_SOURCES})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(${name} PRIVATE tacit_catch_main ${T_LIBS} tacit_warnings)
+  # "-w NoTests": a CTest entry whose name matches no test case fails instead of passing empty.
+  # (Test case names must not contain ',' ';' '[' or start with '-': Catch's test-spec syntax.)
   if(T_LABELS)
-    catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS "${T_LABELS}")
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
+      PROPERTIES LABELS "${T_LABELS}")
   else()
-    catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests)
   endif()
 endfunction()
 

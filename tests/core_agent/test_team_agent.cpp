@@ -106,7 +106,7 @@ TEST_CASE("agreement of each mode with lossless events", "[.report]") {
   }
 }
 
-TEST_CASE("with consistent inputs (perfect, tacit) the walking team agrees and holds 7 roles") {
+TEST_CASE("with consistent inputs (perfect / tacit) the walking team agrees and holds 7 roles") {
   for (CoordinationMode mode : {CoordinationMode::perfect, CoordinationMode::tacit}) {
     INFO("mode " << to_string(mode));
     auto team = make_team(mode);
@@ -132,7 +132,7 @@ TEST_CASE("the striker is the field player nearest to the ball") {
   CHECK(out[static_cast<std::size_t>(best - 1)].role == 1);  // Role::striker
 }
 
-TEST_CASE("event mode sends rarely, fixed rate on schedule, perfect every tick") {
+TEST_CASE("event mode sends rarely / fixed rate on schedule / perfect every tick") {
   for (CoordinationMode mode :
        {CoordinationMode::event, CoordinationMode::fixed, CoordinationMode::perfect}) {
     auto team = make_team(mode);

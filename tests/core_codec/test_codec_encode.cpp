@@ -52,7 +52,7 @@ TEST_CASE("layout: header bytes of a hand event are the documented little-endian
   CHECK(obstacle == std::vector<std::uint8_t>{0x18, 0xFC, 0xFA, 0x00, 0x40, 0xFF});
 }
 
-TEST_CASE("0 obstacles and the maximum of 15 fit; the payload never exceeds 128 bytes") {
+TEST_CASE("0 obstacles and the maximum of 15 fit - the payload never exceeds 128 bytes") {
   CHECK(encode_event(sample_event(0)).size() == 38);
   CHECK(encode_event(sample_event(15)).size() == 128);
   CHECK(encode_event(sample_event(40)).size() == 128);
@@ -83,7 +83,7 @@ TEST_CASE("max_bytes below 128 keeps as many obstacles as fit") {
   CHECK_THROWS_AS(encode_event(e, 0), CodecError);
 }
 
-TEST_CASE("obstacles are dropped lowest confidence first, kept ones stay in input order") {
+TEST_CASE("obstacles are dropped lowest confidence first / kept ones stay in input order") {
   TeamEvent e = sample_event(0);
   // 18 obstacles; x = index, confidence a permutation so the three lowest are 5, 11, 16.
   const double conf[18] = {0.50, 0.60, 0.70, 0.80, 0.90, 0.01, 0.55, 0.65, 0.75,

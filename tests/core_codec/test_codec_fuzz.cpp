@@ -26,7 +26,7 @@ void check_one(const std::vector<std::uint8_t>& bytes, std::map<DecodeStatus, in
 
 }  // namespace
 
-TEST_CASE("100k random byte strings: decode or reject, accepted ones re-encode identically") {
+TEST_CASE("100k random byte strings: decode or reject / accepted ones re-encode identically") {
   std::mt19937_64 rng(0x7AC17);
   std::uniform_int_distribution<std::size_t> length(0, 160);
   std::uniform_int_distribution<int> byte(0, 255);

@@ -64,7 +64,7 @@ TEST_CASE("an obstacle count above 15 is bad_obstacle_count") {
   }
 }
 
-TEST_CASE("a count that does not match the length: fewer bytes truncated, more trailing") {
+TEST_CASE("a count that does not match the length: fewer bytes truncated / more trailing") {
   Bytes b = encode_event(sample_event(3));
   b[37] = 4;
   CHECK(status_of(b) == DecodeStatus::truncated);
@@ -80,7 +80,7 @@ TEST_CASE("a count that does not match the length: fewer bytes truncated, more t
   CHECK(status_of(d) == DecodeStatus::trailing_bytes);
 }
 
-TEST_CASE("enum, role, flag and reason values without a meaning are out_of_range") {
+TEST_CASE("enum / role / flag and reason values without a meaning are out_of_range") {
   const Bytes good = encode_event(sample_event(1));
   struct Case {
     std::size_t offset;

@@ -24,7 +24,7 @@ TEST_CASE("values already on the grid come back bit-identical") {
   }());
 }
 
-TEST_CASE("positions, targets and ball position quantise to 1 mm, rounding to nearest") {
+TEST_CASE("positions / targets and ball position quantise to 1 mm / rounding to nearest") {
   TeamEvent e = sample_event(1);
   e.pose.position = {1.2344, -2.0006};
   e.walk_target = {4.5004, -3.0004};
@@ -71,7 +71,7 @@ TEST_CASE("confidences quantise to 1/255") {
   CHECK(d.obstacles[0].confidence == 0.0);
 }
 
-TEST_CASE("pose heading quantises to 2pi/65536 and comes back in (-pi, pi]") {
+TEST_CASE("pose heading quantises to 2pi/65536 and comes back in (-pi / pi)") {
   TeamEvent e = sample_event(0);
   const double step = 2.0 * kPi / 65536.0;
   struct Case {
@@ -107,7 +107,7 @@ TEST_CASE("obstacle heading quantises to 2pi/256") {
   CHECK(roundtrip(e).obstacles[0].heading == kPi);
 }
 
-TEST_CASE("identity, enums and flags round-trip exactly") {
+TEST_CASE("identity / enums and flags round-trip exactly") {
   TeamEvent e = sample_event(0);
   for (int sender : {0, 1, 7, 255}) {
     e.sender = sender;
@@ -175,7 +175,7 @@ TEST_CASE("out-of-range values saturate at the ends of their integer range") {
   CHECK(d.ball_age == 655.35);
 }
 
-TEST_CASE("random in-range events: error within half a step, re-encoding is a fixed point") {
+TEST_CASE("random in-range events: error within half a step / re-encoding is a fixed point") {
   std::mt19937_64 rng(20240611);
   for (int i = 0; i < 2000; ++i) {
     const TeamEvent e = tacit::test::random_event(rng, kEventMaxObstacles, false);

@@ -144,7 +144,7 @@ TEST_CASE("greedy is rectangular-safe") {
   }
 }
 
-TEST_CASE("Hungarian equals brute force on random small matrices, including rectangular") {
+TEST_CASE("Hungarian equals brute force on random small matrices / including rectangular") {
   std::mt19937_64 g(20240611);
   struct Shape {
     int n, m;
@@ -179,7 +179,7 @@ TEST_CASE("Hungarian equals brute force on random small matrices, including rect
   CHECK(cases >= 200);
 }
 
-TEST_CASE("Hungarian tie-break: lexicographically smallest, 'none' after every task") {
+TEST_CASE("Hungarian tie-break: lexicographically smallest / 'none' after every task") {
   // Every assignment of the all-equal matrix is optimal: identity is the smallest.
   CHECK(assign_optimal(UtilityMatrix::Constant(3, 3, 2.0)).task_of_agent ==
         std::vector<int>{0, 1, 2});

@@ -125,7 +125,7 @@ TEST_CASE("team floating limit: B-Human's 1200·r + 30·(1 − r) and the priori
   CHECK_FALSE(b.may_send(1200.0, Priority::normal, 1170));
 }
 
-TEST_CASE("per-robot shares: integer quotas summing to the budget, own curve") {
+TEST_CASE("per-robot shares: integer quotas summing to the budget / own curve") {
   int sum = 0;
   for (int i = 0; i < 7; ++i) {
     const BudgetManager b(spl(BudgetSharing::per_robot), i);
@@ -168,7 +168,7 @@ TEST_CASE("BudgetManager rejects bad parameters and input") {
   CHECK(to_string(BudgetSharing::per_robot) == "per_robot");
 }
 
-TEST_CASE("simulated match, exact view, decisions in turn: never above B − R_p, budget used") {
+TEST_CASE("simulated match / exact view / decisions in turn: never above B − R_p / budget used") {
   // Guarantee: with the true count at every decision, team sharing stops at B − R_p = 1185.
   const SimResult team = simulate(spl(BudgetSharing::team), View::exact_sequential, 0.01, 0.0, 1);
   CHECK(team.max_total_seen <= 1185);
@@ -186,7 +186,7 @@ TEST_CASE("simulated match, exact view, decisions in turn: never above B − R_p
   CHECK(share.spread_ok);
 }
 
-TEST_CASE("simulated match, exact view, all robots deciding at once: bound B − R_p − 1 + N") {
+TEST_CASE("simulated match / exact view / all robots deciding at once: bound B − R_p − 1 + N") {
   // Every want is a priority want: all 7 robots send every tick while more than 15 remain; the
   // last such tick starts at 1183 used (17 remain) and ends at 1190 = B − R_p − 1 + N − 1.
   const SimResult team = simulate(spl(BudgetSharing::team), View::exact_simultaneous, 1.0, 0.0, 3);
@@ -201,7 +201,7 @@ TEST_CASE("simulated match, exact view, all robots deciding at once: bound B −
   CHECK(share.total == 1200);  // each robot spends exactly its share, never more
 }
 
-TEST_CASE("simulated match, lagging view (50% loss): per-robot shares keep the bound") {
+TEST_CASE("simulated match / lagging view (50% loss): per-robot shares keep the bound") {
   for (std::uint64_t seed : {11u, 12u, 13u}) {
     const SimResult share = simulate(spl(BudgetSharing::per_robot), View::lagging, 0.01, 0.5, seed);
     CHECK(share.max_total_seen <= 1200);
@@ -215,7 +215,7 @@ TEST_CASE("simulated match, lagging view (50% loss): per-robot shares keep the b
   }
 }
 
-TEST_CASE("simulated match, lagging view: the team floating limit alone overspends") {
+TEST_CASE("simulated match / lagging view: the team floating limit alone overspends") {
   // This is why per_robot is the default: with 50% of the packets unheard every robot believes
   // the team has spent far less than it has, and the team limit gives no bound.
   const SimResult team = simulate(spl(BudgetSharing::team), View::lagging, 0.01, 0.5, 21);

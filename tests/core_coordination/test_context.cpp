@@ -71,7 +71,7 @@ TEST_CASE("who is nearer the ball decides between attack and defend") {
   CHECK(select_context(far, p) == Context::attack);
 }
 
-TEST_CASE("fallen, penalised or inactive agents do not count as near the ball") {
+TEST_CASE("fallen / penalised or inactive agents do not count as near the ball") {
   const ContextParams p;
   DistributedWorldModel d = world({0.0, 0.0});
   d.team[1].pose.position = {0.1, 0.0};

@@ -67,7 +67,7 @@ void check_same(const TeamAssignment& a, const TeamAssignment& b) {
 
 }  // namespace
 
-TEST_CASE("7 robots, no V: goalie fixed to player 1, the six field roles once each") {
+TEST_CASE("7 robots / no V: goalie fixed to player 1 / the six field roles once each") {
   const DistributedWorldModel d = match_dwm();
   const TeamAssignment t = coordinate(d, {}, {}, CoordinationParams{}, {}, 100.0, Method::greedy);
   CHECK(t.context == Context::attack);
@@ -115,7 +115,7 @@ TEST_CASE("N = available agents: fallen and penalised robots get no role") {
   CHECK(t.find(1)->role == Role::goalie);
 }
 
-TEST_CASE("without an available player 1 there is no goalie; field roles for everyone else") {
+TEST_CASE("without an available player 1 there is no goalie - field roles for everyone else") {
   DistributedWorldModel d = match_dwm();
   d.team[0].penalized = true;
   const TeamAssignment t = coordinate(d, {}, {}, CoordinationParams{}, {}, 100.0, Method::greedy);
@@ -257,7 +257,7 @@ TEST_CASE("coordinate rejects bad input with clear errors") {
   CHECK_THROWS_AS(coordinate(d, {}, {}, p, {}, 0.0, Method::greedy), std::invalid_argument);
 }
 
-TEST_CASE("edge cases: empty team, names, persistence from reported roles") {
+TEST_CASE("edge cases: empty team / names / persistence from reported roles") {
   DistributedWorldModel empty;
   const TeamAssignment t =
       coordinate(empty, {}, {}, CoordinationParams{}, {}, 0.0, Method::optimal);

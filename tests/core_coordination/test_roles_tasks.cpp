@@ -53,7 +53,7 @@ TEST_CASE("role names round-trip and unknown names are rejected") {
   CHECK(to_string(static_cast<Role>(42)) == "invalid");
 }
 
-TEST_CASE("make_tasks gives M > N candidates in rank order, goalie first, all roles present") {
+TEST_CASE("make_tasks gives M > N candidates in rank order / goalie first / all roles present") {
   const ContextProfiles profiles;
   const std::vector<Task> ts = make_tasks(dwm_with_ball({1.0, 0.5}), Context::attack,
                                           profiles.attack, FieldDimensions{}, TaskParams{});
@@ -140,7 +140,7 @@ TEST_CASE("defend context pulls defenders back and forward spots in") {
   CHECK(role_target(Role::defender1, b, Context::ball_lost, f, p).x == Approx(-4.5 + 2.2));
 }
 
-TEST_CASE("targets are clamped into the field, also for a ball outside it") {
+TEST_CASE("targets are clamped into the field / also for a ball outside it") {
   const FieldDimensions f;
   const TaskParams p;
   for (Vec2 b : {Vec2{4.5, 3.0}, Vec2{7.0, -5.0}, Vec2{-4.5, 0.0}, Vec2{-6.0, 2.9}}) {

@@ -53,7 +53,7 @@ std::vector<std::string> names(const std::vector<Task>& ts, const TaskSelection&
 
 }  // namespace
 
-TEST_CASE("UEM entry: distance, heading and persistence terms, exact values") {
+TEST_CASE("UEM entry: distance / heading and persistence terms / exact values") {
   const UtilityWeights w{1.0, 0.2, 0.4};
   const UtilityParams p;
   const Task t = task("striker", Role::striker, 1, {3.0, 0.0});
@@ -82,7 +82,7 @@ TEST_CASE("UEM entry: distance, heading and persistence terms, exact values") {
   CHECK(utility(agent_at(1, {0.0, 0.0}), t, w, p2, 0.0) == Approx(0.4 + 0.2));
 }
 
-TEST_CASE("build_uem: shape, non-negative, rows × columns, bad input rejected") {
+TEST_CASE("build_uem: shape / non-negative / rows × columns / bad input rejected") {
   const std::vector<Task> ts = field_tasks();
   const std::vector<UemAgent> as = {agent_at(2, {0.0, 0.0}), agent_at(3, {-3.0, 1.0}, 2.0),
                                     agent_at(4, {4.0, -2.9}, -1.0)};
@@ -110,7 +110,7 @@ TEST_CASE("build_uem: shape, non-negative, rows × columns, bad input rejected")
   CHECK_THROWS_AS(validate(f), std::invalid_argument);
 }
 
-TEST_CASE("filter without nodes: the N highest-priority roles, primary tasks") {
+TEST_CASE("filter without nodes: the N highest-priority roles / primary tasks") {
   const std::vector<Task> ts = field_tasks();
   const FilterParams p;
   CHECK(names(ts, select_tasks(ts, 3, {}, p)) ==
@@ -125,7 +125,7 @@ TEST_CASE("filter without nodes: the N highest-priority roles, primary tasks") {
   CHECK(std::isinf(s.node_distance[0]));
 }
 
-TEST_CASE("filter with nodes: striker mandatory, then nearest to a node, ties by rank") {
+TEST_CASE("filter with nodes: striker mandatory / then nearest to a node / ties by rank") {
   const std::vector<Task> ts = field_tasks();
   const FilterParams p;
   // Nodes right on the alternative spots jolly_centre and second_forward, and near libero.
@@ -196,7 +196,7 @@ TEST_CASE("refinement: targets move toward their nearest node by at most max_off
   CHECK(e[1].target.x == Approx(4.3));
 }
 
-TEST_CASE("W correction: exact values along the path, clamped at zero") {
+TEST_CASE("W correction: exact values along the path / clamped at zero") {
   // One obstacle at the origin whose area of interest points to +x.
   const std::vector<AsymmetricSite> obs = {{{0.0, 0.0}, {1.0, 0.0}, 0.5}};
   UtilityParams p;

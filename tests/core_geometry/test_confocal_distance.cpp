@@ -41,7 +41,7 @@ TEST_CASE("confocal_ellipse_distance: exact values on hand cases") {
   }
 }
 
-TEST_CASE("site_foci: second focus at distance f along dir; point sites") {
+TEST_CASE("site_foci: second focus at distance f along dir - point sites") {
   const SiteFoci s = site_foci({{1, 1}, {0, 5}, 2.0});  // dir not unit
   CHECK(s.first == Vec2{1, 1});
   CHECK_THAT(s.second.x, WithinAbs(1.0, 1e-15));

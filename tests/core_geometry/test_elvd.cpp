@@ -209,7 +209,7 @@ TEST_CASE("elvd: a node moves away from the obstacle looking at it") {
   check_invariants(e, sites, kBox);
 }
 
-TEST_CASE("elvd: duplicates are ignored; result in input indices") {
+TEST_CASE("elvd: duplicates are ignored - result in input indices") {
   const std::vector<AsymmetricSite> sites{{{0, 0}, {1, 0}, 0.5},
                                           {{2, 0}, {0, 0}, 0.0},
                                           {{0, 0}, {2, 0}, 0.5},  // same foci as site 0
@@ -247,7 +247,7 @@ TEST_CASE("elvd: point sites inside a long area of interest form an enclosed clu
   check_invariants(e, sites, kBox);
 }
 
-TEST_CASE("elvd: without tracing, seeds alone give a subset of the nodes") {
+TEST_CASE("elvd: without tracing / seeds alone give a subset of the nodes") {
   // Tracing walks the diagram from every known node and boundary node and so finds nodes the
   // seeds miss; without it the nodes are still valid, only possibly fewer.
   const Bounds field = test::spl_bounds();
@@ -343,7 +343,7 @@ TEST_CASE("elvd: invalid input throws std::invalid_argument") {
   CHECK_THROWS_AS(run({}, kBox, bad), std::invalid_argument);
 }
 
-TEST_CASE("elvd: an exhausted budget is reported, never a crash") {
+TEST_CASE("elvd: an exhausted budget is reported / never a crash") {
   const auto sites = test::random_sites(7, 8, test::spl_bounds(), 1.0);
   ElvdOptions opt;
   opt.max_evaluations = 500;

@@ -182,7 +182,7 @@ TEST_CASE("elvd brute force: random obstacles on the SPL field") {
   CHECK(total.boundary_changes > 50);
 }
 
-TEST_CASE("elvd brute force: crowded obstacles with long, overlapping areas of interest") {
+TEST_CASE("elvd brute force: crowded obstacles with long / overlapping areas of interest") {
   const Bounds box{-2.0, -1.5, 2.0, 1.5};
   Stats total;
   for (std::uint32_t seed = 50; seed < 62; ++seed) {

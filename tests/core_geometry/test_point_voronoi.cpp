@@ -85,7 +85,7 @@ TEST_CASE("point_voronoi: four cocircular sites give one node of degree four") {
   CHECK(v.delaunay_edges == std::vector<Pair>{{0, 1}, {0, 3}, {1, 2}, {2, 3}});
 }
 
-TEST_CASE("point_voronoi: 0, 1 and 2 sites") {
+TEST_CASE("point_voronoi: 0 / 1 and 2 sites") {
   CHECK(point_voronoi(std::vector<Vec2>{}, kBox).nodes.empty());
   const PointVoronoi one = point_voronoi(std::vector<Vec2>{{1, 2}}, kBox);
   CHECK(one.nodes.empty());

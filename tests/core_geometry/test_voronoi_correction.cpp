@@ -11,7 +11,7 @@ using namespace tacit;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
-TEST_CASE("voronoi_correction: exact values ahead, behind and to the side of one obstacle") {
+TEST_CASE("voronoi_correction: exact values ahead / behind and to the side of one obstacle") {
   const double alpha = 0.7, d = 1.5;
   const std::vector<AsymmetricSite> o{{{1.0, -2.0}, {0.0, 3.0}, 0.8}};  // axis +y, not unit
   // Ahead on the axis: cos = 1 -> 2 e^(-alpha d).
@@ -28,7 +28,7 @@ TEST_CASE("voronoi_correction: exact values ahead, behind and to the side of one
   CHECK_THAT(voronoi_correction(v, o, alpha), WithinRel(1.5 * std::exp(-alpha * d), 1e-12));
 }
 
-TEST_CASE("voronoi_correction: sums over obstacles, conventions for zero dir and v == o") {
+TEST_CASE("voronoi_correction: sums over obstacles / conventions for zero dir and v == o") {
   const double alpha = 2.0;
   const std::vector<AsymmetricSite> o{{{0, 0}, {1, 0}, 1.0}, {{4, 0}, {0, 0}, 0.0}};
   // v = (2, 0): ahead of obstacle 0 (2 e^-4) and isotropic for obstacle 1 (e^-4).

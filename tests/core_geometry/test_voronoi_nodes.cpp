@@ -9,7 +9,7 @@
 using namespace tacit;
 using Catch::Matchers::WithinAbs;
 
-TEST_CASE("nearest_node: nearest index, ties to the lowest, empty and non-finite") {
+TEST_CASE("nearest_node: nearest index / ties to the lowest / empty and non-finite") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Vec2> nodes{{0, 0}, {2, 0}, {1, 1}, {2, 0}};
   CHECK(nearest_node({1.9, 0.2}, nodes) == std::optional<std::size_t>{1});

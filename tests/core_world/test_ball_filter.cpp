@@ -98,7 +98,7 @@ TEST_CASE("BallFilter: converges on a noisy rolling ball") {
   CHECK(sum_verr / 40 < 0.15);
 }
 
-TEST_CASE("BallFilter: prediction when unseen follows the friction physics, stops, P grows") {
+TEST_CASE("BallFilter: prediction when unseen follows the friction physics / stops / P grows") {
   BallFilter f;
   // Initialise a known moving ball: position measurement, then an exactly consistent track.
   const double a = f.params().rolling_deceleration;
@@ -137,7 +137,7 @@ TEST_CASE("BallFilter: prediction when unseen follows the friction physics, stop
   CHECK_FALSE(f.predict(t0));
 }
 
-TEST_CASE("BallFilter: outliers are gated, a consistent series re-initialises (kick)") {
+TEST_CASE("BallFilter: outliers are gated / a consistent series re-initialises (kick)") {
   BallFilter f;
   for (int k = 0; k < 30; ++k) f.update({1.0, 1.0}, 1.0, k / 30.0);
   REQUIRE(distance(f.belief().position, {1.0, 1.0}) < 1e-6);

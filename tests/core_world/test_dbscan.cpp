@@ -9,7 +9,7 @@
 using tacit::dbscan;
 using tacit::Vec2;
 
-TEST_CASE("dbscan: two clusters and noise, exact labels") {
+TEST_CASE("dbscan: two clusters and noise / exact labels") {
   const std::vector<Vec2> pts = {
       {0.0, 0.0},   {0.1, 0.0}, {0.0, 0.1},  // cluster A
       {5.0, 5.0},                            // noise
@@ -36,7 +36,7 @@ TEST_CASE("dbscan: a point counts itself and the neighbourhood is closed (distan
   CHECK(dbscan(pair, 1.0, 3) == std::vector<int>{-1, -1});  // 2 < 3: no core point
 }
 
-TEST_CASE("dbscan: chain expansion through core points, border points are not expanded") {
+TEST_CASE("dbscan: chain expansion through core points / border points are not expanded") {
   // 0, 0.3, 0.6, 0.9 are core points (4 neighbours each with eps 1, min_pts 4); 1.8 is a border
   // point (3 neighbours: 0.9, 1.8, 2.7) reached from 0.9; 2.7 is only reachable through the
   // border point 1.8, which is not expanded, so 2.7 is noise.
@@ -70,7 +70,7 @@ TEST_CASE(
   CHECK(dbscan(q, 1.0, 3) == std::vector<int>{0, 1, 0, 0, 0, 1, 1});
 }
 
-TEST_CASE("dbscan: empty input, all noise, bad arguments") {
+TEST_CASE("dbscan: empty input / all noise / bad arguments") {
   CHECK(dbscan({}, 1.0, 1).empty());
   const std::vector<Vec2> far = {{0, 0}, {5, 0}, {10, 0}};
   CHECK(dbscan(far, 1.0, 2) == std::vector<int>{-1, -1, -1});

@@ -37,7 +37,7 @@ bool finite_model(const LocalModel& m) {
 
 }  // namespace
 
-TEST_CASE("Psi: one estimator localises, tracks the ball and an opponent") {
+TEST_CASE("Psi: one estimator localises / tracks the ball and an opponent") {
   Rng rng(2718);
   const LocalModelParams params;
   const Pose2 truth{{-2.0, 0.5}, 0.3};
@@ -76,7 +76,7 @@ TEST_CASE("Psi: one estimator localises, tracks the ball and an opponent") {
   CHECK(psi.model().time == lm.time);
 }
 
-TEST_CASE("Psi: self velocity from odometry, fallen and penalised flags") {
+TEST_CASE("Psi: self velocity from odometry / fallen and penalised flags") {
   Rng rng(1);
   LocalModelEstimator psi(1, {}, Pose2{{0.0, 0.0}, kPi / 2}, rng);
   PerceptionFrame f;
@@ -122,7 +122,7 @@ TEST_CASE("Psi: an external pose replaces the particle filter") {
   CHECK(distance(lm2.self.pose.position, {1.0, 2.0}) < 0.1);
 }
 
-TEST_CASE("Psi: NaN, infinite and absurd perception is rejected with a reason and counted") {
+TEST_CASE("Psi: NaN / infinite and absurd perception is rejected with a reason and counted") {
   Rng rng(77);
   LocalModelEstimator psi(4, {}, Pose2{{-1.0, 0.0}, 0.0}, rng);
   PerceptionFrame good;

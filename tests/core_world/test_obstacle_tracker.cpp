@@ -126,7 +126,7 @@ TEST_CASE("ObstacleTracker: unseen tracks decay with the documented half-lives a
   CHECK(tracker.reported().empty());
 }
 
-TEST_CASE("ObstacleTracker: teammates are tracked but not reported, association is greedy") {
+TEST_CASE("ObstacleTracker: teammates are tracked but not reported / association is greedy") {
   ObstacleTracker tracker;
   const Pose2 observer{{0.0, 0.0}, 0.0};
   for (int k = 0; k < 5; ++k) {

@@ -9,7 +9,7 @@
 
 using tacit::Rng;
 
-TEST_CASE("Rng: same seed gives the same sequence, different seeds differ") {
+TEST_CASE("Rng: same seed gives the same sequence / different seeds differ") {
   Rng a(42), b(42), c(43);
   for (int i = 0; i < 1000; ++i) {
     const auto x = a();
@@ -35,7 +35,7 @@ TEST_CASE("Rng: reference values of xoshiro256** seeded by splitmix64 are stable
   CHECK(first == expected);
 }
 
-TEST_CASE("Rng: uniform() is in [0,1) with mean 1/2 and variance 1/12") {
+TEST_CASE("Rng: uniform() is in (0 /1) with mean 1/2 and variance 1/12") {
   Rng r(7);
   const int n = 200000;
   double sum = 0.0, sum2 = 0.0;
@@ -77,7 +77,7 @@ TEST_CASE("Rng: normal() has the requested mean and standard deviation") {
   CHECK(r.normal(5.0, 0.0) == 5.0);
 }
 
-TEST_CASE("Rng: uniform_int covers [0,n) evenly") {
+TEST_CASE("Rng: uniform_int covers (0 /n) evenly") {
   Rng r(3);
   std::vector<int> counts(7, 0);
   const int n = 70000;
@@ -89,7 +89,7 @@ TEST_CASE("Rng: uniform_int covers [0,n) evenly") {
   for (int c : counts) CHECK(std::abs(c - 10000) < 400);  // > 4 sigma
 }
 
-TEST_CASE("Rng: jump and stream give distinct, reproducible streams") {
+TEST_CASE("Rng: jump and stream give distinct / reproducible streams") {
   Rng base(99);
   Rng s0 = base.stream(0), s1 = base.stream(1), s0b = base.stream(0);
   CHECK(s0 == s0b);

@@ -108,7 +108,7 @@ TEST_CASE("SelfLocator: recovers from a wrong start (sensor resetting)") {
   CHECK(converged_frames == 50);  // every one of the last 50 frames within 0.3 m and 10 deg
 }
 
-TEST_CASE("SelfLocator: follows odometry without landmarks, spread and confidence degrade") {
+TEST_CASE("SelfLocator: follows odometry without landmarks / spread and confidence degrade") {
   Rng rng(9);
   const FieldDimensions field;
   SelfLocatorParams params;
@@ -132,7 +132,7 @@ TEST_CASE("SelfLocator: follows odometry without landmarks, spread and confidenc
   CHECK(e.confidence < c0);
 }
 
-TEST_CASE("SelfLocator: tracks a walking robot with landmarks, deterministic per seed") {
+TEST_CASE("SelfLocator: tracks a walking robot with landmarks / deterministic per seed") {
   const FieldDimensions field;
   auto run = [&](std::uint64_t seed, double* max_err) {
     Rng rng(seed);

@@ -97,7 +97,7 @@ TEST_CASE("delta: fallen and penalised teammates do not move and are inactive") 
   CHECK_FALSE(m.state.active);
 }
 
-TEST_CASE("delta: confidences decay as documented, the ball rolls like in Psi") {
+TEST_CASE("delta: confidences decay as documented / the ball rolls like in Psi") {
   const TeammateModelParams p;
   TeamEvent e = event_at(5, 0.0, {0.0, 0.0}, 0.0, {0.0, 0.0});
   e.ball_valid = true;
@@ -139,7 +139,7 @@ TEST_CASE("delta: confidences decay as documented, the ball rolls like in Psi") 
   CHECK(update_teammate_model(m, nullptr, 31.0, seen, p).state.active);
 }
 
-TEST_CASE("delta: stale, foreign and invalid events are ignored, future stamps clamp") {
+TEST_CASE("delta: stale / foreign and invalid events are ignored / future stamps clamp") {
   const TeammateModelParams p;
   const TeamEvent e1 = event_at(6, 5.0, {1.0, 1.0}, 0.0, {1.0, 1.0});
   TeammateModel m = update_teammate_model(make_teammate_model(6), &e1, 5.0, {}, p);
@@ -171,7 +171,7 @@ TEST_CASE("delta: stale, foreign and invalid events are ignored, future stamps c
   CHECK_THROWS_AS(update_teammate_model(m, nullptr, 7.0, {}, bad), std::invalid_argument);
 }
 
-TEST_CASE("self as seen: delta on own sent events, drift against the local model") {
+TEST_CASE("self as seen: delta on own sent events / drift against the local model") {
   SelfAsSeen sas(1);
   LocalModel lm;
   lm.time = 0.0;

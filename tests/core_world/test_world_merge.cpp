@@ -100,7 +100,7 @@ TEST_CASE("f: the outlier ball is rejected (largest consistent group)") {
   CHECK_FALSE(merge_world_model(lm2, none).ball.valid);
 }
 
-TEST_CASE("f: confidence-weighted ball average, exact on a hand case") {
+TEST_CASE("f: confidence-weighted ball average / exact on a hand case") {
   LocalModel lm = local(1, {0, 0});
   lm.ball = ball({1.0, 0.0}, 0.75, {0.4, 0.0}, 0.01);
   std::vector<TeammateModel> tms = {teammate(2, {-1, 1}, 0.5)};
@@ -157,7 +157,7 @@ TEST_CASE("f: opponents seen by 3 models merge to the right count and positions"
   CHECK(dwm.time == 10.0);
 }
 
-TEST_CASE("f: deterministic, independent of the order of the teammates and of who is LM") {
+TEST_CASE("f: deterministic / independent of the order of the teammates and of who is LM") {
   LocalModel lm = local(1, {-3.0, 0.0});
   lm.ball = ball({0.3, 0.2}, 0.7, {0.1, 0.0});
   lm.obstacles = {obstacle({1.1, 1.0}, 0.3, 0.8), obstacle({2.0, -1.1}, -2.0, 0.6)};
@@ -189,7 +189,7 @@ TEST_CASE("f: deterministic, independent of the order of the teammates and of wh
   CHECK(a.ball.position.x < 1.0);  // the outlier at (3, 3) was rejected
 }
 
-TEST_CASE("f: bad input is refused, unheard teammates are inactive, NaN is not merged") {
+TEST_CASE("f: bad input is refused / unheard teammates are inactive / NaN is not merged") {
   LocalModel lm = local(1, {0, 0});
   std::vector<TeammateModel> dup = {teammate(2, {1, 1}, 1.0), teammate(2, {2, 2}, 1.0)};
   CHECK_THROWS_AS(merge_world_model(lm, dup), std::invalid_argument);

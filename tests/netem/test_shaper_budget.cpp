@@ -154,7 +154,7 @@ TEST_CASE("set_profile keeps the budget counts") {
   CHECK(team.robot(1).profile().budget.packets == 5);
 }
 
-TEST_CASE("a send the inner channel refuses is refunded, not counted") {
+TEST_CASE("a send the inner channel refuses is refunded / not counted") {
   ManualClock clock;
   TeamBudgetLedger ledger;
   ShapedChannelOptions options;

@@ -9,7 +9,7 @@
 using namespace tacit;
 using namespace tacit::test;
 
-TEST_CASE("a clean shaper passes packets through, stamped with identity and time") {
+TEST_CASE("a clean shaper passes packets through / stamped with identity and time") {
   ShapedTeam team(3, ShaperProfile{});
   team.clock.set(7 * kMs);
   REQUIRE(team.robot(1).publish(payload_of(1)) == TransportStatus::ok);
@@ -35,7 +35,7 @@ TEST_CASE("a clean shaper passes packets through, stamped with identity and time
   CHECK(team.robot(2).counters().received == 2);
 }
 
-TEST_CASE("oversized payloads are refused or truncated with the flag, by policy") {
+TEST_CASE("oversized payloads are refused or truncated with the flag / by policy") {
   const std::vector<std::uint8_t> big(200, 0xAB);
   SECTION("refuse") {
     ShapedTeam team(2, ShaperProfile{});
@@ -90,7 +90,7 @@ TEST_CASE("duplicate and corrupt rates are within 1 % on 100k packets") {
   CHECK(c.delivered == copies);
 }
 
-TEST_CASE("partitions: the profile matrix is applied per robot row, overrides live") {
+TEST_CASE("partitions: the profile matrix is applied per robot row / overrides live") {
   ShaperProfile p;
   p.impairments.partitions = {{1, 2}};  // robot 2 does not hear robot 1
   ShapedTeam team(3, p);
@@ -116,7 +116,7 @@ TEST_CASE("partitions: the profile matrix is applied per robot row, overrides li
   CHECK(team.robot(1).budget_used() == 4);
 }
 
-TEST_CASE("phases run on the shaper's own time line: clean, blackout, degraded") {
+TEST_CASE("phases run on the shaper's own time line: clean / blackout / degraded") {
   const ShaperProfile p = parse_shaper_profile(R"(
 budget: {enabled: false}
 phases:
@@ -267,7 +267,7 @@ TEST_CASE("wait() with a manual clock never blocks and reports what can be taken
   CHECK(team.take(2).size() == 1);
 }
 
-TEST_CASE("close drops what is still queued, counts it, and refuses further sends") {
+TEST_CASE("close drops what is still queued / counts it / and refuses further sends") {
   ShaperProfile p;
   p.impairments.delay.constant_ns = 10 * kMs;
   ShapedTeam team(2, p);

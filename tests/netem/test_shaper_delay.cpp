@@ -76,7 +76,7 @@ TEST_CASE("constant delay is exact and counted") {
   CHECK(team.robot(2).shaper_counters().delayed == 1);
 }
 
-TEST_CASE("delay mean and standard deviation are within 5 % for uniform, normal and pareto") {
+TEST_CASE("delay mean and standard deviation are within 5 % for uniform / normal and pareto") {
   const TimeNs constant = 50 * kMs, jitter = 10 * kMs;
   const std::size_t n = 100'000;
   SECTION("uniform: sd = jitter / sqrt(3)") {
@@ -102,7 +102,7 @@ TEST_CASE("delay mean and standard deviation are within 5 % for uniform, normal 
   }
 }
 
-TEST_CASE("paretonormal is netem's quantile mix: mean = delay, sd as integrated") {
+TEST_CASE("paretonormal is netem's quantile mix: mean = delay / sd as integrated") {
   // Standard deviation of 0.25·z(u) + 0.75·p(u), computed by the midpoint rule on [0, 1).
   const double shape = 5.0;
   const double mean_p = shape / (shape - 1),
@@ -160,7 +160,7 @@ TEST_CASE("without reordering a packet is never released before an earlier one o
   CHECK(team.robot(2).shaper_counters().reordered == 0);
 }
 
-TEST_CASE("with reordering allowed, jitter reorders packets and the counter sees it") {
+TEST_CASE("with reordering allowed / jitter reorders packets and the counter sees it") {
   ShaperProfile p = with_delay(20 * kMs, 15 * kMs, DelayDistribution::normal);
   p.impairments.delay.reorder = true;
   ShapedTeam team(2, p);
@@ -214,7 +214,7 @@ TEST_CASE("rate limit: throughput equals the configured rate within 2 % over a l
   CHECK(c.rate_delayed > 0);
 }
 
-TEST_CASE("rate limit releases packets at their serialisation times, queue bounded") {
+TEST_CASE("rate limit releases packets at their serialisation times / queue bounded") {
   ShaperProfile p = unlimited_profile();
   p.rate.bytes_per_second = 1000;  // 1 byte per ms
   p.rate.overhead_bytes = 10;

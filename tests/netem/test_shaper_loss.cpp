@@ -165,7 +165,7 @@ TEST_CASE("4-state loss rate is within 1 % of the analytic stationary value") {
   CHECK(loss_rate(arrived[0]) == Approx(analytic).epsilon(0.01));
 }
 
-TEST_CASE("receiver-side loss draws per receiver, sender-side once for everyone") {
+TEST_CASE("receiver-side loss draws per receiver / sender-side once for everyone") {
   LossParams loss;
   loss.model = LossModel::bernoulli;
   loss.probability = 0.3;

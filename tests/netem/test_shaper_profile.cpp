@@ -107,7 +107,7 @@ phases:
   CHECK(p.phases[1].partitions->empty());
 }
 
-TEST_CASE("gemodel with only p takes netem's defaults r=1, 1-h=1, 1-k=0") {
+TEST_CASE("gemodel with only p takes netem's defaults r=1 / 1-h=1 / 1-k=0") {
   const ShaperProfile p = parse_shaper_profile("loss: {model: gilbert_elliott, p: 0.2}", "x");
   const auto& ge = p.impairments.loss.gilbert_elliott;
   CHECK(ge.p == 0.2);
@@ -139,7 +139,7 @@ phases:
   CHECK(at(100).delay.constant_ns == 1'000'000);
 }
 
-TEST_CASE("profile errors name file, line, key and reason") {
+TEST_CASE("profile errors name file / line / key and reason") {
   SECTION("unknown top-level key") {
     const auto e = parse_error("budget: {packets: 10}\nlosss: {model: none}\n");
     CHECK(e.origin() == "test.yaml");

@@ -37,7 +37,7 @@ TEST_CASE("a seed reproduces its stream and streams differ") {
   CHECK(derive_stream_seed(7, 1) == derive_stream_seed(7, 1));
 }
 
-TEST_CASE("uniform, bernoulli and uniform_below have the right moments and ranges") {
+TEST_CASE("uniform / bernoulli and uniform_below have the right moments and ranges") {
   Xoshiro256ss rng(99);
   const int n = 200'000;
   double sum = 0, sum2 = 0;

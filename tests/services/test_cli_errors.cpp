@@ -28,7 +28,7 @@ void bad(const std::string& command, const std::string& input, const std::string
 
 }  // namespace
 
-TEST_CASE("malformed JSON, empty input, trailing garbage") {
+TEST_CASE("malformed JSON / empty input / trailing garbage") {
   bad("assign", "{", "invalid JSON");
   bad("assign", "", "invalid JSON");
   bad("assign", R"({"utility": [[1]]} {})", "invalid JSON");
@@ -64,7 +64,7 @@ TEST_CASE("missing keys") {
   bad("codec", R"({"op": "decode"})", "missing key 'hex'");
 }
 
-TEST_CASE("unknown keys are refused, not ignored") {
+TEST_CASE("unknown keys are refused / not ignored") {
   bad("assign", R"({"utility": [[1]], "methd": "greedy"})", "unknown key 'methd'");
   bad("codec", R"({"op": "encode", "event": {"sendr": 1}})", "input.event: unknown key 'sendr'");
   bad("codec", R"({"op": "encode", "event": {"pose": {"x": 1}}})",

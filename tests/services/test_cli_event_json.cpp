@@ -78,7 +78,7 @@ TEST_CASE("event_to_json then event_from_json gives the same event") {
   CHECK(d.obstacles[1].confidence == e.obstacles[1].confidence);
 }
 
-TEST_CASE("an empty object is the default TeamEvent; errors name the JSON path") {
+TEST_CASE("an empty object is the default TeamEvent - errors name the JSON path") {
   const TeamEvent d = event_from_json(nlohmann::json::object(), "event");
   CHECK(d.sender == 0);
   CHECK(d.role == kNoRole);

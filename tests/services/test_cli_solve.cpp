@@ -37,7 +37,7 @@ void require_points(const json& got, const std::vector<std::array<double, 2>>& w
 
 }  // namespace
 
-TEST_CASE("assign: greedy follows column priority, hungarian maximises the total") {
+TEST_CASE("assign: greedy follows column priority / hungarian maximises the total") {
   // Greedy: column 0 -> row 0 (5), column 1 -> row 1 (1): total 6. Optimal: 4 + 4 = 8.
   CHECK(ok("assign", R"({"utility": [[5, 4], [4, 1]], "method": "greedy"})") ==
         "{\"assignment\":[0,1],\"total\":6.0}\n");
@@ -62,7 +62,7 @@ TEST_CASE("assign: rectangular and empty matrices") {
   CHECK(ok("assign", R"({"utility": [[0.5, 0.25]]})") == "{\"assignment\":[0],\"total\":0.5}\n");
 }
 
-TEST_CASE("dbscan: labels from 0 in order of first appearance, -1 noise, a point counts itself") {
+TEST_CASE("dbscan: labels from 0 in order of first appearance / -1 noise / a point counts itself") {
   CHECK(
       ok("dbscan",
          R"({"points": [[0,0],[0.1,0],[5,5],[0.2,0],[9,9],[5.1,5]], "eps": 0.15, "min_pts": 2})") ==
@@ -76,7 +76,7 @@ TEST_CASE("dbscan: labels from 0 in order of first appearance, -1 noise, a point
   CHECK(ok("dbscan", R"({"points": [], "eps": 1, "min_pts": 1})") == "{\"labels\":[]}\n");
 }
 
-TEST_CASE("voronoi: nodes, node-node edges and boundary crossings of hand cases") {
+TEST_CASE("voronoi: nodes / node-node edges and boundary crossings of hand cases") {
   // Two triangles sharing the edge (0,0)-(2,0): circumcentres (1, +-0.75) joined by x = 1;
   // the four outer bisectors (directions (+-2, +-1)) leave the bounds at x = -2 and x = 4.
   json v = json::parse(ok("voronoi", R"({"sites": [[0,0],[2,0],[1,2],[1,-2]],
@@ -101,7 +101,7 @@ TEST_CASE("voronoi: nodes, node-node edges and boundary crossings of hand cases"
         "{\"nodes\":[],\"edges\":[],\"boundary_nodes\":[]}\n");
 }
 
-TEST_CASE("elvd: point sites equal the point Voronoi; an area of interest moves the node") {
+TEST_CASE("elvd: point sites equal the point Voronoi - an area of interest moves the node") {
   json v = json::parse(ok("elvd", R"({"sites": [{"at":[0,0],"dir":[0,0],"f":0},
       {"at":[2,0],"dir":[0,0],"f":0}, {"at":[1,2],"dir":[1,0],"f":0},
       {"at":[1,-2],"dir":[0,0],"f":0}], "bounds": [-2,-3,4,3]})"));
@@ -122,7 +122,7 @@ TEST_CASE("elvd: point sites equal the point Voronoi; an area of interest moves 
   CHECK(v["boundary_nodes"][1][1] == -3.0);
 }
 
-TEST_CASE("codec: encode gives the documented bytes as hex, decode gives the event back") {
+TEST_CASE("codec: encode gives the documented bytes as hex / decode gives the event back") {
   const std::string event = R"({"sender": 3, "stamp": 123.45, "reasons": ["periodic", "ball_found"],
     "game_state": "playing", "pose": {"position": [1.25, -0.5], "heading": 1.5707963267948966},
     "pose_confidence": 0.6, "velocity": [0.25, -0.125], "walk_target": [2, 1], "role": 2,
@@ -149,7 +149,7 @@ TEST_CASE("codec: encode gives the documented bytes as hex, decode gives the eve
                                     "\"}"))["event"]["sender"] == 3);
 }
 
-TEST_CASE("codec: omitted event fields take TeamEvent defaults; values are quantised") {
+TEST_CASE("codec: omitted event fields take TeamEvent defaults - values are quantised") {
   CHECK(ok("codec", R"({"op": "encode", "event": {"sender": 3, "stamp": 123.45}})") ==
         "{\"hex\":\"010339300000000003ff00000000000000000000000000000000000000000000000000000000"
         "\"}\n");

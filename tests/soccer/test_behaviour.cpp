@@ -44,7 +44,7 @@ SimParams solo() {
 
 }  // namespace
 
-TEST_CASE("walk_to reaches a target and its final heading, then stands") {
+TEST_CASE("walk_to reaches a target and its final heading / then stands") {
   SimParams p = solo();
   SoccerWorld w(p, 1);
   w.start_playing();
@@ -64,7 +64,7 @@ TEST_CASE("walk_to reaches a target and its final heading, then stands") {
   REQUIRE(stand.turn == 0.0);
 }
 
-TEST_CASE("the striker walks around the ball, kicks it towards the opponents' goal") {
+TEST_CASE("the striker walks around the ball / kicks it towards the opponents' goal") {
   SimParams p = solo();
   p.kick.direction_stddev = 0.0;
   SoccerWorld w(p, 2);
@@ -138,7 +138,7 @@ TEST_CASE("other roles keep clear of the ball and face it") {
   REQUIRE(keep_clear_of_ball({2.0, 0.0}, {}, 0.5, p.field) == Vec2{2.0, 0.0});
 }
 
-TEST_CASE("ready walks to the kick-off spot, set stands, bad input stands") {
+TEST_CASE("ready walks to the kick-off spot / set stands / bad input stands") {
   SimParams p = solo();
   BehaviourInput in;
   in.role = to_role_id(Role::striker);

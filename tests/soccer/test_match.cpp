@@ -51,7 +51,7 @@ TEST_CASE("a match is deterministic from its seed") {
            d.packets_delivered != a.packets_delivered));
 }
 
-TEST_CASE("distinct roles never overlap; a shared role overlaps all the time") {
+TEST_CASE("distinct roles never overlap - a shared role overlaps all the time") {
   MatchConfig c = short_match(1.0);
   c.sim.penalty.enabled = false;  // nobody leaves the field: both sharers always count
   const MatchResult distinct = run_match(c, fixed_role_factory(distinct_role, 0));
@@ -139,7 +139,7 @@ TEST_CASE("the trace file has one JSON line per traced tick") {
                       Catch::Contains("cannot open"));
 }
 
-TEST_CASE("an observer can stop the match; bad configuration is refused") {
+TEST_CASE("an observer can stop the match - bad configuration is refused") {
   MatchConfig c = short_match(1.0);
   c.keep_role_trace = true;
   const MatchResult r = run_match(c, fixed_role_factory(distinct_role, 0),

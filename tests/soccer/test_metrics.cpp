@@ -36,7 +36,7 @@ std::array<RoleId, 9> same(RoleId a, RoleId b, RoleId c) {
 
 }  // namespace
 
-TEST_CASE("overlap counts time with >= 2 holders once, only while playing") {
+TEST_CASE("overlap counts time with >= 2 holders once / only while playing") {
   RoleTrace t(3);
   // 0.5 s: all distinct (no overlap).
   add(t, {0.5, true, {G, S, D1}, ALL, ALL, same(G, S, D1)});

@@ -74,7 +74,7 @@ TEST_CASE("opponents kick the ball towards our goal") {
   REQUIRE(w.ball().velocity.x < 0.0);
 }
 
-TEST_CASE("keeper guards its goal, defenders stand between ball and their goal, markers mark") {
+TEST_CASE("keeper guards its goal / defenders stand between ball and their goal / markers mark") {
   SimParams p = params();
   SoccerWorld w(p, 3);
   w.start_playing();

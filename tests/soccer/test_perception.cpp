@@ -131,7 +131,7 @@ TEST_CASE("ball observation noise and detection rate match the parameters") {
   REQUIRE(bsd == Approx(q.ball_bearing_noise).epsilon(0.05));
 }
 
-TEST_CASE("false positives appear at the configured rate, inside the camera sector") {
+TEST_CASE("false positives appear at the configured rate / inside the camera sector") {
   SimParams p;
   p.own_players = 1;
   p.opponent_players = 0;
@@ -187,7 +187,7 @@ TEST_CASE("the head scans +-90 degrees and can be pointed") {
   REQUIRE_FALSE(model.in_view(Vec2::from_polar(4.5, 0.5), 4.0));
 }
 
-TEST_CASE("odometry measures the walked motion with bounded noise, not pushes or falls") {
+TEST_CASE("odometry measures the walked motion with bounded noise / not pushes or falls") {
   SimParams p = clean_params();
   p.own_players = 1;
   p.opponent_players = 0;
@@ -246,7 +246,7 @@ TEST_CASE("a fallen or penalised robot perceives nothing and says so") {
   REQUIRE_THROWS_AS(PerceptionModel(p, 8, 1), std::invalid_argument);
 }
 
-TEST_CASE("robots near enough are labelled with their team; facing is noisy truth") {
+TEST_CASE("robots near enough are labelled with their team - facing is noisy truth") {
   SimParams p = clean_params();
   p.own_players = 2;
   p.opponent_players = 1;

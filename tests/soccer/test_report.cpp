@@ -122,7 +122,7 @@ TEST_CASE("results.md has one row per role and one column per mode") {
           std::string::npos);
 }
 
-TEST_CASE("overlap.svg is well-formed with bars, error bars, axes and legend") {
+TEST_CASE("overlap.svg is well-formed with bars / error bars / axes and legend") {
   const auto s = two_modes();
   const std::string svg = overlap_svg(s, "Role overlap <test> & more");
   const auto tree = tacit::soccer::test::parse_xml(svg);

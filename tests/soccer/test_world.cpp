@@ -122,7 +122,7 @@ TEST_CASE("a fallen robot stays down for the configured time and ignores command
   REQUIRE(w.robot(Side::own, 1).pose.position.x > at_fall.position.x);
 }
 
-TEST_CASE("falls: none without hazards, more while robots touch") {
+TEST_CASE("falls: none without hazards / more while robots touch") {
   SimParams p;
   p.own_players = 2;
   p.opponent_players = 0;
@@ -177,7 +177,7 @@ TEST_CASE("robots are pushed apart and never overlap after a step") {
   REQUIRE(w.robot(Side::own, 2).in_contact);
 }
 
-TEST_CASE("penalty: out for the configured time, back on the touch line facing the field") {
+TEST_CASE("penalty: out for the configured time / back on the touch line facing the field") {
   SimParams p = lone_goalie();
   p.fall.rate_per_min = 0.0;
   SoccerWorld w(p, 6);
@@ -216,7 +216,7 @@ TEST_CASE("leaving the field is penalised") {
   REQUIRE(ticks * p.dt() == Approx(1.6).margin(0.1));
 }
 
-TEST_CASE("a goal counts, resets to ready with the ball at the centre and the other kick-off") {
+TEST_CASE("a goal counts / resets to ready with the ball at the centre and the other kick-off") {
   SimParams p = lone_goalie();
   SoccerWorld w(p, 8);
   w.start_playing();
@@ -230,7 +230,7 @@ TEST_CASE("a goal counts, resets to ready with the ball at the centre and the ot
   REQUIRE(w.kickoff_side() == Side::opponent);
 }
 
-TEST_CASE("ball out: touch line, goal kick and corner kick placements") {
+TEST_CASE("ball out: touch line / goal kick and corner kick placements") {
   SimParams p = lone_goalie();
   SoccerWorld w(p, 9);
   w.start_playing();
@@ -289,7 +289,7 @@ TEST_CASE("a kick connects only when the robot is truly at the ball") {
   REQUIRE(w.robot(Side::own, 1).kicks_connected == 1);
 }
 
-TEST_CASE("game flow: ready, set, playing, halves of playing time, finished") {
+TEST_CASE("game flow: ready / set / playing / halves of playing time / finished") {
   SimParams p;
   p.own_players = 3;
   p.opponent_players = 2;

@@ -9,7 +9,7 @@ using tacit::ChildProcess;
 using tacit::bench::percentile_sorted;
 using tacit::bench::summarize;
 
-TEST_CASE("percentiles are nearest-rank, exact on small samples") {
+TEST_CASE("percentiles are nearest-rank / exact on small samples") {
   const std::vector<std::int64_t> v{10, 20, 30, 40, 50, 60, 70, 80, 90, 100};
   CHECK(percentile_sorted(v, 0.5) == 50);
   CHECK(percentile_sorted(v, 0.99) == 100);
@@ -32,7 +32,7 @@ TEST_CASE("percentiles are nearest-rank, exact on small samples") {
   CHECK(summarize({}).count == 0);
 }
 
-TEST_CASE("ChildProcess: lines both ways, exit status, kill") {
+TEST_CASE("ChildProcess: lines both ways / exit status / kill") {
   {
     ChildProcess p({"/bin/sh", "-c", "echo hello; read x; echo got $x; exit 3"});
     CHECK(p.read_line(5000ms) == std::optional<std::string>("hello"));

@@ -211,7 +211,7 @@ void check_vendor_xml_errors(const std::string& backend, std::uint32_t dom,
 
 #ifdef TACIT_HAVE_CYCLONEDDS
 
-TEST_CASE("cyclonedds config XML for the defaults: loopback, SPDP multicast, no shared memory") {
+TEST_CASE("cyclonedds config XML for the defaults: loopback / SPDP multicast / no shared memory") {
   CHECK(cyclonedds_config_xml(TransportConfig{}) ==
         "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface "
         "address=\"127.0.0.1\" multicast=\"true\"/></Interfaces>"
@@ -221,7 +221,7 @@ TEST_CASE("cyclonedds config XML for the defaults: loopback, SPDP multicast, no 
         "<SharedMemory><Enable>false</Enable></SharedMemory></Domain></CycloneDDS>");
 }
 
-TEST_CASE("cyclonedds config XML without multicast: unicast peers, participant index auto") {
+TEST_CASE("cyclonedds config XML without multicast: unicast peers / participant index auto") {
   TransportConfig c;
   c.interface_address = "192.168.7.2";
   c.allow_multicast = false;

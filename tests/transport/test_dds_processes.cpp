@@ -199,46 +199,46 @@ void check_one_way(const std::string& local, const std::string& remote, std::uin
 }  // namespace
 
 #ifdef TACIT_HAVE_CYCLONEDDS
-TEST_CASE("cyclonedds <-> cyclonedds: echo through another process, reliable") {
+TEST_CASE("cyclonedds <-> cyclonedds: echo through another process / reliable") {
   check_echo("cyclonedds", "cyclonedds", domain(0), true, 60, 1.0);
 }
-TEST_CASE("cyclonedds -> cyclonedds: publish() from another process, in order") {
+TEST_CASE("cyclonedds -> cyclonedds: publish() from another process / in order") {
   check_one_way("cyclonedds", "cyclonedds", domain(1));
 }
 #endif
 
 #ifdef TACIT_HAVE_FASTDDS
-TEST_CASE("fastdds <-> fastdds: echo through another process, reliable") {
+TEST_CASE("fastdds <-> fastdds: echo through another process / reliable") {
   check_echo("fastdds", "fastdds", domain(2), true, 60, 1.0);
 }
-TEST_CASE("fastdds -> fastdds: publish() from another process, in order") {
+TEST_CASE("fastdds -> fastdds: publish() from another process / in order") {
   check_one_way("fastdds", "fastdds", domain(3));
 }
 #endif
 
 #if defined(TACIT_HAVE_CYCLONEDDS) && defined(TACIT_HAVE_FASTDDS)
-TEST_CASE("mixed: fastdds here, cyclonedds peer echoes (fastdds -> cyclonedds -> fastdds)") {
+TEST_CASE("mixed: fastdds here / cyclonedds peer echoes (fastdds -> cyclonedds -> fastdds)") {
   check_echo("fastdds", "cyclonedds", domain(4), true, 60, 1.0);
 }
-TEST_CASE("mixed: cyclonedds here, fastdds peer echoes (cyclonedds -> fastdds -> cyclonedds)") {
+TEST_CASE("mixed: cyclonedds here / fastdds peer echoes (cyclonedds -> fastdds -> cyclonedds)") {
   check_echo("cyclonedds", "fastdds", domain(5), true, 60, 1.0);
 }
-TEST_CASE("mixed: cyclonedds peer publishes, fastdds receives") {
+TEST_CASE("mixed: cyclonedds peer publishes / fastdds receives") {
   check_one_way("fastdds", "cyclonedds", domain(6));
 }
-TEST_CASE("mixed: fastdds peer publishes, cyclonedds receives") {
+TEST_CASE("mixed: fastdds peer publishes / cyclonedds receives") {
   check_one_way("cyclonedds", "fastdds", domain(7));
 }
-TEST_CASE("mixed best-effort: fastdds here, cyclonedds echo peer, at least 90% back intact") {
+TEST_CASE("mixed best-effort: fastdds here / cyclonedds echo peer / at least 90% back intact") {
   check_echo("fastdds", "cyclonedds", domain(8), false, 100, 0.9);
 }
-TEST_CASE("mixed best-effort: cyclonedds here, fastdds echo peer, at least 90% back intact") {
+TEST_CASE("mixed best-effort: cyclonedds here / fastdds echo peer / at least 90% back intact") {
   check_echo("cyclonedds", "fastdds", domain(9), false, 100, 0.9);
 }
 #endif
 
 #if defined(TACIT_HAVE_CYCLONEDDS) && defined(TACIT_HAVE_FASTDDS)
-TEST_CASE("the vendors' environment configuration (CYCLONEDDS_URI, Fast DDS profiles) is ignored") {
+TEST_CASE("the vendors' environment configuration (CYCLONEDDS_URI / Fast DDS profiles) is ignored") {
   // Both point at an interface that does not exist; this process and the peer (which inherits
   // the environment) would not find each other if either vendor used them.
   const auto dir = std::filesystem::temp_directory_path();

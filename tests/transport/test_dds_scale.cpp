@@ -198,7 +198,7 @@ TEST_CASE("12 participants without multicast (unicast discovery) all hear each o
 }
 
 #ifdef TACIT_HAVE_FASTDDS
-TEST_CASE("fastdds leaves no shared-memory files in /dev/shm, also when killed") {
+TEST_CASE("fastdds leaves no shared-memory files in /dev/shm / also when killed") {
   const auto before = vendor_shm_files();
   {
     SteadyClock clock;

@@ -20,7 +20,7 @@ TransportConfig config_for(std::string backend) {
 }
 }  // namespace
 
-TEST_CASE("inproc delivers to every other channel on the topic, stamped by the clock") {
+TEST_CASE("inproc delivers to every other channel on the topic / stamped by the clock") {
   ManualClock clock(1000);
   InprocBus bus;
   TransportConfig cfg;
@@ -65,7 +65,7 @@ TEST_CASE("inproc refuses oversized payloads and publishing after close") {
   CHECK(b->matched_peers() == 0);
 }
 
-TEST_CASE("inproc inbox overflow is counted, not silent") {
+TEST_CASE("inproc inbox overflow is counted / not silent") {
   ManualClock clock;
   InprocBus bus;
   auto t = make_transport(config_for("inproc"), {&clock, &bus});
