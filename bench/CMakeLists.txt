@@ -17,3 +17,11 @@ if(TARGET tacit_netem)
   target_link_libraries(tacit-bench PRIVATE tacit_netem)
   target_compile_definitions(tacit-bench PRIVATE TACIT_BENCH_HAVE_NETEM=1)
 endif()
+
+# `core`: per-stage and whole-pipeline timing of the core (bench/core/, docs/performance.md).
+add_library(tacit_bench_core STATIC core/core_bench.cpp core/core_scene.cpp)
+target_include_directories(tacit_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_link_libraries(tacit_bench_core
+  PUBLIC tacit_core_agent tacit_core_codec tacit_bench_stats nlohmann_json::nlohmann_json
+  PRIVATE tacit_warnings)
+target_link_libraries(tacit-bench PRIVATE tacit_bench_core)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/core_bench.hpp"
 #include "transport/transport_bench.hpp"
 
 namespace {
@@ -76,6 +77,32 @@ void add_transport_commands(CLI::App& app, int& exit_code) {
   });
 }
 
+/// `core`: per-stage and whole-pipeline time per tick of the core (bench/core/).
+void add_core_command(CLI::App& app, int& exit_code) {
+  using namespace tacit::bench;
+  auto opts = std::make_shared<CoreBenchOptions>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "core", "time per tick of each core stage and of TeamAgent::tick, 7v7 to 100+100");
+  cmd->add_option("--ticks", opts->ticks, "measured ticks per scene")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  cmd->add_option("--seed", opts->seed, "seed of the scenes, the noise and the filters");
+  cmd->add_option("--sizes", opts->sizes, "robots per team in each scene (default 7 20 50 100)")
+      ->check(CLI::Range(2, 1000));
+  cmd->add_flag("--json", *json, "print JSON instead of the table");
+  cmd->callback([opts, json, &exit_code] {
+    try {
+      const auto report = run_core_bench(*opts);
+      std::fputs((*json ? report_json(report).dump(2) + "\n" : format_report(report)).c_str(),
+                 stdout);
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tacit-bench core: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,6 +110,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   add_transport_commands(app, exit_code);
+  add_core_command(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }
