@@ -18,7 +18,7 @@ function(tacit_add_test name)
   endif()
 endfunction()
 
-set(TACIT_TEST_AREAS "transport;netem;core_geometry;core_world;core_coordination;core_codec;core_agent;services;soccer"
+set(TACIT_TEST_AREAS "transport;netem;core_geometry;core_world;core_coordination;core_codec;core_agent;services;soccer;bench"
   CACHE STRING "Test folders to build (a subset speeds up work on one area)")
 foreach(area ${TACIT_TEST_AREAS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
