@@ -158,3 +158,13 @@ TEST_CASE("ObstacleTracker: teammates are tracked but not reported / association
   bad.min_hits = 0;
   CHECK_THROWS_AS(ObstacleTracker(bad), std::invalid_argument);
 }
+
+TEST_CASE("FieldOfView: the sector turns with the head (centre)") {
+  FieldOfView fov{0.5, 0.1, 3.0, 1.5707963267948966};  // looking left
+  CHECK(fov.contains({0.0, 2.0}));
+  CHECK_FALSE(fov.contains({2.0, 0.0}));   // straight ahead is outside a left-turned sector
+  CHECK_FALSE(fov.contains({0.0, 3.5}));   // beyond max range
+  CHECK_FALSE(fov.contains({0.0, 0.05}));  // closer than min range
+  fov.centre = 3.0;                         // looking back: wraps around +-pi
+  CHECK(fov.contains({-2.0, -0.1}));
+}

@@ -102,7 +102,7 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
   head_cos_ = std::cos(head_yaw_);
   head_sin_ = std::sin(head_yaw_);
   // The obstacle sector of the camera, so the tracker can tell a miss from "not looked at".
-  frame_.field_of_view = FieldOfView{head_yaw_, p.camera_half_fov, p.min_range, p.obstacle_range};
+  frame_.field_of_view = FieldOfView{p.camera_half_fov, p.min_range, p.obstacle_range, head_yaw_};
 
   if (me.placements != last_placements_) {
     last_placements_ = me.placements;

@@ -52,10 +52,10 @@ struct ExternalPose {
 /// min_range <= range <= max_range. When given, obstacle tracks inside it that are not detected
 /// lose confidence quickly (a missed detection); tracks outside only decay with time.
 struct FieldOfView {
-  double centre = 0.0;      ///< rad, bearing of the sector's axis in the robot frame (head yaw)
   double half_angle = 0.5;  ///< rad (NAO lower+upper camera, head straight: about +-30 degrees)
   double min_range = 0.0;   ///< m
   double max_range = 5.0;   ///< m
+  double centre = 0.0;      ///< rad, bearing of the sector's axis in the robot frame (head yaw)
   bool contains(Vec2 relative) const {
     const double r = relative.norm();
     if (r < min_range || r > max_range) return false;
