@@ -3,12 +3,14 @@
 #   bash deploy/dev.sh setup   install missing Debian packages, configure and build into build/
 #   bash deploy/dev.sh demo    setup, then the main job (see README "Quick start")
 #   bash deploy/dev.sh test    setup, then the whole test suite (ctest)
-# Environment: BUILD_DIR (default build), JOBS (default: nproc), CI=true turns on -Werror.
+# Environment: BUILD_DIR (default build), BUILD_TYPE (default Release; RelWithDebInfo adds debug
+# info at about a third more compile time), JOBS (default: nproc), CI=true turns on -Werror.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${BUILD_DIR:-$here/build}
 jobs=${JOBS:-$(nproc)}
+build_type=${BUILD_TYPE:-Release}
 
 # Debian 12 packages the build, the tests and the tools need.
 packages=(
@@ -45,10 +47,10 @@ configure_and_build() {
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
   if [ ! -f "$build_dir/build.ninja" ]; then
-    cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
       -DTACIT_WERROR=$werror
   else
-    cmake "$build_dir" -DTACIT_WERROR=$werror >/dev/null
+    cmake "$build_dir" -DTACIT_WERROR=$werror -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
   fi
   cmake --build "$build_dir" -j "$jobs"
 }
