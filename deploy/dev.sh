@@ -3,8 +3,9 @@
 #   bash deploy/dev.sh setup   install missing Debian packages, configure and build into build/
 #   bash deploy/dev.sh demo    setup, then the main job (see README "Quick start")
 #   bash deploy/dev.sh test    setup, then the whole test suite (ctest)
-# Environment: BUILD_DIR (default build), BUILD_TYPE (default Release; RelWithDebInfo adds debug
-# info at about a third more compile time), JOBS (default: nproc), CI=true turns on -Werror.
+# Environment: BUILD_DIR (default build), BUILD_TYPE (default Release, built with -O2 — GCC 12's
+# -O3 raises false -Wrestrict warnings in libstdc++; RelWithDebInfo adds debug info at a higher
+# compile time), JOBS (default: nproc), CI=true turns on -Werror.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -48,7 +49,7 @@ configure_and_build() {
   [ "${CI:-}" = "true" ] && werror=ON
   if [ ! -f "$build_dir/build.ninja" ]; then
     cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
-      -DTACIT_WERROR=$werror
+      -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DTACIT_WERROR=$werror
   else
     cmake "$build_dir" -DTACIT_WERROR=$werror -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
   fi
