@@ -95,13 +95,8 @@ class CycloneChannel final : public Channel {
   ~CycloneChannel() override { close(); }
 
   TransportStatus publish(std::span<const std::uint8_t> payload) override {
-    TeamPacket packet;
-    packet.team = config_.team;
-    packet.sender = config_.sender;
-    packet.sequence = next_sequence_;
-    packet.send_stamp_ns = clock_.now_ns();
-    packet.payload.assign(payload.begin(), payload.end());
-    const TransportStatus status = publish_packet(packet);
+    const TransportStatus status = publish_packet(
+        make_team_packet(config_.team, config_.sender, next_sequence_, clock_.now_ns(), payload));
     if (status == TransportStatus::ok) ++next_sequence_;
     return status;
   }

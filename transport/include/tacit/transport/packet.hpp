@@ -2,6 +2,7 @@
 // The team packet as the application sees it. Mirrors idl/tacit_team.idl (TeamPacket); no vendor
 // type ever crosses the transport interface.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "tacit/transport/clock.hpp"
@@ -24,6 +25,19 @@ struct TeamPacket {
   std::uint8_t flags = 0;
   std::vector<std::uint8_t> payload;  ///< application bytes, at most kMaxTeamPayload
 };
+
+/// The packet a channel publishes for `payload`: stamped with its team, sender, sequence number
+/// and send time. Every backend's publish() builds its packet with this.
+inline TeamPacket make_team_packet(std::uint16_t team, std::uint16_t sender, std::uint32_t sequence,
+                                   TimeNs send_stamp_ns, std::span<const std::uint8_t> payload) {
+  TeamPacket packet;
+  packet.team = team;
+  packet.sender = sender;
+  packet.sequence = sequence;
+  packet.send_stamp_ns = send_stamp_ns;
+  packet.payload.assign(payload.begin(), payload.end());
+  return packet;
+}
 
 struct ReceivedPacket {
   TeamPacket packet;
