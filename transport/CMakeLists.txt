@@ -4,7 +4,9 @@ add_library(tacit_transport
   src/clock.cpp
   src/status.cpp
   src/factory.cpp
-  src/inproc.cpp)
+  src/inproc.cpp
+  src/inproc_local.cpp
+  src/local_base.cpp)
 add_library(tacit::transport ALIAS tacit_transport)
 target_include_directories(tacit_transport PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

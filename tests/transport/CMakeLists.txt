@@ -1,4 +1,6 @@
 tacit_add_test(test_inproc SOURCES test_inproc.cpp LIBS tacit_transport)
+tacit_add_test(test_local_inproc SOURCES test_local_inproc.cpp LIBS tacit_transport)
+target_include_directories(test_local_inproc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 tacit_add_test(test_bench_support SOURCES test_bench_support.cpp
                LIBS tacit_bench_stats tacit_child_process)
 

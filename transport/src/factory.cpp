@@ -66,6 +66,10 @@ std::string read_vendor_file(const std::string& path, const char* backend) {
 
 }  // namespace detail
 
+std::unique_ptr<LocalChannel> Transport::open_local(const LocalChannelConfig&) {
+  throw TransportError("local topics not supported by backend " + backend_name());
+}
+
 const std::vector<std::string>& known_transport_backends() {
   static const std::vector<std::string> names{"cyclonedds", "fastdds", "inproc"};
   return names;

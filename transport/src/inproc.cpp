@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <deque>
 
+#include "inproc_local.hpp"
+
 namespace tacit {
 
 class InprocChannel final : public Channel {
@@ -109,8 +111,9 @@ class InprocChannel final : public Channel {
 
 std::size_t InprocBus::channel_count(const std::string& topic) const {
   std::lock_guard lock(mutex_);
-  return static_cast<std::size_t>(std::count_if(
-      channels_.begin(), channels_.end(), [&](const InprocChannel* c) { return c->topic() == topic; }));
+  return static_cast<std::size_t>(
+      std::count_if(channels_.begin(), channels_.end(),
+                    [&](const InprocChannel* c) { return c->topic() == topic; }));
 }
 
 void InprocBus::attach(InprocChannel* channel) {
@@ -141,6 +144,9 @@ class InprocTransport final : public Transport {
   InprocTransport(InprocBus& bus, const Clock& clock) : bus_(bus), clock_(clock) {}
   std::unique_ptr<Channel> open_channel(const ChannelConfig& config) override {
     return std::make_unique<InprocChannel>(bus_, clock_, config);
+  }
+  std::unique_ptr<LocalChannel> open_local(const LocalChannelConfig& config) override {
+    return detail::make_inproc_local_channel(bus_, config);
   }
   std::string backend_name() const override { return "inproc"; }
 

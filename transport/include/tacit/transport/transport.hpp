@@ -8,6 +8,7 @@
 
 #include "tacit/transport/channel.hpp"
 #include "tacit/transport/clock.hpp"
+#include "tacit/transport/local_channel.hpp"
 
 namespace tacit {
 
@@ -19,8 +20,8 @@ struct TransportConfig {
   std::string backend = "cyclonedds";  ///< one of known_transport_backends()
   std::uint32_t domain_id = 0;
   std::string interface_address = "127.0.0.1";  ///< the one interface DDS may use
-  bool allow_multicast = true;   ///< SPDP multicast on that interface (see docs/dds-interop.md)
-  bool shared_memory = false;    ///< vendor shared-memory / data-sharing transports
+  bool allow_multicast = true;     ///< SPDP multicast on that interface (see docs/dds-interop.md)
+  bool shared_memory = false;      ///< vendor shared-memory / data-sharing transports
   std::vector<std::string> peers;  ///< extra unicast discovery peers (addresses)
   std::string vendor_xml;  ///< optional vendor config file (Cyclone XML / Fast DDS XML profile);
                            ///< empty: settings above are applied in code
@@ -28,7 +29,7 @@ struct TransportConfig {
 
 /// Everything a backend may need from its host process, injected (no globals).
 struct TransportContext {
-  const Clock* clock = nullptr;  ///< required: stamps sends and receives
+  const Clock* clock = nullptr;     ///< required: stamps sends and receives
   InprocBus* inproc_bus = nullptr;  ///< required for the inproc backend only
 };
 
@@ -40,6 +41,14 @@ class Transport {
 
   /// Opens a channel on `config.topic`. Throws TransportError if the vendor refuses.
   virtual std::unique_ptr<Channel> open_channel(const ChannelConfig& config) = 0;
+
+  /// Opens the local (intra-robot, unshaped) topics named by config.publish / config.subscribe
+  /// on this transport's participant (see local_channel.hpp, docs/topics.md). Any number of
+  /// local channels may be open at once, also alongside team channels. Throws TransportError for
+  /// a bad config (bits outside LocalTopic, history_depth outside 1..10000, inbox_capacity 0,
+  /// perception_robot without subscribing perception) or a vendor failure. The default throws
+  /// "local topics not supported by backend <name>".
+  virtual std::unique_ptr<LocalChannel> open_local(const LocalChannelConfig& config);
   virtual std::string backend_name() const = 0;
 
  protected:
