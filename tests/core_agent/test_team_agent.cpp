@@ -10,7 +10,9 @@ namespace {
 
 constexpr int kTeam = 7;
 
-Pose2 start_pose(RobotId r) { return {{-4.0 + 0.5 * r, -2.0 + 0.6 * r}, 0.0}; }
+Pose2 start_pose(RobotId r) {
+  return {{-4.0 + 0.5 * r, -2.0 + 0.6 * r}, 0.0};
+}
 
 /// The true state of the test world: robots walk to the target their agent chose, 0.25 m/s.
 struct TestWorld {
@@ -87,12 +89,10 @@ std::vector<AgentOutput> run(std::vector<TeamAgent>& team, double seconds, Vec2 
   return run_world(team, seconds, ball, false).last;
 }
 
-
 }  // namespace
 
 TEST_CASE("mode names round-trip and unknown names are refused") {
-  for (CoordinationMode m : all_coordination_modes())
-    CHECK(mode_from_string(to_string(m)) == m);
+  for (CoordinationMode m : all_coordination_modes()) CHECK(mode_from_string(to_string(m)) == m);
   CHECK(to_string(CoordinationMode::event_elvd) == "event-elvd");
   CHECK_FALSE(mode_from_string("elvd").has_value());
 }
@@ -170,3 +170,75 @@ TEST_CASE("an invalid config is refused with a reason") {
   CHECK_THROWS_WITH(TeamAgent(c, 1), Catch::Contains("area_of_interest"));
 }
 
+TEST_CASE("a restarted agent says hello, every teammate answers, and the team agrees again") {
+  auto team = make_team(CoordinationMode::tacit);
+  TestWorld world({1.0, 0.5});
+  const double dt = 1.0 / 30.0;
+  const double restart_at = 20.0;
+  constexpr std::size_t kRestarted = 2;  // robot 3
+  std::set<RobotId> answered;
+  bool hello_seen = false;
+  double agreed_again_at = -1.0;
+  std::vector<AgentOutput> out(team.size());
+  for (int tick = 0; tick * dt <= 30.0; ++tick) {
+    const double t = tick * dt;
+    if (tick == static_cast<int>(restart_at / dt)) {
+      AgentConfig c = team[kRestarted].config();
+      c.initial_pose = world.poses[kRestarted];
+      team[kRestarted] = TeamAgent(c, 4242);  // everything it knew is gone
+    }
+    std::vector<TeamEvent> sent;
+    for (std::size_t i = 0; i < team.size(); ++i) {
+      out[i] = team[i].tick(t, world.frame_for(i, t), GameState::playing, 0);
+      if (!out[i].event_to_send) continue;
+      const TeamEvent& e = *out[i].event_to_send;
+      team[i].on_event_sent(e, true, t);
+      sent.push_back(e);
+      if (t >= restart_at) {
+        if (i == kRestarted && (e.reasons & kReasonHello)) hello_seen = true;
+        if (i != kRestarted && (e.reasons & kReasonAnswer)) answered.insert(e.sender);
+      }
+    }
+    for (std::size_t i = 0; i < team.size(); ++i) world.walk(i, out[i].target, dt);
+    bool same = true;
+    for (const AgentOutput& o : out) same = same && o.team_roles == out[0].team_roles;
+    if (t > restart_at && same && agreed_again_at < 0) agreed_again_at = t;
+    if (!same && agreed_again_at >= 0 && t < agreed_again_at + 1.0) agreed_again_at = -1.0;
+    for (const TeamEvent& e : sent)
+      for (std::size_t i = 0; i < team.size(); ++i)
+        if (static_cast<RobotId>(i + 1) != e.sender) team[i].on_event(e);
+  }
+  CHECK(hello_seen);
+  CHECK(answered.size() == static_cast<std::size_t>(kTeam - 1));
+  REQUIRE(agreed_again_at > 0);
+  CHECK(agreed_again_at - restart_at <= 3.0);
+}
+
+TEST_CASE("agents started together send one hello each and no answers") {
+  auto team = make_team(CoordinationMode::event);
+  std::vector<TeamEvent> sent;
+  for (int tick = 0; tick < 30; ++tick) {
+    const double t = tick / 30.0;
+    std::vector<TeamEvent> now_sent;
+    for (std::size_t i = 0; i < team.size(); ++i) {
+      PerceptionFrame f;
+      f.time = t;
+      f.external_pose = ExternalPose{start_pose(static_cast<RobotId>(i + 1)), 1.0};
+      const AgentOutput o = team[i].tick(t, f, GameState::playing, 0);
+      if (!o.event_to_send) continue;
+      team[i].on_event_sent(*o.event_to_send, true, t);
+      now_sent.push_back(*o.event_to_send);
+    }
+    for (const TeamEvent& e : now_sent)
+      for (std::size_t i = 0; i < team.size(); ++i)
+        if (static_cast<RobotId>(i + 1) != e.sender) team[i].on_event(e);
+    sent.insert(sent.end(), now_sent.begin(), now_sent.end());
+  }
+  int hellos = 0, answers = 0;
+  for (const TeamEvent& e : sent) {
+    hellos += (e.reasons & kReasonHello) ? 1 : 0;
+    answers += (e.reasons & kReasonAnswer) ? 1 : 0;
+  }
+  CHECK(hellos == kTeam);
+  CHECK(answers == 0);
+}

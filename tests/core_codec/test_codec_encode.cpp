@@ -164,8 +164,8 @@ TEST_CASE("identity and enum fields without an encoding are refused") {
   e.game_state = static_cast<GameState>(5);
   CHECK_THROWS_WITH(encode_event(e), Catch::Contains("game_state"));
   e = sample_event(0);
-  e.reasons = static_cast<std::uint16_t>(1u << 10);
-  CHECK_THROWS_WITH(encode_event(e), Catch::Contains("reasons") && Catch::Contains("0x400"));
+  e.reasons = static_cast<std::uint16_t>(1u << 12);
+  CHECK_THROWS_WITH(encode_event(e), Catch::Contains("reasons") && Catch::Contains("0x1000"));
   e.reasons = 0x8001;
   CHECK_THROWS_AS(encode_event(e), CodecError);
   CHECK_THROWS_AS(quantize_event(e), CodecError);

@@ -91,7 +91,7 @@ TEST_CASE("enum / role / flag and reason values without a meaning are out_of_ran
       {8, 4, true},     {8, 5, false},     {8, 0xFF, false},                     // game state
       {9, 0x7F, true},  {9, 0xFF, true},   {9, 0xFE, false},  {9, 0x80, false},  // role int8
       {10, 0x07, true}, {10, 0x08, false}, {10, 0x80, false},                    // flags
-      {6, 0xFF, true},  {7, 0x03, true},   {7, 0x04, false},  {7, 0x80, false},  // reasons
+      {6, 0xFF, true},  {7, 0x0F, true},   {7, 0x10, false},  {7, 0x80, false},  // reasons
   };
   for (const Case& c : cases) {
     Bytes b = good;

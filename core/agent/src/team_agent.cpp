@@ -88,6 +88,7 @@ TeamAgent::TeamAgent(const AgentConfig& config, std::uint64_t seed)
                                               config_.team_budget, config_.robot - 1);
   }
   target_ = config_.initial_pose.position;
+  if (!traits_.every_tick && !traits_.fixed_rate) event_policy_.raise(kReasonHello);
 }
 
 void TeamAgent::on_event(const TeamEvent& event) {
@@ -98,6 +99,10 @@ void TeamAgent::on_event(const TeamEvent& event) {
     return;
   }
   const std::size_t slot = static_cast<std::size_t>(s < config_.robot ? s - 1 : s - 2);
+  // A teammate (re)started after our last event reached the team: it has not heard us.
+  if ((event.reasons & kReasonHello) && !traits_.every_tick && !traits_.fixed_rate &&
+      !(last_accepted_send_ >= event.stamp))
+    event_policy_.raise(kReasonAnswer);
   pending_[slot].push_back(event);
 }
 
@@ -170,9 +175,12 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
     for (const TeamEvent& e : events) {
       TeammateUpdate status = TeammateUpdate::predicted;
       model = update_teammate_model(model, &e, now, hint, config_.params.teammate, &status);
-      if (status == TeammateUpdate::event_applied) ++counters_.events_applied;
-      else if (status == TeammateUpdate::event_stale) ++counters_.events_stale;
-      else ++counters_.events_invalid;
+      if (status == TeammateUpdate::event_applied)
+        ++counters_.events_applied;
+      else if (status == TeammateUpdate::event_stale)
+        ++counters_.events_stale;
+      else
+        ++counters_.events_invalid;
     }
     if (events.empty())
       model = update_teammate_model(model, nullptr, now, hint, config_.params.teammate);
@@ -254,6 +262,7 @@ void TeamAgent::on_event_sent(const TeamEvent& event, bool accepted, double now)
     return;
   }
   ++counters_.sends_accepted;
+  last_accepted_send_ = now;
   self_as_seen_.on_sent(event, now, hint_for(config_.robot));
   if (traits_.every_tick) return;
   if (traits_.fixed_rate) {
@@ -288,10 +297,9 @@ TeamEvent TeamAgent::make_event(double now, GameState game_state, std::uint16_t 
   std::vector<ObstacleBelief> obstacles;
   for (const ObstacleBelief& o : lm.obstacles)
     if (o.kind != ObstacleKind::teammate) obstacles.push_back(o);
-  std::stable_sort(obstacles.begin(), obstacles.end(),
-                   [](const ObstacleBelief& a, const ObstacleBelief& b) {
-                     return a.confidence > b.confidence;
-                   });
+  std::stable_sort(
+      obstacles.begin(), obstacles.end(),
+      [](const ObstacleBelief& a, const ObstacleBelief& b) { return a.confidence > b.confidence; });
   for (const ObstacleBelief& o : obstacles)
     e.obstacles.push_back({o.position, o.heading, std::clamp(o.confidence, 0.0, 1.0)});
   return e;

@@ -9,7 +9,8 @@ namespace {
 
 constexpr EventReason kAllReasons[] = {
     kReasonPeriodic, kReasonBallFound, kReasonBallLost,   kReasonGameState, kReasonRoleChange,
-    kReasonFallen,   kReasonPenalized, kReasonModelDrift, kReasonBallMoved, kReasonRecovered};
+    kReasonFallen,   kReasonPenalized, kReasonModelDrift, kReasonBallMoved, kReasonRecovered,
+    kReasonHello,    kReasonAnswer};
 
 bool above(double value, double threshold) {
   return value > threshold;
@@ -28,6 +29,8 @@ Priority priority_of(EventReason reason) {
     case kReasonPenalized:
     case kReasonRecovered:
     case kReasonBallFound:
+    case kReasonHello:
+    case kReasonAnswer:
       return Priority::priority;
     default:
       return Priority::normal;
@@ -65,6 +68,10 @@ std::string_view to_string(EventReason reason) {
       return "ball_moved";
     case kReasonRecovered:
       return "recovered";
+    case kReasonHello:
+      return "hello";
+    case kReasonAnswer:
+      return "answer";
   }
   return "unknown";
 }

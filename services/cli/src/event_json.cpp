@@ -12,7 +12,7 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-constexpr std::array<std::pair<std::uint16_t, std::string_view>, 10> kReasonNames = {{
+constexpr std::array<std::pair<std::uint16_t, std::string_view>, 12> kReasonNames = {{
     {kReasonPeriodic, "periodic"},
     {kReasonBallFound, "ball_found"},
     {kReasonBallLost, "ball_lost"},
@@ -23,6 +23,8 @@ constexpr std::array<std::pair<std::uint16_t, std::string_view>, 10> kReasonName
     {kReasonModelDrift, "model_drift"},
     {kReasonBallMoved, "ball_moved"},
     {kReasonRecovered, "recovered"},
+    {kReasonHello, "hello"},
+    {kReasonAnswer, "answer"},
 }};
 
 constexpr std::array<std::pair<GameState, std::string_view>, 5> kGameStateNames = {{

@@ -102,6 +102,9 @@ class TeamAgent {
 
   /// A decoded event received from a teammate; applied at the next tick (δ). Events from
   /// ourselves or from robots outside 1..team_size are counted invalid and ignored.
+  /// Rejoin: an agent of an event-based mode starts with kReasonHello latched (its first event
+  /// says "I know nothing of you"); a teammate's hello stamped after this agent's last accepted
+  /// send latches kReasonAnswer, so a restarted robot hears everyone's state within one round.
   void on_event(const TeamEvent& event);
 
   /// One tick at match time `now` (non-decreasing): Ψ, δ, f, V, UEM/W/Φ, event decision.
@@ -152,6 +155,7 @@ class TeamAgent {
   RoleId role_ = kNoRole;
   Vec2 target_;
   bool have_assignment_ = false;
+  double last_accepted_send_ = kNever;  ///< match time of the last event the network took
 };
 
 }  // namespace tacit

@@ -42,9 +42,9 @@ inline constexpr double kCodecObstacleHeadingResolution = 6.283185307179586 / 25
 inline constexpr double kCodecConfidenceResolution = 1.0 / 255.0;
 inline constexpr double kCodecBallAgeResolution = 0.01;  ///< s (uint16 → up to 655.35 s)
 
-/// EventReason bits the layout knows (bits 0..9). Unknown bits are refused by encode_event and
+/// EventReason bits the layout knows (bits 0..11). Unknown bits are refused by encode_event and
 /// rejected by decode_event. Extend together with EventReason in world_types.hpp.
-inline constexpr std::uint16_t kCodecKnownReasons = 0x03FF;
+inline constexpr std::uint16_t kCodecKnownReasons = 0x0FFF;
 
 /// Encoding refused: the event (or the size limit) cannot be represented. what() names the
 /// field and the offending value.

@@ -96,6 +96,8 @@ enum EventReason : std::uint16_t {
   kReasonModelDrift = 1 << 7,    ///< teammates' model of me is off by more than a threshold
   kReasonBallMoved = 1 << 8,     ///< teammates' ball prediction is off by more than a threshold
   kReasonRecovered = 1 << 9,     ///< back from fallen / penalised / restart
+  kReasonHello = 1 << 10,        ///< first event after a (re)start: teammates, send me your state
+  kReasonAnswer = 1 << 11,       ///< sent because a teammate's hello came after my last event
 };
 
 /// A compact obstacle as carried in an event.

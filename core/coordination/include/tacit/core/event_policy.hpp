@@ -104,6 +104,10 @@ class EventPolicy {
   /// The event went out at `now`: clears the latched reasons and restarts the debounce.
   void on_sent(double now);
 
+  /// Latches `reasons` raised outside the snapshot (kReasonHello on the first tick after a
+  /// start, kReasonAnswer when a teammate's hello arrives); sent with the next decision.
+  void raise(std::uint16_t reasons) { pending_ |= reasons; }
+
   std::uint16_t pending() const { return pending_; }
   double last_sent() const { return last_sent_; }
   double ball_lost_since() const { return ball_lost_since_; }
