@@ -19,3 +19,13 @@ endif()
 if(TACIT_WITH_FASTDDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fastdds/CMakeLists.txt)
   add_subdirectory(fastdds)
 endif()
+
+# Authenticated team packets (team key, HMAC-SHA-256 via libsodium) and the per-sender sequence
+# windows (docs/reliability.md, "Authenticated team packets").
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+target_sources(tacit_transport PRIVATE
+  src/sequence_window.cpp
+  src/team_key.cpp
+  src/auth_channel.cpp)
+target_link_libraries(tacit_transport PRIVATE PkgConfig::SODIUM)

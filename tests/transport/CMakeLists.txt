@@ -3,6 +3,14 @@ tacit_add_test(test_local_inproc SOURCES test_local_inproc.cpp LIBS tacit_transp
 target_include_directories(test_local_inproc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 tacit_add_test(test_bench_support SOURCES test_bench_support.cpp
                LIBS tacit_bench_stats tacit_child_process)
+# Authenticated team packets and per-sender sequence windows (docs/reliability.md). Before the
+# DDS part below, which returns early in builds without a vendor.
+tacit_add_test(test_sequence_window SOURCES test_sequence_window.cpp LIBS tacit_transport)
+tacit_add_test(test_auth_channel SOURCES test_auth_channel.cpp LIBS tacit_transport)
+tacit_add_test(test_auth_key SOURCES test_auth_key.cpp LIBS tacit_transport)
+if(TARGET tacit_netem)
+  tacit_add_test(test_auth_shaped SOURCES test_auth_shaped.cpp LIBS tacit_netem tacit_transport)
+endif()
 
 # The DDS backends: real participants, real RTPS on loopback, peers in separate processes.
 # Every test case uses its own DDS domain id (see the domain_id() helpers), so `ctest -j` runs

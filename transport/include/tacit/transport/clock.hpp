@@ -22,6 +22,18 @@ class SteadyClock final : public Clock {
   TimeNs now_ns() const override;
 };
 
+/// Wall time: CLOCK_REALTIME in nanoseconds since the Unix epoch, made non-decreasing (a step
+/// back of the system clock, e.g. by NTP, holds the reading until real time catches up). Unlike
+/// SteadyClock it keeps increasing across a reboot; the authenticated channel's replay counter
+/// uses it (docs/reliability.md, "Authenticated team packets"). Thread-safe.
+class SystemClock final : public Clock {
+ public:
+  TimeNs now_ns() const override;
+
+ private:
+  mutable std::atomic<TimeNs> last_{0};
+};
+
 /// A clock that only moves when told to. Thread-safe.
 class ManualClock final : public Clock {
  public:
