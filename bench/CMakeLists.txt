@@ -25,3 +25,11 @@ target_link_libraries(tacit_bench_core
   PUBLIC tacit_core_agent tacit_core_codec tacit_bench_stats nlohmann_json::nlohmann_json
   PRIVATE tacit_warnings)
 target_link_libraries(tacit-bench PRIVATE tacit_bench_core)
+
+# `auth`: cost per packet of signing and verifying team packets (bench/auth/, docs/reliability.md).
+add_library(tacit_bench_auth STATIC auth/auth_bench.cpp)
+target_include_directories(tacit_bench_auth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/auth)
+target_link_libraries(tacit_bench_auth
+  PUBLIC tacit_transport tacit_bench_stats nlohmann_json::nlohmann_json
+  PRIVATE tacit_warnings)
+target_link_libraries(tacit-bench PRIVATE tacit_bench_auth)

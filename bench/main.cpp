@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "auth/auth_bench.hpp"
 #include "core/core_bench.hpp"
 #include "transport/transport_bench.hpp"
 
@@ -103,6 +104,34 @@ void add_core_command(CLI::App& app, int& exit_code) {
   });
 }
 
+/// `auth`: sign and verify cost per packet of the authenticated channel (bench/auth/).
+void add_auth_command(CLI::App& app, int& exit_code) {
+  using namespace tacit::bench;
+  auto opts = std::make_shared<AuthBenchOptions>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "auth", "µs per packet to sign and verify team packets, against a plain channel");
+  cmd->add_option("--packets", opts->packets, "packets per path per block")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  cmd->add_option("--blocks", opts->blocks, "measured blocks (paths alternate)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+  cmd->add_option("--size", opts->size, "application payload bytes (max 112)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{112}));
+  cmd->add_option("--seed", opts->seed, "key and payload bytes");
+  cmd->add_flag("--json", *json, "print JSON instead of the table");
+  cmd->callback([opts, json, &exit_code] {
+    try {
+      const auto report = run_auth_bench(*opts);
+      std::fputs((*json ? report_json(report).dump(2) + "\n" : format_report(report)).c_str(),
+                 stdout);
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tacit-bench auth: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -111,6 +140,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   add_transport_commands(app, exit_code);
   add_core_command(app, exit_code);
+  add_auth_command(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

@@ -6,3 +6,8 @@ if(TARGET tacit_bench_core)
   target_compile_definitions(test_bench_core PRIVATE TACIT_BENCH="$<TARGET_FILE:tacit-bench>")
   add_dependencies(test_bench_core tacit-bench)
 endif()
+# tacit-bench auth (bench/auth/): a tiny in-process run.
+if(TARGET tacit_bench_auth)
+  tacit_add_test(test_bench_auth SOURCES test_bench_auth.cpp
+                 LIBS tacit_bench_auth nlohmann_json::nlohmann_json)
+endif()
