@@ -6,7 +6,8 @@
 # To add a type: put the .idl file here and append it to TACIT_IDL_FILES. Every type must be
 # @final (see tacit_team.idl and docs/dds-interop.md).
 set(TACIT_IDL_FILES
-  ${CMAKE_CURRENT_SOURCE_DIR}/tacit_team.idl)
+  ${CMAKE_CURRENT_SOURCE_DIR}/tacit_team.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/tacit_local.idl)
 set(TACIT_IDL_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(TACIT_WITH_CYCLONEDDS)

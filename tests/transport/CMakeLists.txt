@@ -42,3 +42,16 @@ foreach(_t test_dds_channel test_dds_processes test_dds_scale)
   target_compile_definitions(${_t} PRIVATE ${_tacit_dds_test_defs})
   add_dependencies(${_t} tacit-transport-peer)
 endforeach()
+
+# Local (unshaped) topics over DDS: tacit-local-peer is the other process.
+add_executable(tacit-local-peer peer/local_peer.cpp)
+target_include_directories(tacit-local-peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(tacit-local-peer PRIVATE tacit_transport
+                      nlohmann_json::nlohmann_json tacit_warnings)
+tacit_add_test(test_local_dds SOURCES test_local_dds.cpp
+               LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+               LABELS dds)
+target_include_directories(test_local_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_local_dds PRIVATE ${_tacit_dds_test_defs}
+                           TACIT_LOCAL_PEER="$<TARGET_FILE:tacit-local-peer>")
+add_dependencies(test_local_dds tacit-local-peer)

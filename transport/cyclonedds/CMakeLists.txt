@@ -1,8 +1,9 @@
-# Cyclone DDS backend: compiled into tacit_transport (one TU with Cyclone headers), generated
+# Cyclone DDS backend: compiled into tacit_transport (team and local channels), generated
 # types from idl/cyclonedds.
 target_sources(tacit_transport PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/cyclonedds_config.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/cyclonedds_transport.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/cyclonedds_transport.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/local_cyclonedds.cpp)
 target_include_directories(tacit_transport PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_definitions(tacit_transport PUBLIC TACIT_HAVE_CYCLONEDDS=1)

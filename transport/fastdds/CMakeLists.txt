@@ -1,5 +1,6 @@
-# Fast DDS backend: compiled into tacit_transport (one TU with Fast DDS headers), generated
+# Fast DDS backend: compiled into tacit_transport (team and local channels), generated
 # types from idl/fastdds.
-target_sources(tacit_transport PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/fastdds_transport.cpp)
+target_sources(tacit_transport PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/fastdds_transport.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/local_fastdds.cpp)
 target_compile_definitions(tacit_transport PUBLIC TACIT_HAVE_FASTDDS=1)
 target_link_libraries(tacit_transport PRIVATE tacit_idl_fastdds)

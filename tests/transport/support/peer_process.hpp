@@ -52,6 +52,8 @@ inline std::vector<std::string> peer_argv(const PeerArgs& a) {
 class Peer {
  public:
   explicit Peer(const PeerArgs& args) : process_(peer_argv(args)) {}
+  /// Any peer executable speaking the same "PEER ..." protocol (e.g. tacit-local-peer).
+  explicit Peer(const std::vector<std::string>& argv) : process_(argv) {}
 
   ChildProcess& process() { return process_; }
 

@@ -1,10 +1,11 @@
-// Cyclone DDS backend (C API, dds/dds.h). The only translation unit with Cyclone headers.
+// Cyclone DDS backend (C API, dds/dds.h): team channels. With local_cyclonedds.cpp, the only
+// translation units with Cyclone headers.
 //
 // One transport = one Cyclone domain (created in code with dds_create_domain and the XML of
 // cyclonedds_config_xml(), or the user's vendor_xml) + one participant. A channel = a topic, a
 // writer and a reader with a data-available listener that drains the reader into the bounded
 // ReceiveQueue. Entities shared by the transport and its channels live in a shared_ptr, so the
-// transport may be destroyed before its channels.
+// transport may be destroyed before its channels. Local channels: local_cyclonedds.cpp.
 #include <dds/dds.h>
 
 #include <algorithm>
@@ -13,6 +14,8 @@
 #include <vector>
 
 #include "backends.hpp"
+#include "cyclonedds_domain.hpp"
+#include "local_base.hpp"
 #include "tacit/transport/cyclonedds_config.hpp"
 #include "tacit_team.h"
 
@@ -22,29 +25,10 @@ namespace {
 constexpr const char* kBackend = "cyclonedds";
 
 std::string rc_text(dds_return_t rc) {
-  return std::string(dds_strretcode(rc)) + " (" + std::to_string(rc) + ")";
+  return cyclone_rc_text(rc);
 }
 
-/// The domain and participant; deleting the domain deletes everything in it.
-struct CycloneDomain {
-  dds_entity_t domain = 0;
-  dds_entity_t participant = 0;
-  CycloneDomain() = default;
-  CycloneDomain(const CycloneDomain&) = delete;
-  CycloneDomain& operator=(const CycloneDomain&) = delete;
-  ~CycloneDomain() {
-    if (domain > 0) dds_delete(domain);
-  }
-};
-
-/// RAII for a dds_qos_t.
-struct Qos {
-  dds_qos_t* q = dds_create_qos();
-  Qos() = default;
-  Qos(const Qos&) = delete;
-  Qos& operator=(const Qos&) = delete;
-  ~Qos() { dds_delete_qos(q); }
-};
+using Qos = CycloneQos;
 
 class CycloneChannel final : public Channel {
  public:
@@ -59,18 +43,7 @@ class CycloneChannel final : public Channel {
     if (topic_ < 0) throw TransportError(who + "dds_create_topic failed: " + rc_text(topic_));
 
     Qos qos;
-    if (config_.qos.reliable) {
-      // Keep-last never blocks on a full history; the bound is for the writer-history-cache
-      // watermark so publish() "never blocks for long".
-      dds_qset_reliability(qos.q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
-    } else {
-      dds_qset_reliability(qos.q, DDS_RELIABILITY_BEST_EFFORT, 0);
-    }
-    dds_qset_history(qos.q, DDS_HISTORY_KEEP_LAST, static_cast<int32_t>(config_.qos.history_depth));
-    dds_qset_durability(qos.q, DDS_DURABILITY_VOLATILE);
-    // XCDR1 on the wire: what Fast DDS 2.9 reads (docs/dds-interop.md).
-    const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
-    dds_qset_data_representation(qos.q, 1, xcdr1);
+    set_cyclone_channel_qos(qos.q, config_.qos);
 
     writer_ = dds_create_writer(domain_->participant, topic_, qos.q, nullptr);
     if (writer_ < 0) {
@@ -244,6 +217,11 @@ class CycloneTransport final : public Transport {
   std::unique_ptr<Channel> open_channel(const ChannelConfig& config) override {
     validate_channel_config(config, kBackend);
     return std::make_unique<CycloneChannel>(domain_, clock_, config);
+  }
+
+  std::unique_ptr<LocalChannel> open_local(const LocalChannelConfig& config) override {
+    validate_local_config(config, kBackend);
+    return make_cyclonedds_local_channel(domain_, config);
   }
 
   std::string backend_name() const override { return kBackend; }

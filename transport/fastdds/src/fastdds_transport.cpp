@@ -1,12 +1,13 @@
-// Fast DDS 2.9 backend (DCPS API, fastdds/dds/...). The only translation unit with Fast DDS
-// headers (each such TU costs 4-7 s to compile).
+// Fast DDS 2.9 backend (DCPS API, fastdds/dds/...). With local_fastdds.cpp, the only translation
+// units with Fast DDS headers (each such TU costs 4-7 s to compile).
 //
 // One transport = one DomainParticipant whose QoS is built in code from the TransportConfig
 // (UDPv4 whitelisted to interface_address, built-in transports off, maxInitialPeersRange raised)
 // or read from the participant profile "tacit_participant" of the user's vendor_xml. A channel =
 // a writer and a reader (data sharing off unless shared_memory) on a topic shared per name; the
-// reader's listener drains into the bounded ReceiveQueue. The participant lives in a shared_ptr
-// held by the transport and its channels.
+// reader's listener drains into the bounded ReceiveQueue. Local channels: local_fastdds.cpp. The
+// participant (fastdds_participant.hpp) lives in a shared_ptr held by the transport and its
+// channels.
 #include <fastdds/rtps/common/PortParameters.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -41,12 +42,69 @@
 #include <vector>
 
 #include "backends.hpp"
+#include "fastdds_participant.hpp"
+#include "local_base.hpp"
 #include "tacit_teamPubSubTypes.h"
 
 namespace tacit::detail {
-namespace {
 
 namespace dds = eprosima::fastdds::dds;
+
+FastParticipant::FastParticipant(dds::DomainParticipant* participant) : participant_(participant) {
+  using eprosima::fastrtps::types::ReturnCode_t;
+  dds::TypeSupport type(new tacit::wire::TeamPacketPubSubType());
+  type_name_ = type.get_type_name();
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    destroy();
+    throw TransportError("fastdds transport: register_type failed");
+  }
+  publisher_ = participant_->create_publisher(dds::PublisherQos());
+  subscriber_ = participant_->create_subscriber(dds::SubscriberQos());
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    destroy();
+    throw TransportError("fastdds transport: create_publisher/create_subscriber failed");
+  }
+}
+
+dds::Topic* FastParticipant::topic(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  auto it = topics_.find(name);
+  if (it != topics_.end()) return it->second;
+  dds::Topic* t = participant_->create_topic(name, type_name_, dds::TopicQos());
+  if (t == nullptr) throw TransportError("fastdds channel '" + name + "': create_topic failed");
+  topics_.emplace(name, t);
+  return t;
+}
+
+dds::Topic* FastParticipant::topic(const std::string& name, dds::TypeSupport type) {
+  using eprosima::fastrtps::types::ReturnCode_t;
+  std::lock_guard lock(mutex_);
+  const std::string type_name = type.get_type_name();
+  auto it = topics_.find(name);
+  if (it != topics_.end()) {
+    if (it->second->get_type_name() != type_name)
+      throw TransportError("fastdds channel '" + name + "': topic exists with type " +
+                           it->second->get_type_name() + ", not " + type_name);
+    return it->second;
+  }
+  if (participant_->find_type(type_name).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+    throw TransportError("fastdds channel '" + name + "': register_type " + type_name + " failed");
+  dds::Topic* t = participant_->create_topic(name, type_name, dds::TopicQos());
+  if (t == nullptr) throw TransportError("fastdds channel '" + name + "': create_topic failed");
+  topics_.emplace(name, t);
+  return t;
+}
+
+void FastParticipant::destroy() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+}
+
+namespace {
+
 namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::types::ReturnCode_t;
 
@@ -101,58 +159,6 @@ dds::DomainParticipantQos participant_qos_from_config(const TransportConfig& con
   for (const auto& peer : config.peers) builtin.initialPeersList.push_back(udpv4_locator(peer, 0));
   return qos;
 }
-
-/// Participant, publisher, subscriber, registered type and the topics (one per name, shared by
-/// the channels). Destroying it deletes every entity.
-class FastParticipant {
- public:
-  explicit FastParticipant(dds::DomainParticipant* participant) : participant_(participant) {
-    dds::TypeSupport type(new tacit::wire::TeamPacketPubSubType());
-    type_name_ = type.get_type_name();
-    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
-      destroy();
-      throw TransportError("fastdds transport: register_type failed");
-    }
-    publisher_ = participant_->create_publisher(dds::PublisherQos());
-    subscriber_ = participant_->create_subscriber(dds::SubscriberQos());
-    if (publisher_ == nullptr || subscriber_ == nullptr) {
-      destroy();
-      throw TransportError("fastdds transport: create_publisher/create_subscriber failed");
-    }
-  }
-  FastParticipant(const FastParticipant&) = delete;
-  FastParticipant& operator=(const FastParticipant&) = delete;
-  ~FastParticipant() { destroy(); }
-
-  dds::Publisher* publisher() const { return publisher_; }
-  dds::Subscriber* subscriber() const { return subscriber_; }
-
-  /// The topic `name`, created on first use. Throws TransportError if Fast DDS refuses.
-  dds::Topic* topic(const std::string& name) {
-    std::lock_guard lock(mutex_);
-    auto it = topics_.find(name);
-    if (it != topics_.end()) return it->second;
-    dds::Topic* t = participant_->create_topic(name, type_name_, dds::TopicQos());
-    if (t == nullptr) throw TransportError("fastdds channel '" + name + "': create_topic failed");
-    topics_.emplace(name, t);
-    return t;
-  }
-
- private:
-  void destroy() {
-    if (participant_ == nullptr) return;
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-    participant_ = nullptr;
-  }
-
-  dds::DomainParticipant* participant_;
-  std::string type_name_;
-  dds::Publisher* publisher_ = nullptr;
-  dds::Subscriber* subscriber_ = nullptr;
-  std::mutex mutex_;
-  std::map<std::string, dds::Topic*> topics_;
-};
 
 class FastChannel;
 
@@ -216,30 +222,6 @@ class WriterListener final : public dds::DataWriterListener {
  private:
   MatchTracker& readers_;
 };
-
-template <typename EndpointQos>
-void apply_channel_qos(EndpointQos& qos, const ChannelQos& cq, bool shared_memory) {
-  if (cq.reliable) {
-    qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-    qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 10'000'000);
-  } else {
-    qos.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-  }
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = static_cast<int32_t>(cq.history_depth);
-  qos.resource_limits().max_instances = 1;
-  qos.resource_limits().max_samples_per_instance = static_cast<int32_t>(cq.history_depth);
-  qos.resource_limits().max_samples = static_cast<int32_t>(cq.history_depth);
-  qos.resource_limits().allocated_samples =
-      std::min<int32_t>(static_cast<int32_t>(cq.history_depth), 32);
-  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-  // Data sharing leaves /dev/shm/fast_datasharing_* files behind (even when only UDP is used).
-  if (shared_memory) {
-    qos.data_sharing().automatic();
-  } else {
-    qos.data_sharing().off();
-  }
-}
 
 class FastChannel final : public Channel {
  public:
@@ -373,6 +355,11 @@ class FastTransport final : public Transport {
   std::unique_ptr<Channel> open_channel(const ChannelConfig& config) override {
     validate_channel_config(config, kBackend);
     return std::make_unique<FastChannel>(participant_, clock_, config, shared_memory_);
+  }
+
+  std::unique_ptr<LocalChannel> open_local(const LocalChannelConfig& config) override {
+    validate_local_config(config, kBackend);
+    return make_fastdds_local_channel(participant_, config, shared_memory_);
   }
 
   std::string backend_name() const override { return kBackend; }
