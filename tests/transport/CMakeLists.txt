@@ -55,3 +55,13 @@ target_include_directories(test_local_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/su
 target_compile_definitions(test_local_dds PRIVATE ${_tacit_dds_test_defs}
                            TACIT_LOCAL_PEER="$<TARGET_FILE:tacit-local-peer>")
 add_dependencies(test_local_dds tacit-local-peer)
+# Another framework's publisher: plain C on Cyclone and the idlc types, no tacit library.
+if(TACIT_WITH_CYCLONEDDS)
+  add_executable(foreign-perception-publisher peer/foreign_perception_publisher.c)
+  target_link_libraries(foreign-perception-publisher PRIVATE tacit_idl_cyclonedds)
+  target_compile_options(foreign-perception-publisher PRIVATE -Wall -Wextra -Wpedantic
+                         $<$<BOOL:${TACIT_WERROR}>:-Werror>)
+  target_compile_definitions(test_local_dds PRIVATE
+    TACIT_FOREIGN_PUBLISHER="$<TARGET_FILE:foreign-perception-publisher>")
+  add_dependencies(test_local_dds foreign-perception-publisher)
+endif()

@@ -363,3 +363,60 @@ TEST_CASE("local burst of 200 at keep-last 8 arrives in order and ends with the 
 TEST_CASE("local burst of 200 at keep-last 8 arrives in order and ends with the last fastdds") {
   check_burst("fastdds", "cyclonedds", domain(11), 8, 200);
 }
+
+#ifdef TACIT_FOREIGN_PUBLISHER
+namespace {
+
+/// A plain Cyclone C program (no tacit library, idlc types only) publishes 5 frames for robot 4
+/// and 5 for robot 6; a daemon-like channel of backend `here` filtered to robot 4 takes its 5.
+void check_foreign_publisher(const std::string& here, std::uint32_t dom) {
+  if (!has_backend(here)) return;
+  INFO("here " << here << ", domain " << dom);
+  SteadyClock clock;
+  auto t = make_transport(dds_config(here, dom), {&clock, nullptr});
+  LocalChannelConfig lc;
+  lc.subscribe = kLocalPerception;
+  lc.perception_robot = 4;
+  auto ch = t->open_local(lc);
+  const std::string config = std::string("file://") + TACIT_DEPLOY_DDS_DIR + "/cyclonedds.xml";
+  for (int robot : {6, 4}) {
+    Peer pub(std::vector<std::string>{TACIT_FOREIGN_PUBLISHER, std::to_string(dom),
+                                      std::to_string(robot), "5", config});
+    const auto sent = pub.wait_for("SENT ", 30000ms);
+    INFO(pub.error());
+    REQUIRE(sent);
+    CHECK(*sent == "5");
+  }
+  std::vector<local::PerceptionInput> got;
+  tacit::test::eventually(
+      [&] {
+        ch->wait(20ms);
+        ch->take(got);
+        return got.size() >= 5;
+      },
+      5000ms);
+  REQUIRE(got.size() == 5);
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    CHECK(got[k].robot == 4);
+    CHECK(got[k].stamp_ns == static_cast<std::int64_t>(k));
+    REQUIRE(got[k].balls.size() == 1);
+    CHECK(got[k].balls[0].x == 1.5F);
+    CHECK(got[k].balls[0].y == -0.25F);
+    REQUIRE(got[k].landmarks.size() == 1);
+    CHECK(got[k].landmarks[0].id == 3);
+    CHECK(got[k].obstacles.empty());
+    CHECK(got[k].game_state == 3);
+    CHECK(got[k].team_packets_used == -1);
+  }
+  CHECK(ch->counters().perception_other_robot == 5);
+}
+
+}  // namespace
+
+TEST_CASE("a plain Cyclone C publisher feeds a cyclonedds local channel") {
+  check_foreign_publisher("cyclonedds", domain(12));
+}
+TEST_CASE("a plain Cyclone C publisher feeds a fastdds local channel") {
+  check_foreign_publisher("fastdds", domain(13));
+}
+#endif
