@@ -12,7 +12,8 @@
 namespace tacit::test {
 
 /// Domain ids of the DDS tests: every test case takes its own (base + n) so that CTest can run
-/// them in parallel. Bases: channel tests 100, process tests 130, scale tests 170.
+/// them in parallel. Bases: channel tests 100, process tests 130, scale tests 170, local-topic
+/// tests 200 (test_local_dds.cpp, 200..213).
 inline std::uint32_t domain_id(std::uint32_t base, std::uint32_t n) {
   return base + n;
 }
