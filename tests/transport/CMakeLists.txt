@@ -65,3 +65,23 @@ if(TACIT_WITH_CYCLONEDDS)
     TACIT_FOREIGN_PUBLISHER="$<TARGET_FILE:foreign-perception-publisher>")
   add_dependencies(test_local_dds foreign-perception-publisher)
 endif()
+
+# DDS Security through vendor_xml (docs/reliability.md, "DDS Security"): certificates made with
+# the openssl CLI in a temporary directory. Debian installs Cyclone's security plugins outside
+# the loader's path (libddsc0debian/), so the test gives their full path.
+find_file(TACIT_CYCLONE_SECURITY_AUTH_LIB libdds_security_auth.so
+  HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+        /usr/local/lib /usr/lib)
+set(_tacit_cyclone_security_dir "")
+if(TACIT_CYCLONE_SECURITY_AUTH_LIB)
+  get_filename_component(_tacit_cyclone_security_dir ${TACIT_CYCLONE_SECURITY_AUTH_LIB} DIRECTORY)
+endif()
+tacit_add_test(test_auth_dds_security SOURCES test_auth_dds_security.cpp
+               LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+               LABELS dds)
+target_include_directories(test_auth_dds_security PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_auth_dds_security PRIVATE ${_tacit_dds_test_defs}
+  TACIT_CYCLONE_SECURITY_DIR="${_tacit_cyclone_security_dir}"
+  TACIT_TEST_CYCLONEDDS=$<BOOL:${TACIT_WITH_CYCLONEDDS}>
+  TACIT_TEST_FASTDDS=$<BOOL:${TACIT_WITH_FASTDDS}>)
+add_dependencies(test_auth_dds_security tacit-transport-peer)
