@@ -8,6 +8,7 @@ add_library(tacit_core_world STATIC
   src/ball_filter.cpp
   src/field_landmarks.cpp
   src/obstacle_tracker.cpp
+  src/fast_normal.cpp
   src/self_locator.cpp
   src/perception.cpp
   src/local_model.cpp

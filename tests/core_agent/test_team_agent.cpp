@@ -242,3 +242,32 @@ TEST_CASE("agents started together send one hello each and no answers") {
   CHECK(hellos == kTeam);
   CHECK(answers == 0);
 }
+
+TEST_CASE("perceive runs Psi only: role, assignment, counters and events wait for the tick") {
+  auto team = make_team(CoordinationMode::event);
+  TestWorld world({0.0, 0.0});
+  TeamAgent& a = team[3];
+  const AgentOutput first = a.tick(0.0, world.frame_for(3, 0.0), GameState::playing, 0);
+  REQUIRE(first.role != kNoRole);
+  const AgentCounters before = a.counters();
+  const TeamAssignment assignment = a.assignment();
+  // The robot is moved (external pose) and a teammate's event arrives between two ticks.
+  world.poses[3].position += Vec2{0.3, 0.0};
+  TeamEvent e;
+  e.sender = 1;
+  e.stamp = 0.02;
+  e.pose = world.poses[0];
+  a.on_event(e);
+  a.perceive(world.frame_for(3, 1.0 / 30.0));
+  CHECK(a.local_model().self.pose.position.x == Approx(world.poses[3].position.x));
+  CHECK(a.local_model().time == Approx(1.0 / 30.0));
+  CHECK(a.counters().events_applied == before.events_applied);  // waits for the tick
+  CHECK(a.counters().sends_wanted == before.sends_wanted);
+  CHECK(a.assignment().agents.size() == assignment.agents.size());
+  for (std::size_t i = 0; i < assignment.agents.size(); ++i) {
+    CHECK(a.assignment().agents[i].role == assignment.agents[i].role);
+    CHECK(a.assignment().agents[i].target == assignment.agents[i].target);
+  }
+  a.tick(2.0 / 30.0, world.frame_for(3, 2.0 / 30.0), GameState::playing, 0);
+  CHECK(a.counters().events_applied == before.events_applied + 1);
+}

@@ -82,10 +82,15 @@ TEST_CASE("Psi: self velocity from odometry / fallen and penalised flags") {
   PerceptionFrame f;
   f.time = 0.0;
   psi.update(f, rng);
+  const double heading_before = psi.model().self.pose.heading;  // PF heading: pi/2 +- noise
+  CHECK(heading_before == Approx(kPi / 2).margin(0.1));
   f.time = 0.5;
   f.odometry = {0.1, 0.0, 0.0};  // 0.1 m forward in 0.5 s, facing +y
   const LocalModel lm = psi.update(f, rng);
-  CHECK(lm.self.velocity.x == Approx(0.0).margin(2e-3));  // PF heading is pi/2 +- noise
+  // Exactly the odometry over dt, turned into the field by the heading believed before it.
+  const Vec2 expected = Vec2{0.2, 0.0}.rotated(heading_before);
+  CHECK(lm.self.velocity.x == Approx(expected.x).margin(1e-12));
+  CHECK(lm.self.velocity.y == Approx(expected.y).margin(1e-12));
   CHECK(lm.self.velocity.y == Approx(0.2).margin(1e-3));
   f.time = 0.6;
   f.odometry = {};

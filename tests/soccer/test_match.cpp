@@ -212,3 +212,69 @@ TEST_CASE("the real TeamAgent plays a short match in every mode") {
   REQUIRE(mode_has_unlimited_budget("perfect"));
   REQUIRE_FALSE(mode_has_unlimited_budget("event"));
 }
+
+namespace {
+
+/// Counts full ticks and perceive-only ticks (and when they happen).
+class CountingAgent final : public MatchAgent {
+ public:
+  explicit CountingAgent(const AgentSetup& setup) { belief_.pose = setup.initial_pose; }
+  void on_event(const TeamEvent&, double) override {}
+  const AgentDecision& tick(double, const PerceptionFrame&, GameState, int) override {
+    pattern.push_back('T');
+    return decision_;
+  }
+  const AgentDecision& perceive(double, const PerceptionFrame&, GameState, int) override {
+    pattern.push_back('p');
+    return decision_;
+  }
+  void on_event_sent(const TeamEvent&, bool, double) override {}
+  AgentBelief belief() const override { return belief_; }
+  std::string pattern;
+
+ private:
+  AgentBelief belief_;
+  AgentDecision decision_;
+};
+
+}  // namespace
+
+TEST_CASE("cognition runs every cognition_every-th tick for every robot - perceive between") {
+  MatchConfig c = short_match(0.1);
+  REQUIRE(c.sim.tick_hz == 30.0);
+  REQUIRE(c.sim.cognition_hz == 10.0);
+  REQUIRE(c.sim.cognition_every() == 3);
+  std::vector<CountingAgent*> made;
+  const AgentFactory f = [&](const AgentSetup& s, std::uint64_t) {
+    auto a = std::make_unique<CountingAgent>(s);
+    made.push_back(a.get());
+    return std::unique_ptr<MatchAgent>(std::move(a));
+  };
+  std::vector<std::string> patterns;
+  run_match(c, f, [&](const TickView&) {
+    patterns.clear();
+    for (const CountingAgent* a : made) patterns.push_back(a->pattern);
+    return true;
+  });
+  REQUIRE(patterns.size() == 7);
+  REQUIRE(patterns[0].size() > 30);
+  for (const std::string& p : patterns) {
+    REQUIRE(p == patterns[0]);  // the same ticks for every robot
+    for (std::size_t k = 0; k < p.size(); ++k) REQUIRE(p[k] == (k % 3 == 0 ? 'T' : 'p'));
+  }
+  // cognition_hz = tick_hz: a full tick every frame; bad rates are refused.
+  c.sim.cognition_hz = 30.0;
+  made.clear();
+  run_match(c, f, [&](const TickView&) {
+    patterns.assign(1, made[0]->pattern);
+    return true;
+  });
+  REQUIRE(patterns[0].find('p') == std::string::npos);
+  c.sim.cognition_hz = 31.0;
+  REQUIRE_THROWS_WITH(run_match(c, f), Catch::Contains("cognition_hz"));
+  c.sim.cognition_hz = 0.0;
+  REQUIRE_THROWS_WITH(run_match(c, f), Catch::Contains("cognition_hz"));
+  c.sim.tick_hz = 25.0;
+  c.sim.cognition_hz = 10.0;
+  REQUIRE(c.sim.cognition_every() == 3);  // round(2.5) away from zero
+}

@@ -256,6 +256,10 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
   return out;
 }
 
+void TeamAgent::perceive(const PerceptionFrame& frame) {
+  estimator_.update(frame, rng_);
+}
+
 void TeamAgent::on_event_sent(const TeamEvent& event, bool accepted, double now) {
   if (!accepted) {
     ++counters_.sends_refused;

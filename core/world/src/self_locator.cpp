@@ -5,7 +5,9 @@
 #include <limits>
 
 #include "angles.hpp"
+#include "fast_trig.hpp"
 #include "param_check.hpp"
+#include "tacit/core/fast_normal.hpp"
 
 namespace tacit {
 namespace {
@@ -59,15 +61,23 @@ void SelfLocator::clamp_to_carpet(Pose2& p) const {
   p.heading = detail::wrap_angle(p.heading);
 }
 
+void SelfLocator::set_direction(std::size_t i) {
+  const double h = particles_[i].pose.heading;
+  dir_[i] = {std::cos(h), std::sin(h)};
+}
+
 void SelfLocator::initialise_around(const Pose2& pose, Rng& rng) {
   const std::size_t n = params_.particle_count;
   particles_.assign(n, Particle{});
-  for (Particle& p : particles_) {
-    p.pose.position.x = rng.normal(pose.position.x, params_.initial_position_stddev);
-    p.pose.position.y = rng.normal(pose.position.y, params_.initial_position_stddev);
-    p.pose.heading = rng.normal(pose.heading, params_.initial_heading_stddev);
+  dir_.assign(n, Vec2{1.0, 0.0});
+  for (std::size_t i = 0; i < n; ++i) {
+    Particle& p = particles_[i];
+    p.pose.position.x = fast_normal(rng, pose.position.x, params_.initial_position_stddev);
+    p.pose.position.y = fast_normal(rng, pose.position.y, params_.initial_position_stddev);
+    p.pose.heading = fast_normal(rng, pose.heading, params_.initial_heading_stddev);
     clamp_to_carpet(p.pose);
     p.weight = 1.0 / static_cast<double>(n);
+    set_direction(i);
   }
   smoothed_likelihood_ = 1.0;
 }
@@ -75,12 +85,15 @@ void SelfLocator::initialise_around(const Pose2& pose, Rng& rng) {
 void SelfLocator::initialise_own_half(Rng& rng) {
   const std::size_t n = params_.particle_count;
   particles_.assign(n, Particle{});
-  for (Particle& p : particles_) {
+  dir_.assign(n, Vec2{1.0, 0.0});
+  for (std::size_t i = 0; i < n; ++i) {
+    Particle& p = particles_[i];
     p.pose.position.x = rng.uniform(-field_.half_length(), 0.0);
     p.pose.position.y = rng.uniform(-field_.half_width(), field_.half_width());
     p.pose.heading = rng.uniform(-kPi, kPi);
     clamp_to_carpet(p.pose);
     p.weight = 1.0 / static_cast<double>(n);
+    set_direction(i);
   }
   smoothed_likelihood_ = 1.0;
 }
@@ -92,51 +105,64 @@ void SelfLocator::predict(const Odometry& odo, Rng& rng) {
                       params_.min_translation_stddev;
   const double s_th = params_.rotation_noise * rot + params_.rotation_per_translation * trans +
                       params_.min_rotation_stddev;
-  for (Particle& p : particles_) {
-    const Vec2 step{rng.normal(odo.dx, s_xy), rng.normal(odo.dy, s_xy)};
-    const double turn = rng.normal(odo.dtheta, s_th);
-    p.pose.position += step.rotated(p.pose.heading);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    Particle& p = particles_[i];
+    Vec2& d = dir_[i];
+    const double sx = fast_normal(rng, odo.dx, s_xy);
+    const double sy = fast_normal(rng, odo.dy, s_xy);
+    const double turn = fast_normal(rng, odo.dtheta, s_th);
+    p.pose.position += Vec2{d.x * sx - d.y * sy, d.y * sx + d.x * sy};
     p.pose.heading += turn;
+    detail::rotate_by_small_angle(d.x, d.y, turn);
     clamp_to_carpet(p.pose);
   }
 }
 
 std::size_t SelfLocator::update(std::span<const LandmarkObservation> observations, Rng& rng) {
-  std::vector<LandmarkObservation> used;
-  std::vector<Vec2> where;
+  used_.clear();
+  where_.clear();
+  seen_dir_.clear();
   for (const LandmarkObservation& o : observations) {
     const Landmark* l = find_landmark(landmarks_, o.id);
     if (!l || !std::isfinite(o.range) || !std::isfinite(o.bearing) || o.range < 0.0) continue;
-    used.push_back(o);
-    where.push_back(l->position);
+    used_.push_back(o);
+    where_.push_back(l->position);
+    seen_dir_.push_back({std::cos(o.bearing), std::sin(o.bearing)});
   }
-  if (used.empty()) return 0;
+  if (used_.empty()) return 0;
+  const std::span<const LandmarkObservation> used(used_);
   const double n_obs = static_cast<double>(used.size());
+  const double inv_bearing = 1.0 / params_.bearing_stddev;
 
-  std::vector<double> log_like(particles_.size());
+  log_like_.resize(particles_.size());
   double frame_likelihood = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const Pose2& pose = particles_[i].pose;
+    const Vec2 pos = particles_[i].pose.position;
+    const Vec2 d = dir_[i];
     double e = 0.0;
     for (std::size_t k = 0; k < used.size(); ++k) {
-      const Vec2 rel = pose.to_local(where[k]);
-      const double r_hat = rel.norm();
-      const double b_hat = rel.angle();
+      // Landmark in the particle's frame; r^ its range, the bearing error the angle from the
+      // expected to the observed direction (= wrap(b - b^)).
+      const Vec2 w = where_[k] - pos;
+      const Vec2 rel{d.x * w.x + d.y * w.y, d.x * w.y - d.y * w.x};
+      const double r_hat = std::sqrt(rel.x * rel.x + rel.y * rel.y);
       const double s_r = params_.range_stddev_base + params_.range_stddev_per_metre * r_hat;
       const double er = (used[k].range - r_hat) / s_r;
-      const double eb = detail::wrap_angle(used[k].bearing - b_hat) / params_.bearing_stddev;
+      const Vec2 u = seen_dir_[k];
+      const double eb =
+          detail::fast_atan2(rel.x * u.y - rel.y * u.x, rel.x * u.x + rel.y * u.y) * inv_bearing;
       e += er * er + eb * eb;
     }
-    log_like[i] = -0.5 * e;
+    log_like_[i] = -0.5 * e;
     frame_likelihood += particles_[i].weight * std::exp(-0.5 * e / n_obs);
   }
   const double a = params_.likelihood_smoothing;
   smoothed_likelihood_ = a * frame_likelihood + (1.0 - a) * smoothed_likelihood_;
 
-  const double max_ll = *std::max_element(log_like.begin(), log_like.end());
+  const double max_ll = *std::max_element(log_like_.begin(), log_like_.end());
   double sum = 0.0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    particles_[i].weight *= std::exp(log_like[i] - max_ll);
+    particles_[i].weight *= std::exp(log_like_[i] - max_ll);
     sum += particles_[i].weight;
   }
   const double uniform = 1.0 / static_cast<double>(particles_.size());
@@ -162,8 +188,8 @@ void SelfLocator::resample(Rng& rng, std::span<const LandmarkObservation> used,
                            double inject_fraction) {
   const std::size_t n = particles_.size();
   const double step = 1.0 / static_cast<double>(n);
-  std::vector<Particle> out;
-  out.reserve(n);
+  next_particles_.clear();
+  next_dir_.clear();
   const double r = rng.uniform() * step;
   double c = particles_[0].weight;
   std::size_t i = 0;
@@ -171,20 +197,27 @@ void SelfLocator::resample(Rng& rng, std::span<const LandmarkObservation> used,
     const double u = r + static_cast<double>(m) * step;
     while (u > c && i + 1 < n) c += particles_[++i].weight;
     Particle p = particles_[i];
-    p.pose.position.x = rng.normal(p.pose.position.x, params_.roughening_position_stddev);
-    p.pose.position.y = rng.normal(p.pose.position.y, params_.roughening_position_stddev);
-    p.pose.heading = rng.normal(p.pose.heading, params_.roughening_heading_stddev);
+    Vec2 d = dir_[i];
+    p.pose.position.x = fast_normal(rng, p.pose.position.x, params_.roughening_position_stddev);
+    p.pose.position.y = fast_normal(rng, p.pose.position.y, params_.roughening_position_stddev);
+    const double jitter = fast_normal(rng, 0.0, params_.roughening_heading_stddev);
+    p.pose.heading += jitter;
+    detail::rotate_by_small_angle(d.x, d.y, jitter);
     clamp_to_carpet(p.pose);
     p.weight = step;
-    out.push_back(p);
+    next_particles_.push_back(p);
+    next_dir_.push_back(d);
   }
+  particles_.swap(next_particles_);
+  dir_.swap(next_dir_);
   const auto injected = static_cast<std::size_t>(inject_fraction * static_cast<double>(n) + 0.5);
   for (std::size_t k = 0; k < injected; ++k) {
     Pose2 h;
     if (!make_hypothesis(used, rng, h)) break;
-    out[static_cast<std::size_t>(rng.uniform_int(n))].pose = h;
+    const auto slot = static_cast<std::size_t>(rng.uniform_int(n));
+    particles_[slot].pose = h;
+    set_direction(slot);
   }
-  particles_ = std::move(out);
 }
 
 bool SelfLocator::make_hypothesis(std::span<const LandmarkObservation> used, Rng& rng,
@@ -209,11 +242,11 @@ bool SelfLocator::make_hypothesis(std::span<const LandmarkObservation> used, Rng
     }
   }
   if (!determined) heading = rng.uniform(-kPi, kPi);
-  heading = rng.normal(heading, params_.template_heading_stddev);
+  heading = fast_normal(rng, heading, params_.template_heading_stddev);
   out.heading = detail::wrap_angle(heading);
   out.position = li->position - ri.rotated(out.heading);
-  out.position.x = rng.normal(out.position.x, params_.template_position_stddev);
-  out.position.y = rng.normal(out.position.y, params_.template_position_stddev);
+  out.position.x = fast_normal(rng, out.position.x, params_.template_position_stddev);
+  out.position.y = fast_normal(rng, out.position.y, params_.template_position_stddev);
   clamp_to_carpet(out);
   return true;
 }
@@ -222,10 +255,11 @@ PoseEstimate SelfLocator::estimate() const {
   PoseEstimate e;
   Vec2 mean;
   double c = 0.0, s = 0.0, wsum = 0.0;
-  for (const Particle& p : particles_) {
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const Particle& p = particles_[i];
     mean += p.pose.position * p.weight;
-    c += p.weight * std::cos(p.pose.heading);
-    s += p.weight * std::sin(p.pose.heading);
+    c += p.weight * dir_[i].x;
+    s += p.weight * dir_[i].y;
     wsum += p.weight;
   }
   if (!(wsum > 0.0)) return e;

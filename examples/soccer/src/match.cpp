@@ -119,6 +119,7 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
   std::vector<TraceRobot> trace_robots(un);
   DecodeOptions decode_options;
   std::size_t tick_index = 0;
+  const auto cognition_every = static_cast<std::size_t>(sp.cognition_every());
 
   while (!world.finished()) {
     const double now = world.time();
@@ -144,10 +145,12 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
 
     // 2.-3. Perceive, coordinate, behave.
     const int used = static_cast<int>(std::min<std::uint64_t>(ledger.used(), 1u << 30));
+    const bool cognition = tick_index % cognition_every == 0;
     for (std::size_t i = 0; i < un; ++i) {
       const int number = static_cast<int>(i) + 1;
       const PerceptionFrame& frame = perception[i].observe(world, head_target[i]);
-      decisions[i] = &agents[i]->tick(now, frame, state, used);
+      decisions[i] = cognition ? &agents[i]->tick(now, frame, state, used)
+                               : &agents[i]->perceive(now, frame, state, used);
       const AgentBelief b = agents[i]->belief();
       BehaviourInput in;
       in.role = decisions[i]->role;

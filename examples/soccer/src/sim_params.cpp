@@ -27,6 +27,12 @@ void ordered(double lo, double hi, const std::string& field) {
 
 }  // namespace
 
+int SimParams::cognition_every() const {
+  const double ratio = tick_hz / cognition_hz;
+  if (!(ratio >= 1.0) || !std::isfinite(ratio)) return 1;
+  return static_cast<int>(std::lround(ratio));
+}
+
 void SimParams::validate() const {
   try {
     validate_field(field);
@@ -40,6 +46,8 @@ void SimParams::validate() const {
   positive(tick_hz, "tick_hz");
   if (tick_hz > 1000.0) fail("tick_hz", "must be <= 1000");
   if (substeps < 1 || substeps > 100) fail("substeps", "must be in 1..100");
+  positive(cognition_hz, "cognition_hz");
+  if (cognition_hz > tick_hz) fail("cognition_hz", "must be <= tick_hz");
 
   positive(ball.radius, "ball.radius");
   non_negative(ball.deceleration, "ball.deceleration");

@@ -35,6 +35,13 @@ class TeamAgentAdapter final : public MatchAgent {
     return decision_;
   }
 
+  const AgentDecision& perceive(double /*now*/, const PerceptionFrame& frame, GameState /*state*/,
+                                int /*team_packets_used*/) override {
+    agent_.perceive(frame);
+    decision_.event_to_send.reset();  // role, target and team roles: as the last tick left them
+    return decision_;
+  }
+
   void on_event_sent(const TeamEvent& event, bool accepted, double now) override {
     agent_.on_event_sent(event, accepted, now);
   }

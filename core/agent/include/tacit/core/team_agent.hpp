@@ -61,22 +61,22 @@ struct AgentParams {
 };
 
 struct AgentConfig {
-  RobotId robot = 1;        ///< 1..team_size
+  RobotId robot = 1;  ///< 1..team_size
   std::uint16_t team = 0;
-  int team_size = 7;        ///< robots 1..team_size are the team
+  int team_size = 7;  ///< robots 1..team_size are the team
   CoordinationMode mode = CoordinationMode::event_elvd;
   double match_duration = 1200.0;  ///< s of play the budget must last
   int team_budget = 1200;          ///< packets per team per match
   BudgetSharing budget_sharing = BudgetSharing::per_robot;
-  Pose2 initial_pose;       ///< where the robot starts (the particle filter starts around it)
+  Pose2 initial_pose;  ///< where the robot starts (the particle filter starts around it)
   AgentParams params;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
 
 struct AgentOutput {
-  RoleId role = kNoRole;  ///< role this robot assigned itself
-  Vec2 target;            ///< where it should go
+  RoleId role = kNoRole;                   ///< role this robot assigned itself
+  Vec2 target;                             ///< where it should go
   std::optional<TeamEvent> event_to_send;  ///< publish it, then call on_event_sent()
   /// The role this robot computed for every team member (ascending robot id).
   std::vector<std::pair<RobotId, RoleId>> team_roles;
@@ -90,8 +90,8 @@ struct AgentCounters {
   std::uint64_t events_invalid = 0;  ///< wrong sender, non-finite values, ...
   std::uint64_t sends_wanted = 0;    ///< ticks where the policy wanted to send
   std::uint64_t sends_held_by_budget = 0;
-  std::uint64_t sends_accepted = 0;  ///< on_event_sent(accepted = true)
-  std::uint64_t sends_refused = 0;   ///< on_event_sent(accepted = false)
+  std::uint64_t sends_accepted = 0;       ///< on_event_sent(accepted = true)
+  std::uint64_t sends_refused = 0;        ///< on_event_sent(accepted = false)
   std::uint64_t coordination_errors = 0;  ///< coordinate() threw (kept the previous assignment)
 };
 
@@ -111,6 +111,12 @@ class TeamAgent {
   /// `team_packets_used` is the team's usage as this robot knows it (shaper or GameController).
   AgentOutput tick(double now, const PerceptionFrame& frame, GameState game_state,
                    int team_packets_used);
+
+  /// Ψ alone, for the frames between two ticks when perception runs faster than coordination
+  /// (the simulator's cognition rate, docs/simulator.md): the local model integrates `frame`;
+  /// role, target, DWM, assignment and the event policy stay as the last tick left them, and
+  /// received events wait for the next tick. Same input checks as tick().
+  void perceive(const PerceptionFrame& frame);
 
   /// Outcome of publishing AgentOutput::event_to_send: accepted = the network took it.
   void on_event_sent(const TeamEvent& event, bool accepted, double now);

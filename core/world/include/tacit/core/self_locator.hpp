@@ -23,6 +23,12 @@
 // - Estimate: weighted mean position and circular mean heading. Confidence from the spread:
 //     c = s_p^2 / (s_p^2 + var_p) * s_h^2 / (s_h^2 + var_h),
 //   var_p = weighted positional variance (trace / 2), var_h = circular variance -2 ln R.
+// - Cost (it runs every frame of every robot): Gaussian draws by the ziggurat (fast_normal.hpp);
+//   each particle carries its heading's unit direction, turned by the small per-frame rotation
+//   (Taylor sin/cos, renormalised) instead of a sin/cos per use; the bearing error of a landmark
+//   is the angle between the observed and the expected direction (polynomial atan2, error
+//   <= 2e-6 rad against bearing_stddev 0.06 rad); scratch buffers are reused (no allocation per
+//   frame once warm).
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -36,7 +42,7 @@
 namespace tacit {
 
 struct SelfLocatorParams {
-  std::size_t particle_count = 200;
+  std::size_t particle_count = 100;
   double translation_noise = 0.1;          ///< sigma per metre translated
   double rotation_noise = 0.1;             ///< sigma per radian turned
   double translation_per_rotation = 0.02;  ///< m of sigma per radian turned
@@ -104,6 +110,7 @@ class SelfLocator {
 
  private:
   void clamp_to_carpet(Pose2& p) const;
+  void set_direction(std::size_t i);  ///< dir_[i] = exact (cos, sin) of particle i's heading
   void resample(Rng& rng, std::span<const LandmarkObservation> used, double inject_fraction);
   bool make_hypothesis(std::span<const LandmarkObservation> used, Rng& rng, Pose2& out) const;
 
@@ -111,7 +118,14 @@ class SelfLocator {
   FieldDimensions field_;
   std::vector<Landmark> landmarks_;
   std::vector<Particle> particles_;
+  std::vector<Vec2> dir_;  ///< (cos, sin) of every particle's heading, same index
   double smoothed_likelihood_ = 1.0;
+  // Scratch, reused across frames.
+  std::vector<LandmarkObservation> used_;
+  std::vector<Vec2> where_, seen_dir_;
+  std::vector<double> log_like_;
+  std::vector<Particle> next_particles_;
+  std::vector<Vec2> next_dir_;
 };
 
 }  // namespace tacit

@@ -4,7 +4,9 @@
 //   1. the shaped channels are pumped (senders first) and every robot takes the team packets
 //      that reached it; each is decoded (tacit::decode_event) and given to its agent;
 //   2. its PerceptionFrame is built from the true world; agent.tick(now, frame, game state,
-//      team packets used so far (the shared ledger, as the GameController reports it));
+//      team packets used so far (the shared ledger, as the GameController reports it)) on a
+//      cognition tick (every SimParams::cognition_every()-th tick, the first one included),
+//      agent.perceive(...) on the others;
 //   3. its behaviour turns role + target + beliefs into a walk / kick command;
 //   4. the event it wants to send is encoded (tacit::encode_event) and published on its shaped
 //      channel; the agent is told whether the shaper took it;
@@ -74,6 +76,13 @@ class MatchAgent {
   /// One tick. The reference stays valid until the next call.
   virtual const AgentDecision& tick(double now, const PerceptionFrame& frame, GameState state,
                                     int team_packets_used) = 0;
+  /// A tick between two cognition steps (SimParams::cognition_hz below tick_hz): integrate the
+  /// perception frame, keep the last role, target and team assignment. The reference stays valid
+  /// until the next call. Default: a full tick() (agents without a cheaper path).
+  virtual const AgentDecision& perceive(double now, const PerceptionFrame& frame, GameState state,
+                                        int team_packets_used) {
+    return tick(now, frame, state, team_packets_used);
+  }
   /// Whether the shaper accepted the event returned by the last tick.
   virtual void on_event_sent(const TeamEvent& event, bool accepted, double now) = 0;
   /// Beliefs after the last tick.

@@ -144,8 +144,13 @@ struct SimParams {
   FieldDimensions field;
   int own_players = 7;       ///< 1..7
   int opponent_players = 7;  ///< 0..7
-  double tick_hz = 30.0;     ///< agent / perception rate (dt = 1 / tick_hz)
+  double tick_hz = 30.0;     ///< perception / Psi / behaviour rate (dt = 1 / tick_hz)
   int substeps = 2;          ///< physics sub-steps per tick
+  /// Cognition rate (Hz): how often every agent runs its full tick (delta, f, V, UEM/W/Phi, the
+  /// event decision); in between it only integrates its perception frame (Psi) and keeps its
+  /// role and target. Every cognition_every() ticks, in the same tick for all robots, for every
+  /// mode alike. Must be in (0, tick_hz]; 10 Hz = every 3rd frame at 30 Hz.
+  double cognition_hz = 10.0;
   BallParams ball;
   WalkParams walk;
   KickParams kick;
@@ -157,6 +162,8 @@ struct SimParams {
   BehaviourParams behaviour;
 
   double dt() const { return 1.0 / tick_hz; }
+  /// Ticks per cognition step: round(tick_hz / cognition_hz), at least 1.
+  int cognition_every() const;
   double match_playing_seconds() const { return game.half_minutes * 60.0 * game.halves; }
   /// Throws std::invalid_argument naming the first bad field ("SimParams.kick.reach: ...").
   void validate() const;
