@@ -15,6 +15,8 @@ option(TACIT_WITH_CYCLONEDDS "Build the Cyclone DDS transport backend" ON)
 option(TACIT_WITH_FASTDDS "Build the Fast DDS transport backend" ON)
 option(TACIT_BUILD_TESTS "Build the test suite" ON)
 option(TACIT_WERROR "Treat warnings as errors" OFF)
+# TACIT_BUILD_FUZZERS (clang, libFuzzer + ASan/UBSan on every target): cmake/fuzz.cmake.
+include(cmake/fuzz.cmake)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -46,6 +48,9 @@ if(TACIT_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(Catch)
   add_subdirectory(tests)
+endif()
+if(TACIT_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Install rules and the CMake package (find_package(tacit) → tacit::core): cmake/install.cmake.

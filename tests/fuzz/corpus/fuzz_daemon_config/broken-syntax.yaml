@@ -1,0 +1,2 @@
+team: [1
+robot: 1

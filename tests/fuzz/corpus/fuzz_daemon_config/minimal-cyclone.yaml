@@ -1,0 +1,3 @@
+team: 1
+robot: 1
+transport: cyclonedds

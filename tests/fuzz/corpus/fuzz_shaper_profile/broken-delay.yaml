@@ -1,0 +1,1 @@
+delay: {constant_ms: -1, pareto_shape: 2}

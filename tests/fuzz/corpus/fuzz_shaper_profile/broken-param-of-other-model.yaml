@@ -1,0 +1,1 @@
+loss: {model: none, p: 0.1}

@@ -1,0 +1,3 @@
+phases:
+  - start_s: 10
+  - start_s: 5

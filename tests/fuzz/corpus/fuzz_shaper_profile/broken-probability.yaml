@@ -1,0 +1,1 @@
+duplicate: 5

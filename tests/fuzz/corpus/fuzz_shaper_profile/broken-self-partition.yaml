@@ -1,0 +1,1 @@
+partitions: [{from: 1, to: 1}]

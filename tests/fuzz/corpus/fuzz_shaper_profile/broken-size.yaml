@@ -1,0 +1,1 @@
+size: {limit_bytes: 129}
