@@ -3,11 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include "tacit/netem/profile.hpp"
@@ -15,6 +15,9 @@
 namespace tacit {
 
 namespace {
+
+/// Largest profile file load_shaper_profile reads (the repository's are about 1 KiB).
+constexpr std::size_t kMaxShaperProfileBytes = 1 << 20;
 
 const char* kind_of(const YAML::Node& n) {
   switch (n.Type()) {
@@ -364,12 +367,22 @@ ShaperProfile parse_shaper_profile(const std::string& yaml_text, const std::stri
 }
 
 ShaperProfile load_shaper_profile(const std::string& path) {
+  // Only a regular file (symlinks followed) of bounded size: a directory would read as an empty
+  // document (the defaults, silently) and /dev/zero or a FIFO would never end.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ShaperProfileError(path, 0, "", "not a regular file (a directory or a device?)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ShaperProfileError(path, 0, "", "cannot open the profile file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text(kMaxShaperProfileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw ShaperProfileError(path, 0, "", "cannot read the profile file");
-  return parse_shaper_profile(text.str(), path);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxShaperProfileBytes)
+    throw ShaperProfileError(path, 0, "",
+                             "larger than " + std::to_string(kMaxShaperProfileBytes) + " bytes");
+  return parse_shaper_profile(text, path);
 }
 
 }  // namespace tacit

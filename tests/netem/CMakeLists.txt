@@ -10,3 +10,5 @@ target_compile_definitions(test_shaper_channel PRIVATE
 tacit_add_test(test_shaper_budget SOURCES test_shaper_budget.cpp LIBS tacit_netem)
 tacit_add_test(test_shaper_loss SOURCES test_shaper_loss.cpp LIBS tacit_netem Eigen3::Eigen)
 tacit_add_test(test_shaper_delay SOURCES test_shaper_delay.cpp LIBS tacit_netem)
+# load_shaper_profile on directories, devices, FIFOs, oversized files (fuzzing finding).
+tacit_add_test(test_shaper_profile_files SOURCES test_shaper_profile_files.cpp LIBS tacit_netem)

@@ -169,7 +169,8 @@ class ShaperProfileError : public std::runtime_error {
 /// The result has passed validate_shaper_profile().
 ShaperProfile parse_shaper_profile(const std::string& yaml_text, const std::string& origin);
 
-/// Reads and parses a YAML file; throws ShaperProfileError (line 0) if it cannot be read.
+/// Reads and parses a YAML file; throws ShaperProfileError (line 0) if it cannot be read, is not
+/// a regular file (a directory, a device, a FIFO: symlinks are followed) or is over 1 MiB.
 ShaperProfile load_shaper_profile(const std::string& path);
 
 /// Checks every range of a profile built in code. Throws ShaperProfileError naming the first bad
