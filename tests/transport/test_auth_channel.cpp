@@ -3,6 +3,7 @@
 // restarts, clock skew, the sender table bound, wait() and the counters.
 #include <catch2/catch.hpp>
 #include <numeric>
+#include <random>
 
 #include "tacit/transport/authenticated_channel.hpp"
 #include "tacit/transport/inproc.hpp"
@@ -361,4 +362,32 @@ TEST_CASE("SystemClock reads wall time and never goes back") {
   CHECK(b >= a);
   CHECK(a >= wall);
   CHECK(a - wall < 60 * kSecond);  // the same clock, not another time line
+}
+
+TEST_CASE("auth rejects every packet of random bytes and never crashes") {
+  Net net;
+  auto eve = net.raw(9);
+  auto bob = net.auth(2, test_key());
+  std::mt19937_64 rng(7);
+  constexpr int kPackets = 20000;
+  std::size_t short_ones = 0;
+  std::vector<ReceivedPacket> out;
+  for (int i = 0; i < kPackets; ++i) {
+    TeamPacket p;
+    p.team = kTeam;
+    p.sender = static_cast<std::uint16_t>(rng() % 8);
+    if (p.sender == 2) p.sender = 1;  // not bob's own id: the bus would drop it
+    p.payload.resize(rng() % (kMaxTeamPayload + 1));
+    for (auto& b : p.payload) b = static_cast<std::uint8_t>(rng());
+    if (p.payload.size() < kAuthTrailerBytes) ++short_ones;
+    REQUIRE(eve->publish_packet(p) == TransportStatus::ok);
+    if (i % 1000 == 999) bob->take(out);
+  }
+  bob->take(out);
+  CHECK(out.empty());
+  const AuthCounters c = bob->auth_counters();
+  CHECK(c.received == kPackets);
+  CHECK(c.rejected_too_short == short_ones);
+  CHECK(c.rejected_bad_mac == kPackets - short_ones);
+  CHECK(bob->sender_count() == 0);
 }

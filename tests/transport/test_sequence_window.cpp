@@ -1,6 +1,8 @@
 // SequenceWindow (serial arithmetic, bitmap, wrap-around) and SequenceFilter (per-sender
 // duplicate detection and restart rules for teams without a key).
 #include <catch2/catch.hpp>
+#include <random>
+#include <set>
 
 #include "tacit/transport/sequence_window.hpp"
 
@@ -212,4 +214,44 @@ TEST_CASE("SequenceFilter bounds its sender table") {
   CHECK(list.back().first == "rejected_table_full");
   CHECK(list.back().second == 1);
   CHECK(std::string(to_string(SequenceDecision::reject_table_full)) == "reject_table_full");
+}
+
+TEST_CASE("SequenceWindow matches a reference model over 8-bit numbers with many wraps") {
+  // Reference: the highest number and the set of recorded numbers less than 64 below it,
+  // classified by the definition in sequence_window.hpp. 8 bits: the space wraps every 256.
+  SequenceWindow w(8);
+  bool has = false;
+  unsigned highest = 0;
+  std::set<unsigned> seen;
+  auto back_of = [&](unsigned n) { return (highest - n) & 0xFFu; };
+  auto reference = [&](unsigned n) {
+    if (!has) return WindowPosition::first;
+    const unsigned forward = (n - highest) & 0xFFu;
+    if (forward == 0) return WindowPosition::seen;
+    if (forward < 128) return WindowPosition::ahead;
+    const unsigned back = back_of(n);
+    if (back >= 64 || back == 128) return WindowPosition::behind;
+    return seen.count(n) ? WindowPosition::seen : WindowPosition::in_window_new;
+  };
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> step(-80, 90);
+  unsigned cursor = 0;
+  for (int i = 0; i < 20000; ++i) {
+    cursor = (cursor + static_cast<unsigned>(step(rng))) & 0xFFu;
+    const unsigned n = (i % 97 == 0) ? static_cast<unsigned>(rng() & 0xFFu) : cursor;
+    const WindowPosition expected = reference(n);
+    INFO("step " << i << ": number " << n << ", highest " << highest);
+    REQUIRE(w.classify(n) == expected);
+    REQUIRE(w.record(n) == expected);
+    if (expected == WindowPosition::first || expected == WindowPosition::ahead) {
+      has = true;
+      highest = n;
+      for (auto it = seen.begin(); it != seen.end();)
+        it = back_of(*it) >= 64 ? seen.erase(it) : ++it;
+      seen.insert(n);
+    } else if (expected == WindowPosition::in_window_new) {
+      seen.insert(n);
+    }
+    REQUIRE(w.highest() == highest);
+  }
 }
