@@ -46,7 +46,7 @@ install(FILES ${PROJECT_BINARY_DIR}/cmake/tacitConfig.cmake
   DESTINATION ${TACIT_INSTALL_CMAKEDIR} COMPONENT tacit_dev)
 
 # --- programs ---
-foreach(program tacitd tacit tacit-exchange tacit-sim tacit-bench)
+foreach(program tacitd tacit tacit-exchange tacit-sim tacit-sim-live tacit-bench)
   if(TARGET ${program})
     install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
       COMPONENT tacit_runtime)

@@ -18,5 +18,15 @@ target_link_libraries(tacit_cli_solve
   PRIVATE tacit_core_codec tacit_core_coordination tacit_core_world tacit_core_geometry
           tacit_warnings)
 
+# `tacit status` and `tacit team-up`: the team over the local DDS topics, and a whole team of
+# tacitd processes with the live simulator (examples/live) on one host.
+add_library(tacit_cli_team STATIC src/status.cpp src/team_up.cpp)
+target_include_directories(tacit_cli_team PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(tacit_cli_team
+  PUBLIC tacit_transport nlohmann_json::nlohmann_json
+  PRIVATE tacit_core_agent yaml-cpp tacit_warnings)
+target_compile_definitions(tacit_cli_team PRIVATE TACIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(tacit src/main.cpp)
-target_link_libraries(tacit PRIVATE tacit_cli_solve CLI11::CLI11 tacit_warnings)
+target_link_libraries(tacit PRIVATE tacit_cli_solve tacit_cli_team CLI11::CLI11 tacit_warnings)

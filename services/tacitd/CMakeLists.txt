@@ -8,6 +8,7 @@ add_library(tacit_daemon STATIC
   src/config.cpp
   src/daemon_core.cpp
   src/io.cpp
+  src/local_io.cpp
   src/logging.cpp
   src/notify.cpp
   src/run.cpp

@@ -14,7 +14,7 @@ namespace {
 
 tacit::DaemonConfig robot_config(int robot, const std::string& extra = "") {
   return tacit::parse_daemon_config("team: 5\nrobot: " + std::to_string(robot) +
-                                        "\nteam_size: 3\ntransport: cyclonedds\nmode: perfect\n"
+                                        "\nteam_size: 2\ntransport: cyclonedds\nmode: perfect\n"
                                         "initial_pose: {x: " +
                                         std::to_string(-1.0 * robot) + ", y: 0.5}\n" + extra,
                                     "robot.yaml");

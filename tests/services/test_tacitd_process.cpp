@@ -133,6 +133,7 @@ std::string config_text(int robot, const std::string& transport, int domain,
   std::ostringstream s;
   s << "team: 7\nrobot: " << robot << "\nteam_size: 3\ntransport: " << transport
     << "\ndomain: " << domain << "\ninterface: 127.0.0.1\nmode: perfect\ntick_rate: 20\n"
+    << "perception: static\n"
     << "initial_pose: {x: " << -1.0 * robot << ", y: 0.0, heading: 0.0}\n"
     << extra;
   return s.str();

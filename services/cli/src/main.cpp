@@ -12,6 +12,7 @@
 
 #include "tacit/cli/json_input.hpp"
 #include "tacit/cli/solve.hpp"
+#include "tacit/cli/team_tools.hpp"
 
 namespace {
 
@@ -85,6 +86,41 @@ int main(int argc, char** argv) {
   solve->add_option("cmd", command, "Command: " + known)->required();
   solve->add_option("--in", in_file, "Read the input from FILE instead of stdin ('-' = stdin)");
 
+  tacit::cli::StatusOptions st;
+  CLI::App* status = app.add_subcommand(
+      "status", "Live table of the team from the daemons' status topic (tacit_local_status)");
+  status->add_option("--transport", st.transport, "DDS vendor to listen with")
+      ->check(CLI::IsMember({"cyclonedds", "fastdds"}));
+  status->add_option("--domain", st.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  status->add_option("--interface", st.interface_address, "IPv4 address DDS uses");
+  status->add_option("--team", st.team, "only this team (0: all)");
+  status->add_option("--listen", st.listen_s, "seconds to listen before the first table")
+      ->check(CLI::Range(0.1, 60.0));
+  status->add_option("--count", st.count, "stop after this many tables (0: until Ctrl-C)");
+  status->add_flag("--once", st.once, "print one table and exit");
+  status->add_flag("--json", st.json, "one JSON document per table instead");
+
+  tacit::cli::TeamUpOptions tu;
+  std::vector<std::string> faults;
+  CLI::App* team_up = app.add_subcommand(
+      "team-up", "Run N tacitd and the live simulator on this host over DDS; print the result");
+  team_up->add_option("--robots", tu.robots, "number of robots, each a tacitd (1..7)")
+      ->check(CLI::Range(1, 7));
+  team_up->add_option("--transport", tu.transport, "cyclonedds | fastdds | mixed (alternating)")
+      ->check(CLI::IsMember({"cyclonedds", "fastdds", "mixed"}));
+  team_up->add_option("--duration", tu.duration, "seconds of wall time")
+      ->check(CLI::Range(2.0, 7200.0));
+  team_up->add_option("--shaper", tu.shaper, "shaper profile: a name in deploy/shaper or a path");
+  team_up->add_option("--mode", tu.mode, "coordination mode of every daemon");
+  team_up->add_option("--domain", tu.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  team_up->add_option("--budget", tu.budget,
+                      "team packets for the run (default: the SPL rate, 1 per second)");
+  team_up->add_option("--seed", tu.seed, "seed of the simulator and the daemons");
+  team_up->add_option("--bin-dir", tu.bin_dir, "where tacitd and tacit-sim-live are");
+  team_up->add_option("--keep", tu.keep_dir, "keep configs, logs and results in this directory");
+  team_up->add_option("--fault", faults, "kill:R@S, restart:R@S, stop:R@S, cont:R@S (repeatable)");
+  team_up->add_flag("--json", tu.json, "print the result as JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,5 +128,14 @@ int main(int argc, char** argv) {
     return fail(kExitInput, "tacit", e.what());
   }
   if (solve->parsed()) return run_solve(command, in_file);
+  if (status->parsed()) return tacit::cli::run_status(st);
+  if (team_up->parsed()) {
+    try {
+      for (const std::string& f : faults) tu.faults.push_back(tacit::cli::parse_fault(f));
+    } catch (const std::invalid_argument& e) {
+      return fail(kExitInput, "tacit team-up", e.what());
+    }
+    return tacit::cli::run_team_up(tu);
+  }
   return fail(kExitInput, "tacit", "no command given (try --help)");
 }

@@ -135,9 +135,10 @@ std::string resolve_relative(const std::string& origin, const std::string& path)
 }
 
 const std::vector<std::string> kTopKeys = {
-    "team",           "robot",          "team_size",    "transport", "domain",    "interface",
-    "topic",          "shaper_profile", "mode",         "roles",     "tick_rate", "log_level",
-    "match_duration", "team_budget",    "initial_pose", "seed",      "stats_file"};
+    "team",      "robot",      "team_size",      "transport",   "domain",
+    "interface", "topic",      "shaper_profile", "mode",        "roles",
+    "tick_rate", "log_level",  "match_duration", "team_budget", "initial_pose",
+    "seed",      "stats_file", "perception",     "state_file"};
 
 }  // namespace
 
@@ -264,8 +265,17 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
     if (n["heading"])
       c.initial_pose.heading = r.number(n["heading"], "initial_pose.heading", -7.0, 7.0);
   }
+  if (root["perception"])
+    c.perception =
+        r.one_of(root["perception"], "perception", {"dds", "static"}, "perception source");
   if (root["seed"]) c.seed = r.unsigned64(root["seed"], "seed");
   if (root["stats_file"]) c.stats_file = r.string(root["stats_file"], "stats_file");
+  if (root["state_file"]) {
+    const std::string given = r.string(root["state_file"], "state_file");
+    if (given.empty())
+      r.fail(root["state_file"], "state_file", "empty path (omit the key for none)");
+    c.state_file = resolve_relative(origin, given);
+  }
 
   if (!c.shaper_profile) c.shaper_profile = std::make_shared<const ShaperProfile>();
   try {

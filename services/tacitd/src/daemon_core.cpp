@@ -35,11 +35,24 @@ void DaemonCore::receive() {
     }
     ++counters_.events_decoded;
     counters_.heard_from.insert(r.event.sender);
+    counters_.last_heard[r.event.sender] = last_now_;
     agent_.on_event(r.event);
   }
 }
 
 void DaemonCore::send(const TeamEvent& event, double now) {
+  if (!team_matched_) {
+    const int expected = agent_.config().team_size - 1;
+    const int matched = channel_.matched_peers();
+    // -1: the backend cannot tell (inproc): nothing to wait for.
+    team_matched_ =
+        matched < 0 || matched >= expected || now - first_tick_ >= kDiscoveryGraceSeconds;
+    if (!team_matched_) {
+      ++counters_.sends_held_for_discovery;
+      agent_.on_event_sent(event, false, now);  // the agent keeps the reasons and retries
+      return;
+    }
+  }
   std::vector<std::uint8_t> payload;
   try {
     payload = encode_event(event);
@@ -59,18 +72,24 @@ void DaemonCore::send(const TeamEvent& event, double now) {
   agent_.on_event_sent(event, s == TransportStatus::ok, now);
 }
 
-AgentOutput DaemonCore::step(double now, GameState game_state) {
+AgentOutput DaemonCore::step(double now, GameState game_state,
+                             std::optional<int> reported_team_packets) {
   ++counters_.ticks;
+  last_now_ = now;
+  if (first_tick_ < 0) first_tick_ = now;
   receive();
   std::optional<PerceptionFrame> frame = source_.latest(now);
   if (!frame) frame.emplace();
   frame->time = now;
   const std::uint64_t used = budget_.used();
-  const int team_used = static_cast<int>(
+  int team_used = static_cast<int>(
       std::min<std::uint64_t>(used, static_cast<std::uint64_t>(std::numeric_limits<int>::max())));
+  if (reported_team_packets) team_used = std::max(team_used, *reported_team_packets);
   AgentOutput out = agent_.tick(now, *frame, game_state, team_used);
   role_ = out.role;
-  sink_.publish_role({now, agent_.config().robot, out.role, out.target});
+  target_ = out.target;
+  team_roles_ = out.team_roles;
+  sink_.publish_role({now, agent_.config().robot, out.role, out.target, out.team_roles});
   if (out.event_to_send) send(*out.event_to_send, now);
   return out;
 }
@@ -78,12 +97,36 @@ AgentOutput DaemonCore::step(double now, GameState game_state) {
 DaemonStatus DaemonCore::status(double now) const {
   DaemonStatus s;
   s.match_time = now;
+  s.robot = agent_.config().robot;
   s.role = role_;
+  s.target = target_;
   s.budget_used = budget_.used();
   s.budget_remaining = budget_.remaining();
   s.events_sent = counters_.events_published;
   s.events_received = counters_.events_decoded;
+  s.events_applied = agent_.counters().events_applied;
   s.matched_peers = channel_.matched_peers();
+  for (RobotId j = 1; j <= agent_.config().team_size; ++j) {
+    if (j == agent_.config().robot) continue;
+    const auto it = counters_.last_heard.find(j);
+    s.teammates.push_back({j, it == counters_.last_heard.end() ? -1.0 : now - it->second});
+  }
+  s.team_roles = team_roles_;
+  auto add = [&s](const std::string& cause, std::uint64_t n) {
+    if (n > 0) s.rejects[cause] += n;
+  };
+  for (const auto& [status, n] : counters_.decode_rejects) add("packet." + status, n);
+  add("packet.other_team", counters_.packets_other_team);
+  add("packet.invalid_event", agent_.counters().events_invalid);
+  add("packet.stale_event", agent_.counters().events_stale);
+  const PerceptionRejects& pr = agent_.perception_rejects();
+  add("perception.frame", pr.frames);
+  add("perception.odometry", pr.odometry);
+  add("perception.ball", pr.balls);
+  add("perception.obstacle", pr.obstacles);
+  add("perception.landmark", pr.landmarks);
+  add("perception.external_pose", pr.external_poses);
+  for (const auto& [cause, n] : source_.rejects()) add(cause, n);
   return s;
 }
 

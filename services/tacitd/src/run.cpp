@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tacit/daemon/agent_config.hpp"
+#include "tacit/daemon/local_io.hpp"
 #include "tacit/daemon/logging.hpp"
 #include "tacit/daemon/notify.hpp"
 #include "tacit/daemon/shaped_link.hpp"
@@ -103,7 +104,36 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   j["reload_errors"] = run.reload_errors;
   j["watchdog_pings"] = run.watchdog_pings;
   j["late_ticks"] = run.late_ticks;
+  j["rejects"] = core.status(now).rejects;
+  j["sends_held_for_discovery"] = c.sends_held_for_discovery;
+  j["sends_in_match"] = core.own_sends_in_match();
+  nlohmann::json team = nlohmann::json::array();
+  for (const auto& [robot, role] : core.status(now).team_roles)
+    team.push_back({{"robot", robot}, {"role", role_name(role)}});
+  j["team_roles"] = team;
   return j;
+}
+
+std::int64_t wall_seconds() {
+  return std::chrono::duration_cast<std::chrono::seconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+/// The packets sent earlier in this match, from the state file (0 when there is none, it is
+/// unreadable, or older than the match could last).
+int read_sent_state(const std::string& path, double match_duration) {
+  std::ifstream in(path);
+  if (!in) return 0;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const std::int64_t age = wall_seconds() - j.at("wall_s").get<std::int64_t>();
+    if (age < 0 || static_cast<double>(age) > match_duration + 60.0) return 0;
+    return std::max(0, j.at("sent").get<int>());
+  } catch (const std::exception& e) {
+    spdlog::warn("state file {} unusable, counting from 0: {}", path, e.what());
+    return 0;
+  }
 }
 
 /// Writes `j` to `path` atomically (temporary file + rename). Returns false on failure.
@@ -143,24 +173,56 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
     return kExitRuntimeError;
   }
 
-  StaticPoseSource source(config.initial_pose);
-  LogRoleSink sink;
+  // The local, unshaped topics on the same participant: perception in, role and status out.
+  std::unique_ptr<LocalChannel> local;
+  std::unique_ptr<PerceptionSource> source;
+  std::unique_ptr<LocalOutputSink> sink;
+  const bool dds_perception = config.perception == "dds";
+  try {
+    LocalChannelConfig lc;
+    lc.publish = kLocalRole | kLocalStatus;
+    if (dds_perception) {
+      lc.subscribe = kLocalPerception;
+      lc.perception_robot = static_cast<std::uint16_t>(config.robot);
+    }
+    local = link->transport().open_local(lc);
+  } catch (const std::exception& e) {
+    spdlog::error("cannot open the local topics: {}", e.what());
+    return kExitRuntimeError;
+  }
+  if (dds_perception)
+    source = std::make_unique<LocalPerceptionSource>(*local, static_cast<RobotId>(config.robot));
+  else
+    source = std::make_unique<StaticPoseSource>(config.initial_pose);
+  sink = std::make_unique<LocalOutputSink>(*local, config.team, std::string(to_string(config.mode)),
+                                           link->transport().backend_name());
   std::unique_ptr<DaemonCore> core;
   try {
     core = std::make_unique<DaemonCore>(to_agent_config(config), config.effective_seed(),
-                                        link->channel(), *link, source, sink);
+                                        link->channel(), *link, *source, *sink);
   } catch (const std::exception& e) {
     spdlog::error("cannot start the agent: {}", e.what());
     return kExitRuntimeError;
   }
 
+  if (!config.state_file.empty()) {
+    const int earlier = read_sent_state(config.state_file, config.match_duration);
+    if (earlier > 0) {
+      core->resume_own_sends(earlier);
+      spdlog::info("resumed from {}: {} team packets sent earlier in this match", config.state_file,
+                   earlier);
+    }
+  }
+  std::uint64_t saved_sends = core->own_sends_in_match();
+
   std::string shaper_path =
       config.shaper_profile_path.empty() ? "<built-in SPL defaults>" : config.shaper_profile_path;
   spdlog::info(
       "started: team {} robot {}/{} transport {} domain {} interface {} mode {} at {} Hz, "
-      "shaper {}",
+      "shaper {}, perception {}",
       config.team, config.robot, config.team_size, config.transport, config.domain,
-      config.interface_address, to_string(config.mode), config.tick_rate, shaper_path);
+      config.interface_address, to_string(config.mode), config.tick_rate, shaper_path,
+      dds_perception ? "from topic tacit_local_perception" : "static (initial_pose)");
   notifier.ready();
   if (notifier.watchdog_period())
     spdlog::info("watchdog: ping every {} ms", notifier.watchdog_period()->count() / 1000);
@@ -176,19 +238,41 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
   auto next_watchdog = start;
   auto next_status = start;
   double match_time = 0.0;
+  bool waiting_logged = false;
   int exit_code = kExitOk;
   bool running = true;
 
   while (running) {
     auto now = Clock::now();
     if (now >= next_tick) {
-      match_time = std::chrono::duration<double>(now - start).count();
+      const double steady = std::chrono::duration<double>(now - start).count();
+      source->poll(steady);
+      // Match time: from the perception input's clock when it has one (shared by the team),
+      // else from our own start; never backwards.
+      const std::optional<MatchClockReference> ref = source->clock_reference();
+      const bool waiting = source->needs_input() && !ref;
+      if (ref)
+        match_time = std::max(match_time, ref->match_time + (steady - ref->steady_seconds));
+      else if (!source->needs_input())
+        match_time = steady;
+      if (waiting && !waiting_logged && steady > 2.0) {
+        spdlog::warn("no perception on tacit_local_perception for robot {} yet: waiting",
+                     config.robot);
+        waiting_logged = true;
+      }
       try {
-        core->step(match_time);
+        if (!waiting)
+          core->step(match_time, source->game_state().value_or(GameState::playing),
+                     source->team_packets_used());
       } catch (const std::exception& e) {
         spdlog::critical("tick failed: {}", e.what());
         exit_code = kExitRuntimeError;
         break;
+      }
+      if (!config.state_file.empty() && core->own_sends_in_match() != saved_sends) {
+        saved_sends = core->own_sends_in_match();
+        if (!write_stats(config.state_file, {{"sent", saved_sends}, {"wall_s", wall_seconds()}}))
+          spdlog::warn("cannot write the state file {}", config.state_file);
       }
       next_tick += period;
       if (next_tick + period < now) {
@@ -202,8 +286,9 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
       next_watchdog = now + *wd_period;
     }
     if (now >= next_status) {
-      const DaemonStatus s = core->status(match_time);
-      sink.publish_status(s);
+      DaemonStatus s = core->status(match_time);
+      s.waiting_for_input = source->needs_input() && !source->clock_reference();
+      sink->publish_status(s);
       notifier.status(status_line(s));
       next_status = now + std::chrono::seconds(1);
     }
@@ -258,6 +343,7 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
 
   notifier.stopping();
   link->close();
+  local->close();
   spdlog::info("stopped at t={:.2f}: {} ticks, sent {}, heard {} from {} robots, role {}",
                match_time, core->counters().ticks, core->counters().events_published,
                core->counters().events_decoded, core->counters().heard_from.size(),
@@ -267,6 +353,10 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
       spdlog::error("cannot write the statistics file {}", stats_file);
   }
   core.reset();
+  sink.reset();
+  source.reset();
+  if (local) local->close();
+  local.reset();  // before the transport it was opened on
   link.reset();
   return exit_code;
 }

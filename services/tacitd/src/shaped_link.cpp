@@ -35,6 +35,9 @@ ShapedLink::~ShapedLink() {
 Channel& ShapedLink::channel() {
   return *impl_->channel;
 }
+Transport& ShapedLink::transport() {
+  return *impl_->transport;
+}
 std::uint64_t ShapedLink::used() const {
   return impl_->channel->budget_used();
 }

@@ -28,7 +28,7 @@ struct BallSeen {
 struct ObstacleSeen {
   float x = 0.0F;  ///< m, robot frame
   float y = 0.0F;
-  std::uint8_t kind = 0;  ///< tacit::ObstacleKind value (0 unknown, 1 teammate, 2 opponent)
+  std::uint8_t kind = 0;  ///< tacit::ObstacleKind value (0 unknown, 1 opponent, 2 teammate)
   bool has_facing = false;
   float facing = 0.0F;  ///< rad, robot frame
 };

@@ -121,6 +121,9 @@ class TeamAgent {
   /// Outcome of publishing AgentOutput::event_to_send: accepted = the network took it.
   void on_event_sent(const TeamEvent& event, bool accepted, double now);
 
+  /// After a restart mid-match: the packets this robot had already sent (BudgetManager::resume).
+  void resume_own_sends(int own_sent) { budget_.resume(own_sent); }
+
   const AgentConfig& config() const { return config_; }
   const LocalModel& local_model() const { return estimator_.model(); }
   const DistributedWorldModel& world() const { return dwm_; }

@@ -27,6 +27,7 @@
 // In both modes nothing is allowed once the known team usage u >= B.
 // Guarantee: s_i <= q_i always, hence Σ s_i <= B whatever the robots hear (lag, loss, or no
 // network at all). The price: a quiet robot's share is not used by the others.
+#include <algorithm>
 #include <string_view>
 
 #include "tacit/core/event_policy.hpp"
@@ -67,6 +68,9 @@ class BudgetManager {
   void on_sent(double now);
 
   int own_sent() const { return own_sent_; }
+  /// A restarted robot resumes the count of packets it sent earlier in the match (from its
+  /// state file), so its share still bounds it. Negative values count as 0.
+  void resume(int own_sent) { own_sent_ = std::max(own_sent_, std::max(0, own_sent)); }
   /// q_i in per_robot mode, B in team mode.
   int own_quota() const;
   /// Normal reserve in the active mode (R_n for team, ρ_n for per_robot).

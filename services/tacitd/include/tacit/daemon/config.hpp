@@ -67,13 +67,20 @@ struct DaemonConfig {
   /// Field-role priority order of the attack context (a permutation of the six field roles);
   /// empty: the coordinator's default.
   std::vector<Role> roles;
-  double tick_rate = 30.0;            ///< Hz, (0, 1000]
-  std::string log_level = "info";     ///< one of known_log_levels()
-  double match_duration = 1200.0;     ///< s, (0, 1e6]
-  int team_budget = 1200;             ///< packets per team per match, 1..1000000
-  Pose2 initial_pose;                 ///< field frame (m, rad)
+  double tick_rate = 30.0;         ///< Hz, (0, 1000]
+  std::string log_level = "info";  ///< one of known_log_levels()
+  double match_duration = 1200.0;  ///< s, (0, 1e6]
+  int team_budget = 1200;          ///< packets per team per match, 1..1000000
+  Pose2 initial_pose;              ///< field frame (m, rad)
+  /// Where perception comes from: "dds" (the local topic tacit_local_perception, docs/topics.md;
+  /// the agent waits for the first sample) or "static" (a robot standing at initial_pose).
+  std::string perception = "dds";
   std::optional<std::uint64_t> seed;  ///< agent + shaper seed; default derived from team/robot
   std::string stats_file;             ///< JSON statistics written on exit; empty: none
+  /// Small JSON file with the packets this robot sent in the current match, rewritten after each
+  /// send, read at start: a daemon restarted mid-match (crash, kill -9) keeps within its share
+  /// of the budget. Empty: none (a restarted daemon then counts from 0). Relative to the config.
+  std::string state_file;
 
   /// The seed actually used: `seed` or 1000·team + robot.
   std::uint64_t effective_seed() const;

@@ -3,9 +3,11 @@
 // sd_notify): received team packets → decode → TeamAgent::on_event; perception → tick → role
 // output; event to send → encode → shaped channel → on_event_sent. The executable (main.cpp)
 // drives it on a monotonic clock; tests drive it with an inproc bus and a manual clock.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -29,7 +31,14 @@ struct DaemonCounters {
   std::uint64_t events_published = 0;                    ///< publish returned ok
   std::map<std::string, std::uint64_t> publish_refused;  ///< by to_string(TransportStatus)
   std::set<int> heard_from;                              ///< robot ids of decoded events
+  std::map<int, double> last_heard;            ///< robot id → match time of its last event
+  std::uint64_t sends_held_for_discovery = 0;  ///< events kept back until the team was matched
 };
+
+/// How long a starting daemon keeps its events back while DDS discovery has not matched every
+/// teammate yet (its first event, the hello, would reach nobody): until matched_peers() >=
+/// team_size − 1 or this many seconds after the first tick, whichever comes first.
+inline constexpr double kDiscoveryGraceSeconds = 3.0;
 
 class DaemonCore {
  public:
@@ -39,9 +48,20 @@ class DaemonCore {
   DaemonCore(const AgentConfig& agent_config, std::uint64_t seed, Channel& channel,
              const BudgetView& budget, PerceptionSource& source, OutputSink& sink);
 
-  /// One tick at match time `now` (s, non-decreasing) in `game_state`. Never throws for bad
-  /// network input (it is counted); returns the agent's output.
-  AgentOutput step(double now, GameState game_state = GameState::playing);
+  /// One tick at match time `now` (s, non-decreasing) in `game_state`. The team's packet count
+  /// given to the agent is the larger of the budget view's and `reported_team_packets` (the
+  /// GameController's, when the perception input relays it). Never throws for bad network input
+  /// (it is counted); returns the agent's output.
+  AgentOutput step(double now, GameState game_state = GameState::playing,
+                   std::optional<int> reported_team_packets = std::nullopt);
+
+  /// A restarted daemon resumes the count of team packets it sent earlier in this match.
+  void resume_own_sends(int sent) {
+    agent_.resume_own_sends(sent);
+    resumed_sends_ = static_cast<std::uint64_t>(std::max(0, sent));
+  }
+  /// Team packets this robot sent in the match: resumed + published by this process.
+  std::uint64_t own_sends_in_match() const { return resumed_sends_ + counters_.events_published; }
 
   /// Status for sd_notify / the status sink.
   DaemonStatus status(double now) const;
@@ -63,6 +83,12 @@ class DaemonCore {
   DaemonCounters counters_;
   std::vector<ReceivedPacket> inbox_;
   RoleId role_ = kNoRole;
+  double last_now_ = 0.0;
+  std::uint64_t resumed_sends_ = 0;
+  double first_tick_ = -1.0;
+  bool team_matched_ = false;
+  Vec2 target_;
+  std::vector<std::pair<RobotId, RoleId>> team_roles_;
 };
 
 }  // namespace tacit

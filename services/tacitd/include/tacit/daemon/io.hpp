@@ -3,8 +3,11 @@
 // chosen role and the status go. Implementations: StaticPoseSource (a robot standing at a fixed
 // pose, for tests and for running without a perception process) and LogRoleSink (the log).
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tacit/core/perception.hpp"
 #include "tacit/core/pose2.hpp"
@@ -12,13 +15,36 @@
 
 namespace tacit {
 
+/// The match clock as the perception input tells it: the input stamped `match_time` arrived at
+/// `steady_seconds` on this process's monotonic clock. The daemon's match time is then
+/// match_time + (steady now − steady_seconds), so all robots fed by one simulator or one
+/// GameController share one time base (teammates' event stamps are comparable).
+struct MatchClockReference {
+  double match_time = 0.0;
+  double steady_seconds = 0.0;
+};
+
 /// Source of the perception input I of Ψ.
 class PerceptionSource {
  public:
   virtual ~PerceptionSource() = default;
-  /// The latest frame for match time `now` (s), or std::nullopt when nothing new arrived (the
-  /// daemon then ticks with an empty frame stamped `now`). The returned frame's time is `now`.
+  /// Takes what arrived since the last call (`steady_seconds`: the process's monotonic clock).
+  virtual void poll(double steady_seconds) { (void)steady_seconds; }
+  /// The frame to use for match time `now` (s): everything that arrived since the last call
+  /// merged (odometry composed, the newest observations), or std::nullopt when nothing new
+  /// arrived (the daemon then ticks with an empty frame stamped `now`).
   virtual std::optional<PerceptionFrame> latest(double now) = 0;
+  /// The match clock of the newest input; std::nullopt for sources without one (the daemon then
+  /// counts match time from its own start).
+  virtual std::optional<MatchClockReference> clock_reference() const { return std::nullopt; }
+  /// Whether the daemon must wait for a first input before ticking (a real perception source).
+  virtual bool needs_input() const { return false; }
+  /// Game state relayed with the input (from the GameController), if any.
+  virtual std::optional<GameState> game_state() const { return std::nullopt; }
+  /// The team's packet count as the GameController reports it, if known.
+  virtual std::optional<int> team_packets_used() const { return std::nullopt; }
+  /// Input rejected before it reached Ψ, by cause (e.g. "perception.bad_time").
+  virtual std::map<std::string, std::uint64_t> rejects() const { return {}; }
 };
 
 /// Feeds empty frames carrying an external pose: a robot standing at `pose`.
@@ -39,16 +65,30 @@ struct RoleReport {
   RobotId robot = 0;
   RoleId role = kNoRole;
   Vec2 target;
+  std::vector<std::pair<RobotId, RoleId>> team_roles;  ///< the whole assignment, ascending robot
+};
+
+/// A teammate as this daemon hears it.
+struct TeammateStatus {
+  RobotId robot = 0;
+  double age = -1.0;  ///< s since its last decoded event, −1 never heard
 };
 
 struct DaemonStatus {
   double match_time = 0.0;
+  RobotId robot = 0;
   RoleId role = kNoRole;
-  std::uint64_t budget_used = 0;
-  std::uint64_t budget_remaining = 0;
-  std::uint64_t events_sent = 0;
-  std::uint64_t events_received = 0;
+  Vec2 target;
+  std::uint64_t budget_used = 0;       ///< team packets as this robot knows it
+  std::uint64_t budget_remaining = 0;  ///< of the team budget
+  std::uint64_t events_sent = 0;       ///< by this robot
+  std::uint64_t events_received = 0;   ///< decoded teammates' events
+  std::uint64_t events_applied = 0;    ///< applied to the teammate models (δ)
   int matched_peers = -1;
+  std::vector<TeammateStatus> teammates;  ///< every other robot of the team, ascending
+  std::vector<std::pair<RobotId, RoleId>> team_roles;
+  std::map<std::string, std::uint64_t> rejects;  ///< rejected input by cause, non-zero only
+  bool waiting_for_input = false;  ///< no perception has arrived yet (the agent does not tick)
 };
 
 /// Sink of the role output and of the status.

@@ -28,6 +28,8 @@ class ShapedLink final : public BudgetView {
 
   /// The shaped team channel.
   Channel& channel();
+  /// The transport (its DDS participant) the channel is on: the local topics open here too.
+  Transport& transport();
   /// Budget packets counted by the shaper (own sends + heard teammates).
   std::uint64_t used() const override;
   /// What is left of the profile's budget (huge when the budget is disabled).

@@ -1,0 +1,437 @@
+// `tacit team-up`: N tacitd processes and the live simulator on this host, over DDS through the
+// daemons' shapers; stops them all with SIGTERM and prints what the team did (docs/cli.md).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include <yaml-cpp/yaml.h>
+
+#include "tacit/cli/team_tools.hpp"
+#include "tacit/core/coordination_mode.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tacit::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_team_up_interrupt(int) {
+  g_interrupted = true;
+}
+
+using SteadyTime = std::chrono::steady_clock::time_point;
+
+double seconds_since(SteadyTime t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A child process with stdout+stderr to `log`. It dies with us (PR_SET_PDEATHSIG).
+class Child {
+ public:
+  Child() = default;
+  bool start(const std::vector<std::string>& argv, const std::string& log) {
+    const pid_t parent = getpid();
+    pid_ = fork();
+    if (pid_ < 0) return false;
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(127);
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+      }
+      std::vector<char*> args;
+      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      // Unblock what the parent may have blocked; tacitd blocks its own signals itself.
+      sigset_t none;
+      sigemptyset(&none);
+      sigprocmask(SIG_SETMASK, &none, nullptr);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+    exited_ = false;
+    return true;
+  }
+  bool running() {
+    if (pid_ <= 0 || exited_) return false;
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      exited_ = true;
+      status_ = status;
+    }
+    return !exited_;
+  }
+  void signal(int sig) {
+    if (running()) ::kill(pid_, sig);
+  }
+  /// Waits up to `timeout` s; returns whether it exited.
+  bool wait_for(double timeout) {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (running()) {
+      if (seconds_since(t0) > timeout) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
+  /// "exit N", "signal N" or "running".
+  std::string outcome() {
+    if (running()) return "running";
+    if (pid_ <= 0) return "not started";
+    if (WIFEXITED(status_)) return "exit " + std::to_string(WEXITSTATUS(status_));
+    if (WIFSIGNALED(status_)) return "signal " + std::to_string(WTERMSIG(status_));
+    return "unknown";
+  }
+  bool exited_zero() {
+    return !running() && pid_ > 0 && WIFEXITED(status_) && WEXITSTATUS(status_) == 0;
+  }
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = true;
+  int status_ = 0;
+};
+
+std::string self_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+/// A shaper profile by name (deploy/shaper/<name>.yaml in the source tree or the installed
+/// share/tacit/shaper) or by path.
+std::string find_profile(const std::string& name, const std::string& bin_dir) {
+  if (name.find('/') != std::string::npos || name.ends_with(".yaml")) return name;
+  const std::vector<fs::path> dirs = {
+#ifdef TACIT_SOURCE_DIR
+      fs::path(TACIT_SOURCE_DIR) / "deploy" / "shaper",
+#endif
+      fs::path(bin_dir) / ".." / "share" / "tacit" / "shaper", "/usr/local/share/tacit/shaper",
+      "/usr/share/tacit/shaper"};
+  for (const fs::path& d : dirs)
+    if (fs::exists(d / (name + ".yaml"))) return (d / (name + ".yaml")).string();
+  throw std::invalid_argument("shaper profile '" + name + "' not found (looked in deploy/shaper " +
+                              "and share/tacit/shaper; give a path)");
+}
+
+std::string robot_transport(const TeamUpOptions& o, int robot) {
+  if (o.transport != "mixed") return o.transport;
+  return robot % 2 == 1 ? "cyclonedds" : "fastdds";
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+}  // namespace
+
+Fault parse_fault(const std::string& spec) {
+  const auto colon = spec.find(':'), at = spec.find('@');
+  if (colon == std::string::npos || at == std::string::npos || at < colon)
+    throw std::invalid_argument("fault '" + spec + "': expected KIND:ROBOT@SECONDS");
+  const std::string kind = spec.substr(0, colon);
+  Fault f;
+  if (kind == "kill")
+    f.kind = Fault::kill;
+  else if (kind == "restart")
+    f.kind = Fault::restart;
+  else if (kind == "stop")
+    f.kind = Fault::stop;
+  else if (kind == "cont")
+    f.kind = Fault::cont;
+  else
+    throw std::invalid_argument("fault '" + spec + "': kind must be kill, restart, stop or cont");
+  try {
+    std::size_t used = 0;
+    const std::string robot = spec.substr(colon + 1, at - colon - 1);
+    f.robot = std::stoi(robot, &used);
+    if (used != robot.size()) throw std::invalid_argument("robot");
+    const std::string when = spec.substr(at + 1);
+    f.at = std::stod(when, &used);
+    if (used != when.size()) throw std::invalid_argument("time");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("fault '" + spec + "': robot and seconds must be numbers");
+  }
+  if (!(f.at >= 0.0) || !std::isfinite(f.at))
+    throw std::invalid_argument("fault '" + spec + "': seconds must be >= 0");
+  return f;
+}
+
+int run_team_up(const TeamUpOptions& o) {
+  // Arguments.
+  if (o.robots < 1 || o.robots > 7) {
+    std::cerr << "tacit team-up: --robots must be 1..7\n";
+    return 2;
+  }
+  if (o.transport != "cyclonedds" && o.transport != "fastdds" && o.transport != "mixed") {
+    std::cerr << "tacit team-up: --transport must be cyclonedds, fastdds or mixed\n";
+    return 2;
+  }
+  if (!mode_from_string(o.mode)) {
+    std::cerr << "tacit team-up: unknown --mode '" << o.mode << "'\n";
+    return 2;
+  }
+  for (const Fault& f : o.faults)
+    if (f.robot < 1 || f.robot > o.robots) {
+      std::cerr << "tacit team-up: a fault names robot " << f.robot << " outside 1.." << o.robots
+                << "\n";
+      return 2;
+    }
+  const std::string bin_dir = o.bin_dir.empty() ? self_dir() : o.bin_dir;
+  const std::string tacitd = bin_dir + "/tacitd", sim = bin_dir + "/tacit-sim-live";
+  for (const std::string& b : {tacitd, sim})
+    if (access(b.c_str(), X_OK) != 0) {
+      std::cerr << "tacit team-up: cannot run " << b << " (build it, or give --bin-dir)\n";
+      return 2;
+    }
+  const int budget =
+      o.budget > 0 ? o.budget : std::max(10, static_cast<int>(std::ceil(o.duration)));
+  YAML::Node profile;
+  std::string profile_path;
+  try {
+    profile_path = find_profile(o.shaper, bin_dir);
+    profile = YAML::LoadFile(profile_path);
+  } catch (const std::exception& e) {
+    std::cerr << "tacit team-up: --shaper: " << e.what() << "\n";
+    return 2;
+  }
+
+  // The run directory: configs, the shaper profile with the run's budget, logs, results.
+  fs::path dir;
+  if (!o.keep_dir.empty()) {
+    dir = o.keep_dir;
+    fs::create_directories(dir);
+  } else {
+    std::string tmpl = (fs::temp_directory_path() / "tacit-team-up-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) {
+      std::cerr << "tacit team-up: cannot make a temporary directory\n";
+      return 1;
+    }
+    dir = tmpl;
+  }
+  profile["budget"]["enabled"] = true;
+  profile["budget"]["packets"] = budget;
+  {
+    std::ofstream(dir / "shaper.yaml") << "# " << profile_path << " with this run's budget\n"
+                                       << profile << "\n";
+  }
+  for (int r = 1; r <= o.robots; ++r) {
+    std::ofstream c(dir / ("robot-" + std::to_string(r) + ".yaml"));
+    c << "team: 1\nrobot: " << r << "\nteam_size: " << o.robots
+      << "\ntransport: " << robot_transport(o, r) << "\ndomain: " << o.domain
+      << "\ninterface: 127.0.0.1\nshaper_profile: shaper.yaml\nmode: " << o.mode
+      << "\ntick_rate: 30\nlog_level: info\nmatch_duration: " << o.duration
+      << "\nteam_budget: " << budget << "\nperception: dds\nseed: " << (o.seed * 100 + r)
+      << "\nstate_file: state-" << r << ".json\n";
+  }
+
+  std::signal(SIGINT, on_team_up_interrupt);
+  std::signal(SIGTERM, on_team_up_interrupt);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Child> daemons(static_cast<std::size_t>(o.robots));
+  std::vector<bool> killed(daemons.size(), false);
+  auto start_daemon = [&](int r) {
+    const std::string n = std::to_string(r);
+    return daemons[static_cast<std::size_t>(r - 1)].start(
+        {tacitd, "--config", (dir / ("robot-" + n + ".yaml")).string(), "--stats-file",
+         (dir / ("stats-" + n + ".json")).string()},
+        (dir / ("robot-" + n + ".log")).string());
+  };
+  for (int r = 1; r <= o.robots; ++r) {
+    if (!start_daemon(r)) {
+      std::cerr << "tacit team-up: cannot start tacitd " << r << "\n";
+      return 1;
+    }
+  }
+  Child simulator;
+  const std::string sim_transport = o.transport == "mixed" ? "cyclonedds" : o.transport;
+  if (!simulator.start(
+          {sim, "--robots", std::to_string(o.robots), "--duration", std::to_string(o.duration),
+           "--transport", sim_transport, "--domain", std::to_string(o.domain), "--seed",
+           std::to_string(o.seed), "--out", (dir / "summary.json").string()},
+          (dir / "sim.log").string())) {
+    std::cerr << "tacit team-up: cannot start tacit-sim-live\n";
+    return 1;
+  }
+  if (!o.json)
+    std::cerr << "tacit team-up: " << o.robots << " robots (" << o.transport << "), mode " << o.mode
+              << ", " << o.duration << " s, budget " << budget << " packets, shaper "
+              << profile_path << "; files in " << dir.string() << "\n";
+
+  // Faults, in time order, while the simulator runs.
+  std::vector<Fault> faults = o.faults;
+  std::stable_sort(faults.begin(), faults.end(),
+                   [](const Fault& a, const Fault& b) { return a.at < b.at; });
+  std::size_t next_fault = 0;
+  nlohmann::json fault_log = nlohmann::json::array();
+  while (simulator.running() && !g_interrupted) {
+    const double t = seconds_since(t0);
+    while (next_fault < faults.size() && faults[next_fault].at <= t) {
+      const Fault& f = faults[next_fault++];
+      Child& d = daemons[static_cast<std::size_t>(f.robot - 1)];
+      const char* what = "";
+      switch (f.kind) {
+        case Fault::kill:
+          d.signal(SIGKILL);
+          d.wait_for(2.0);
+          killed[static_cast<std::size_t>(f.robot - 1)] = true;
+          what = "kill";
+          break;
+        case Fault::restart:
+          if (!d.running()) start_daemon(f.robot);
+          killed[static_cast<std::size_t>(f.robot - 1)] = false;
+          what = "restart";
+          break;
+        case Fault::stop:
+          d.signal(SIGSTOP);
+          what = "stop";
+          break;
+        case Fault::cont:
+          d.signal(SIGCONT);
+          what = "cont";
+          break;
+      }
+      fault_log.push_back({{"fault", what}, {"robot", f.robot}, {"at_s", t}});
+    }
+    if (o.duration + 60.0 < t) {
+      std::cerr << "tacit team-up: the simulator did not finish in time; stopping it\n";
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  simulator.signal(SIGTERM);
+  const bool sim_done = simulator.wait_for(10.0);
+  if (!sim_done) simulator.signal(SIGKILL);
+
+  // Stop every daemon with SIGTERM; each must exit 0 within 2 s (tacitd's contract).
+  nlohmann::json robots = nlohmann::json::array();
+  bool all_clean = true;
+  for (auto& d : daemons) d.signal(SIGCONT);  // a stopped daemon cannot handle SIGTERM
+  std::vector<double> stop_s(daemons.size(), 0.0);
+  for (auto& d : daemons) d.signal(SIGTERM);
+  const auto stop_t0 = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < daemons.size(); ++i) {
+    const bool exited = daemons[i].wait_for(std::max(0.1, 5.0 - seconds_since(stop_t0)));
+    stop_s[i] = seconds_since(stop_t0);
+    if (!exited) {
+      daemons[i].signal(SIGKILL);
+      daemons[i].wait_for(2.0);
+    }
+  }
+  const nlohmann::json summary = read_json(dir / "summary.json");
+  std::uint64_t packets = 0;
+  for (std::size_t i = 0; i < daemons.size(); ++i) {
+    const int r = static_cast<int>(i) + 1;
+    const nlohmann::json stats = read_json(dir / ("stats-" + std::to_string(r) + ".json"));
+    const bool ok = daemons[i].exited_zero() && stop_s[i] <= 2.5;
+    if (!killed[i] && !ok) all_clean = false;
+    nlohmann::json row{{"robot", r},
+                       {"transport", robot_transport(o, r)},
+                       {"exit", daemons[i].outcome()},
+                       {"stopped_in_s", stop_s[i]},
+                       {"killed_by_fault", static_cast<bool>(killed[i])}};
+    // Packets: the last incarnation's own count at exit (stats file) plus what earlier ones
+    // sent (the simulator's view of the status records); the status alone if it left none.
+    std::uint64_t sent = 0, earlier = 0;
+    if (summary.is_object() && summary.contains("per_robot")) {
+      sent = summary["per_robot"][i].value("packets_sent", std::uint64_t{0});
+      earlier = summary["per_robot"][i].value("packets_earlier", std::uint64_t{0});
+    }
+    if (stats.is_object()) {
+      sent = stats.contains("sends_in_match")
+                 ? stats.value("sends_in_match", std::uint64_t{0})
+                 : earlier + stats.value("events_published", std::uint64_t{0});
+      row["rejects"] = stats.value("rejects", nlohmann::json::object());
+    }
+    row["packets_sent"] = sent;
+    packets += sent;
+    robots.push_back(row);
+  }
+
+  nlohmann::json out{{"robots", o.robots},  {"transport", o.transport},
+                     {"mode", o.mode},      {"duration_s", o.duration},
+                     {"budget", budget},    {"shaper", profile_path},
+                     {"dir", dir.string()}, {"daemons", robots},
+                     {"faults", fault_log}, {"simulator", simulator.outcome()}};
+  bool ok = sim_done && simulator.exited_zero() && summary.is_object() && all_clean;
+  if (summary.is_object()) {
+    out["playing_seconds"] = summary["playing_seconds"];
+    out["roles"] = summary["roles"];
+    out["overlap_total_s_per_min"] = summary["overlap_total_s_per_min"];
+    out["agreement"] = summary["agreement"];
+    out["agreement_last_10s"] = summary["agreement_last_10s"];
+    out["first_agreement_at"] = summary["first_agreement_at"];
+    out["rejoins"] = summary["rejoins"];
+    out["outages"] = summary["outages"];
+    out["goals_for"] = summary["goals_for"];
+    out["goals_against"] = summary["goals_against"];
+  }
+  out["team_packets"] = packets;
+  out["within_budget"] = packets <= static_cast<std::uint64_t>(budget);
+  ok = ok && packets <= static_cast<std::uint64_t>(budget);
+  out["ok"] = ok;
+
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << "team-up: " << o.robots << " tacitd (" << o.transport << "), mode " << o.mode
+              << ", " << o.duration << " s wall";
+    if (summary.is_object())
+      std::cout << ", " << summary["playing_seconds"].get<double>() << " s of play";
+    std::cout << "\n";
+    if (summary.is_object()) {
+      std::cout << "role overlap (s per minute of play, two or more robots holding one role):\n";
+      for (const auto& [role, v] : summary["roles"].items())
+        std::cout << "  " << role << ": " << v.get<double>() << "\n";
+      std::cout << "  total: " << summary["overlap_total_s_per_min"].get<double>() << "\n";
+      std::cout << "agreement (all daemons computed the same assignment): "
+                << summary["agreement"].get<double>() << " of play, "
+                << summary["agreement_last_10s"].get<double>() << " in the last 10 s\n";
+      for (const auto& j : summary["rejoins"])
+        std::cout << "robot " << j["robot"] << " back at " << j["back_at"] << " s, agreed after "
+                  << j["agreed_after_s"] << " s\n";
+    } else {
+      std::cout << "no summary from the simulator (see " << (dir / "sim.log").string() << ")\n";
+    }
+    std::cout << "packets used: " << packets << " of " << budget
+              << (packets <= static_cast<std::uint64_t>(budget) ? " (within budget)"
+                                                                : " (OVER BUDGET)")
+              << "\n";
+    for (const auto& r : robots)
+      std::cout << "  robot " << r["robot"] << " " << r["transport"].get<std::string>() << ": "
+                << r["packets_sent"] << " sent, " << r["exit"].get<std::string>()
+                << (r["killed_by_fault"].get<bool>() ? " (killed by a fault)" : "") << "\n";
+    std::cout << (ok ? "ok" : "FAILED") << "\n";
+  }
+  if (o.keep_dir.empty() && ok)
+    fs::remove_all(dir);
+  else if (!ok)
+    std::cerr << "tacit team-up: files kept in " << dir.string() << "\n";
+  return ok ? 0 : 1;
+}
+
+}  // namespace tacit::cli

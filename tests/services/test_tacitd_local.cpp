@@ -1,0 +1,175 @@
+// The daemon's local interface over an inproc transport: perception in (conversion, merging,
+// rejects by cause, the match clock), role and status out, and the discovery hold of DaemonCore.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+
+#include "tacit/daemon/agent_config.hpp"
+#include "tacit/daemon/config.hpp"
+#include "tacit/daemon/daemon_core.hpp"
+#include "tacit/daemon/local_io.hpp"
+#include "tacit/daemon/shaped_link.hpp"
+#include "tacit/transport/inproc.hpp"
+
+using namespace tacit;
+
+namespace {
+
+struct LocalBus {
+  ManualClock clock;
+  InprocBus bus;
+  std::unique_ptr<Transport> transport = make_inproc_transport({}, {&clock, &bus});
+  std::unique_ptr<LocalChannel> open(std::uint8_t publish, std::uint8_t subscribe) {
+    LocalChannelConfig c;
+    c.publish = publish;
+    c.subscribe = subscribe;
+    return transport->open_local(c);
+  }
+};
+
+local::PerceptionInput sample(int robot, double t) {
+  local::PerceptionInput p;
+  p.robot = static_cast<std::uint16_t>(robot);
+  p.match_time = t;
+  p.odom_dx = 0.1F;
+  p.odom_dtheta = static_cast<float>(M_PI / 2);
+  p.balls.push_back({1.0F, 0.5F});
+  p.game_state = 3;
+  p.team_packets_used = 7;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("perception samples become one merged frame with composed odometry") {
+  LocalBus b;
+  auto out = b.open(kLocalPerception, 0);
+  auto in = b.open(0, kLocalPerception);
+  LocalPerceptionSource source(*in, 1);
+  CHECK(source.needs_input());
+  source.poll(0.0);
+  CHECK_FALSE(source.clock_reference().has_value());
+  CHECK_FALSE(source.latest(0.0).has_value());
+
+  REQUIRE(out->publish(sample(1, 1.0)) == TransportStatus::ok);
+  local::PerceptionInput second = sample(1, 1.1);
+  second.balls = {{2.0F, 0.0F}};
+  REQUIRE(out->publish(second) == TransportStatus::ok);
+  REQUIRE(out->publish(sample(2, 1.1)) == TransportStatus::ok);  // another robot's
+  source.poll(5.0);
+  REQUIRE(source.clock_reference().has_value());
+  CHECK(source.clock_reference()->match_time == Approx(1.1));
+  CHECK(source.clock_reference()->steady_seconds == 5.0);
+  CHECK(source.game_state() == GameState::playing);
+  CHECK(source.team_packets_used() == 7);
+  CHECK(source.frames_used() == 2);
+  CHECK(source.rejects().at("perception.other_robot") == 1);
+
+  const std::optional<PerceptionFrame> f = source.latest(1.2);
+  REQUIRE(f.has_value());
+  CHECK(f->time == 1.2);
+  // 0.1 forward, turn left 90 degrees, then 0.1 forward (now along +y of the first frame).
+  CHECK(f->odometry.dx == Approx(0.1));
+  CHECK(f->odometry.dy == Approx(0.1));
+  CHECK(std::abs(f->odometry.dtheta) == Approx(M_PI).margin(1e-5));  // +-pi
+  REQUIRE(f->balls.size() == 1);
+  CHECK(f->balls[0].relative.x == Approx(2.0));  // the newest observations
+  CHECK_FALSE(source.latest(1.3).has_value());   // consumed
+}
+
+TEST_CASE("unusable perception samples are rejected and counted by cause") {
+  LocalBus b;
+  auto out = b.open(kLocalPerception, 0);
+  auto in = b.open(0, kLocalPerception);
+  LocalPerceptionSource source(*in, 1);
+  local::PerceptionInput nan_time = sample(1, 0.0);
+  nan_time.match_time = std::nan("");
+  local::PerceptionInput bad_state = sample(1, 1.0);
+  bad_state.game_state = 9;
+  local::PerceptionInput bad_kind = sample(1, 2.0);
+  bad_kind.obstacles.push_back({1.0F, 1.0F, 7, false, 0.0F});
+  bad_kind.obstacles.push_back({1.0F, 1.0F, 1, true, 0.5F});
+  local::PerceptionInput back = sample(1, 1.5);  // earlier than the accepted 2.0
+  for (const auto& s : {nan_time, bad_state, bad_kind, back})
+    REQUIRE(out->publish(s) == TransportStatus::ok);
+  source.poll(0.0);
+  const auto r = source.rejects();
+  CHECK(r.at("perception.bad_time") == 1);
+  CHECK(r.at("perception.bad_game_state") == 1);
+  CHECK(r.at("perception.bad_obstacle_kind") == 1);
+  CHECK(r.at("perception.time_went_backwards") == 1);
+  CHECK(source.frames_used() == 1);
+  const auto f = source.latest(2.0);
+  REQUIRE(f.has_value());
+  REQUIRE(f->obstacles.size() == 1);
+  CHECK(f->obstacles[0].kind == ObstacleKind::opponent);
+  REQUIRE(f->obstacles[0].facing.has_value());
+}
+
+TEST_CASE("role and status go out on the local topics with the team view and its digest") {
+  LocalBus b;
+  auto daemon_side = b.open(kLocalRole | kLocalStatus, 0);
+  auto tool_side = b.open(0, kLocalRole | kLocalStatus);
+  LocalOutputSink sink(*daemon_side, 4, "event-elvd-and-more", "cyclonedds");
+  RoleReport report{3.5, 2, 1, {1.0, -1.0}, {{1, 0}, {2, 1}, {3, 2}}};
+  sink.publish_role(report);
+  DaemonStatus s;
+  s.robot = 2;
+  s.role = 1;
+  s.events_sent = 9;
+  s.budget_used = 20;
+  s.budget_remaining = 1180;
+  s.teammates = {{1, 0.5}, {3, -1.0}};
+  s.team_roles = report.team_roles;
+  s.rejects = {{"packet.truncated", 2}, {"perception.ball", 3}};
+  sink.publish_status(s);
+
+  std::vector<local::RoleOutput> roles;
+  std::vector<local::RobotStatus> statuses;
+  REQUIRE(tool_side->take(roles) == 1);
+  REQUIRE(tool_side->take(statuses) == 1);
+  CHECK(roles[0].robot == 2);
+  CHECK(roles[0].role == 1);
+  CHECK(roles[0].team.size() == 3);
+  CHECK(roles[0].mode == "event-elvd-and-m");  // cut to 16 characters
+  const local::RobotStatus& st = statuses[0];
+  CHECK(st.team == 4);
+  CHECK(st.packets_sent == 9);
+  CHECK(st.team_packets_used == 20);
+  CHECK(st.budget_remaining == 1180);
+  REQUIRE(st.teammates.size() == 2);
+  CHECK(st.teammates[1].age_s == -1.0F);
+  CHECK(st.assignment_digest == local::assignment_digest(roles[0].team));
+  CHECK(st.packets_rejected == 2);
+  CHECK(st.perception_rejected == 3);
+  CHECK(st.rejects.size() == 2);
+  CHECK(sink.refused().empty());
+}
+
+TEST_CASE("a starting daemon holds its events until discovery matched the team or 3 s passed") {
+  ManualClock clock;
+  InprocBus bus;
+  auto cfg = [](int robot) {
+    return parse_daemon_config("team: 5\nrobot: " + std::to_string(robot) +
+                                   "\nteam_size: 3\ntransport: cyclonedds\nmode: perfect\n"
+                                   "perception: static\n",
+                               "robot.yaml");
+  };
+  const DaemonConfig c1 = cfg(1);
+  ShapedLink link(c1, TransportContext{&clock, &bus});
+  const DaemonConfig c2 = cfg(2);
+  ShapedLink other(c2, TransportContext{&clock, &bus});  // robot 3 never shows up
+  StaticPoseSource source(c1.initial_pose);
+  LogRoleSink sink;
+  DaemonCore core(to_agent_config(c1), 1, link.channel(), link, source, sink);
+  for (int i = 0; i <= 120; ++i) {
+    core.step(i / 30.0);
+    clock.advance(33'333'333);
+    if (i == 80) {  // 2.67 s: still waiting for robot 3
+      CHECK(core.counters().events_published == 0);
+      CHECK(core.counters().sends_held_for_discovery > 0);
+    }
+  }
+  CHECK(core.counters().events_published > 0);  // after the 3 s grace
+}
