@@ -16,7 +16,8 @@ add_library(tacit_soccer STATIC
   src/match.cpp
   src/team_agent_adapter.cpp
   src/report.cpp
-  src/parallel.cpp)
+  src/parallel.cpp
+  src/sweep.cpp)
 add_library(tacit::soccer ALIAS tacit_soccer)
 target_include_directories(tacit_soccer PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

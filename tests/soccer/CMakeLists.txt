@@ -1,6 +1,6 @@
 # Tests of examples/soccer (simulator, perception, behaviour, metrics, reports, match runner).
 # Deterministic: fixed seeds, statistical bounds where random, no timing assertions.
-foreach(t world perception behaviour opponents metrics report snapshot_svg match)
+foreach(t world perception behaviour opponents metrics report snapshot_svg match sweep)
   tacit_add_test(test_soccer_${t} SOURCES test_${t}.cpp LIBS tacit_soccer LABELS soccer)
 endforeach()
 
@@ -23,3 +23,26 @@ set_tests_properties(tacit_sim_match_files PROPERTIES FIXTURES_REQUIRED tacit_si
                      LABELS soccer)
 set_tests_properties(tacit_sim_snapshot_smoke PROPERTIES LABELS soccer)
 set_tests_properties(tacit_sim_bad_mode PROPERTIES WILL_FAIL TRUE LABELS soccer)
+
+# tacit-sim sweep end to end: 2 modes x 2 loss levels x 1 match of 12 s (Bernoulli) and the same
+# with Gilbert-Elliott bursts; the files must exist. Bad --loss / --burst must fail.
+set(_sweep_out ${CMAKE_CURRENT_BINARY_DIR}/tacit_sim_sweep_smoke)
+add_test(NAME tacit_sim_sweep_smoke
+         COMMAND tacit-sim sweep --modes event,tacit --loss 0,50 --matches 1 --minutes 0.2
+                 --jobs 2 --seed 5 --out ${_sweep_out})
+add_test(NAME tacit_sim_sweep_files
+         COMMAND ${CMAKE_COMMAND} -E cat ${_sweep_out}/sweep.json ${_sweep_out}/sweep.svg)
+add_test(NAME tacit_sim_sweep_burst_smoke
+         COMMAND tacit-sim sweep --modes event --loss 0,40 --burst r=0.25 --matches 1
+                 --minutes 0.2 --seed 5 --out ${_sweep_out}/burst)
+add_test(NAME tacit_sim_sweep_bad_loss COMMAND tacit-sim sweep --modes event --loss 0,120
+                                               --matches 1 --out ${_sweep_out}/bad)
+add_test(NAME tacit_sim_sweep_bad_burst COMMAND tacit-sim sweep --modes event --loss 0,40
+                                                --burst p=0.1 --matches 1 --out ${_sweep_out}/bad)
+set_tests_properties(tacit_sim_sweep_smoke PROPERTIES FIXTURES_SETUP tacit_sweep_files
+                     LABELS soccer)
+set_tests_properties(tacit_sim_sweep_files PROPERTIES FIXTURES_REQUIRED tacit_sweep_files
+                     LABELS soccer)
+set_tests_properties(tacit_sim_sweep_burst_smoke PROPERTIES LABELS soccer)
+set_tests_properties(tacit_sim_sweep_bad_loss tacit_sim_sweep_bad_burst PROPERTIES WILL_FAIL TRUE
+                     LABELS soccer)

@@ -10,6 +10,7 @@
 #include "tacit/soccer/parallel.hpp"
 #include "tacit/soccer/report.hpp"
 #include "tacit/soccer/snapshot_svg.hpp"
+#include "tacit/soccer/sweep.hpp"
 #include "tacit/soccer/team_agent_adapter.hpp"
 
 namespace tacit::soccer {
@@ -116,6 +117,109 @@ int run_match_command(const MatchCommandOptions& o) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "tacit-sim match: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int run_sweep_command(const SweepCommandOptions& o) {
+  try {
+    if (o.modes.empty()) throw std::invalid_argument("--modes: give at least one mode");
+    if (o.matches < 1) throw std::invalid_argument("--matches must be >= 1");
+    std::set<std::string> unique(o.modes.begin(), o.modes.end());
+    if (unique.size() != o.modes.size()) throw std::invalid_argument("--modes: a mode is repeated");
+    const std::vector<double> levels = parse_loss_list(o.loss);
+    std::optional<BurstSpec> burst;
+    if (!o.burst.empty()) burst = parse_burst(o.burst);
+    ShaperProfile base;
+    if (!o.common.shaper_path.empty()) base = load_shaper_profile(o.common.shaper_path);
+    for (const ShaperPhase& ph : base.phases) {
+      if (ph.loss) {
+        throw std::invalid_argument("--shaper: phase '" + ph.name +
+                                    "' sets its own loss; the sweep sets the loss itself");
+      }
+    }
+    std::vector<LossParams> losses;
+    for (double l : levels) losses.push_back(loss_for_level(l, burst));  // refuse before running
+
+    // Every (level, mode, k) on the same K match seeds: paired across modes and levels.
+    std::vector<MatchConfig> configs;
+    for (std::size_t li = 0; li < levels.size(); ++li) {
+      ShaperProfile profile = base;
+      profile.impairments.loss = losses[li];
+      auto shared = std::make_shared<const ShaperProfile>(profile);
+      validate_shaper_profile(*shared, "sweep loss " + fmt(levels[li], 3) + " %");
+      for (const std::string& mode : o.modes) {
+        for (int k = 0; k < o.matches; ++k) {
+          MatchConfig c =
+              base_config(o.common, mode, derive_seed(o.seed, static_cast<std::uint64_t>(k)));
+          c.shaper = shared;
+          configs.push_back(std::move(c));
+        }
+      }
+    }
+    std::filesystem::create_directories(o.out_dir);
+    std::cerr << "tacit-sim sweep: " << configs.size() << " matches (" << levels.size()
+              << " loss levels x " << o.modes.size() << " modes x " << o.matches << "), "
+              << o.common.minutes << " min, budget " << o.common.budget << ", jobs " << o.jobs
+              << "\n";
+    const std::vector<MatchResult> results = run_matches(
+        configs, team_agent_factory(), o.jobs,
+        [](std::size_t done, std::size_t total, const MatchResult& r) {
+          std::cerr << "[" << done << "/" << total << "] " << r.mode << " seed " << r.seed
+                    << ": striker "
+                    << fmt(r.roles.overlap_s_per_min[static_cast<std::size_t>(Role::striker)], 3)
+                    << " s/min, agreement " << fmt(r.roles.agreement, 3) << ", packets "
+                    << r.packets_sent << ", delivered " << r.packets_delivered << "\n";
+        });
+
+    std::vector<SweepPoint> points;
+    std::size_t at = 0;
+    for (std::size_t li = 0; li < levels.size(); ++li) {
+      SweepPoint p;
+      p.loss_percent = levels[li];
+      p.loss = losses[li];
+      for (const std::string& mode : o.modes) {
+        const bool budgeted = !mode_has_unlimited_budget(mode);
+        p.cells.push_back(
+            summarize_cell(mode, std::span(&results[at], static_cast<std::size_t>(o.matches)),
+                           budgeted, o.common.budget));
+        at += static_cast<std::size_t>(o.matches);
+      }
+      points.push_back(std::move(p));
+    }
+    nlohmann::json burst_json = nullptr;
+    if (burst) {
+      burst_json = {
+          {"r", burst->r}, {"loss_bad", burst->loss_bad}, {"loss_good", burst->loss_good}};
+    }
+    const nlohmann::json config = {
+        {"minutes", o.common.minutes},
+        {"halves", 2},
+        {"budget", o.common.budget},
+        {"seed", o.seed},
+        {"matches", o.matches},
+        {"modes", o.modes},
+        {"team_size", o.common.team_size},
+        {"opponents", o.common.opponents},
+        {"tick_hz", o.common.tick_hz},
+        {"shaper", o.common.shaper_path.empty() ? "default" : o.common.shaper_path},
+        {"loss_percent", levels},
+        {"loss_side", "receiver"},
+        {"burst", burst_json},
+        {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
+        {"match_seeds", "derive_seed(seed, k), k = 0..K-1, the same for every mode and level"}};
+    const std::filesystem::path out(o.out_dir);
+    write_text_file((out / "sweep.json").string(),
+                    sweep_json(config, points, o.common.budget).dump(2) + "\n");
+    const std::string title = std::string(burst ? "Gilbert-Elliott" : "Bernoulli") +
+                              " loss sweep, " + fmt(o.common.minutes, 0) + " min, budget " +
+                              std::to_string(o.common.budget) +
+                              ", K = " + std::to_string(o.matches);
+    write_text_file((out / "sweep.svg").string(), sweep_svg(points, title));
+    std::cerr << "tacit-sim: wrote " << (out / "sweep.json").string() << ", sweep.svg\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim sweep: " << e.what() << "\n";
     return 1;
   }
 }

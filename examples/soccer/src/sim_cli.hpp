@@ -35,8 +35,21 @@ struct SnapshotCommandOptions {
   std::string out_path;
 };
 
-/// Both return the process exit code (0 ok, 1 failure) and print errors on stderr.
+struct SweepCommandOptions {
+  CommonOptions common;
+  std::vector<std::string> modes;
+  std::string loss = "0,20,40,60,80,95";  ///< percent list (parse_loss_list, sweep.hpp)
+  std::string burst;                      ///< empty: Bernoulli; else parse_burst syntax
+  int matches = 3;
+  std::uint64_t seed = 1;
+  int jobs = 1;
+  std::string out_dir;
+};
+
+/// All return the process exit code (0 ok, 1 failure) and print errors on stderr.
 int run_match_command(const MatchCommandOptions& options);
 int run_snapshot_command(const SnapshotCommandOptions& options);
+/// Writes DIR/sweep.json and DIR/sweep.svg (sweep.hpp).
+int run_sweep_command(const SweepCommandOptions& options);
 
 }  // namespace tacit::soccer

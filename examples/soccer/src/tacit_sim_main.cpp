@@ -2,6 +2,8 @@
 //   tacit-sim match --modes fixed,event,event-vd,event-elvd,perfect,tacit --matches 10 --minutes 20
 //     --budget 1200 --seed 1 --jobs 2 --out results/ [--trace traces/]
 //   tacit-sim snapshot --mode event-elvd --seed 1 --at 120 --robot 3 --out field.svg
+//   tacit-sim sweep --modes event,tacit --loss 0,20,40,60,80,95 [--burst r=0.25] --matches 3
+//     --out sweep/
 #include <CLI/CLI.hpp>
 #include <thread>
 
@@ -47,7 +49,24 @@ int main(int argc, char** argv) {
   s->add_option("--robot", snap.robot, "player number")->check(CLI::Range(1, 7));
   s->add_option("--out", snap.out_path, "output SVG file")->required();
 
+  SweepCommandOptions sweep;
+  sweep.modes = match.modes;
+  sweep.jobs = match.jobs;
+  CLI::App* w = app.add_subcommand(
+      "sweep", "run K matches per mode at every loss level and write sweep.json + sweep.svg");
+  add_common(w, sweep.common);
+  w->add_option("--modes", sweep.modes, "comma-separated coordination modes")->delimiter(',');
+  w->add_option("--loss", sweep.loss, "loss levels in percent, e.g. 0,20,40,60,80,95");
+  w->add_option("--burst", sweep.burst,
+                "Gilbert-Elliott bursts: r=R[,bad=B][,good=G] (p solved per level)");
+  w->add_option("--matches", sweep.matches, "matches per mode and level (K)")
+      ->check(CLI::Range(1, 100000));
+  w->add_option("--seed", sweep.seed, "base seed");
+  w->add_option("--jobs", sweep.jobs, "parallel matches")->check(CLI::Range(1, 256));
+  w->add_option("--out", sweep.out_dir, "output directory")->required();
+
   CLI11_PARSE(app, argc, argv);
   if (m->parsed()) return run_match_command(match);
+  if (w->parsed()) return run_sweep_command(sweep);
   return run_snapshot_command(snap);
 }
