@@ -85,3 +85,10 @@ target_compile_definitions(test_auth_dds_security PRIVATE ${_tacit_dds_test_defs
   TACIT_TEST_CYCLONEDDS=$<BOOL:${TACIT_WITH_CYCLONEDDS}>
   TACIT_TEST_FASTDDS=$<BOOL:${TACIT_WITH_FASTDDS}>)
 add_dependencies(test_auth_dds_security tacit-transport-peer)
+# AuthenticatedChannel over real DDS in one process (signer Cyclone, verifier Fast DDS when both
+# are built).
+tacit_add_test(test_auth_dds SOURCES test_auth_dds.cpp LIBS tacit_transport LABELS dds)
+target_include_directories(test_auth_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_auth_dds PRIVATE
+  TACIT_TEST_CYCLONEDDS=$<BOOL:${TACIT_WITH_CYCLONEDDS}>
+  TACIT_TEST_FASTDDS=$<BOOL:${TACIT_WITH_FASTDDS}>)

@@ -222,19 +222,24 @@ TEST_CASE("auth rejects duplicates and replays and accepts reordered packets") {
   Net net;
   auto eve = net.raw(9);
   auto alice = net.auth(1, test_key());
-  // Bob is not on the bus yet: eve alone hears alice's first three packets.
-  for (int i = 0; i < 3; ++i)
+  // Bob is not on the bus yet: eve alone hears alice's first four packets, sent 10 ms apart
+  // (their counters are 10 000 µs apart: the window keeps counters, not numbers below the top).
+  for (int i = 0; i < 4; ++i) {
     REQUIRE(alice->publish(bytes(8, static_cast<std::uint8_t>(i))) == TransportStatus::ok);
+    net.clock.advance(10'000'000);
+  }
   auto captured = take_all(*eve);
-  REQUIRE(captured.size() == 3);
+  REQUIRE(captured.size() == 4);
   auto bob = net.auth(2, test_key());
 
-  // Eve delivers them out of order: 2, 0, 1 → all new to bob (0 and 1 late, in the window).
-  for (int i : {2, 0, 1}) REQUIRE(eve->publish_packet(captured[i].packet) == TransportStatus::ok);
+  // Eve delivers them out of order: 0, 3, 1, 2 → all new to bob (1 and 2 late, in the window).
+  for (int i : {0, 3, 1, 2})
+    REQUIRE(eve->publish_packet(captured[i].packet) == TransportStatus::ok);
   auto got = take_all(*bob);
-  REQUIRE(got.size() == 3);
-  CHECK(got[0].packet.payload == bytes(8, 2));
-  CHECK(got[1].packet.payload == bytes(8, 0));
+  REQUIRE(got.size() == 4);
+  CHECK(got[0].packet.payload == bytes(8, 0));
+  CHECK(got[1].packet.payload == bytes(8, 3));
+  CHECK(got[2].packet.payload == bytes(8, 1));
   CHECK(bob->auth_counters().accepted_late == 2);
 
   // Replayed as they are (also with new sequence/stamp, which the tag does not cover): duplicates.
@@ -254,9 +259,17 @@ TEST_CASE("auth rejects duplicates and replays and accepts reordered packets") {
   const AuthCounters b = bob->auth_counters();
   CHECK(b.rejected_replay == 1);
   CHECK(b.rejected_duplicate == 2);
-  CHECK(b.accepted == 73);
-  CHECK(b.received == 76);
+  CHECK(b.accepted == 74);
+  CHECK(b.received == 77);
   CHECK(b.rejected_bad_mac == 0);
+
+  // A receiver that has seen packet 3 first takes the older packet 0 for a replay: below the
+  // lowest counter it keeps (a packet overtaken before the receiver knew its sender is lost).
+  auto carol = net.auth(3, test_key());
+  REQUIRE(eve->publish_packet(captured[3].packet) == TransportStatus::ok);
+  REQUIRE(eve->publish_packet(captured[0].packet) == TransportStatus::ok);
+  CHECK(take_all(*carol).size() == 1);
+  CHECK(carol->auth_counters().rejected_replay == 1);
 }
 
 TEST_CASE("auth skew check protects a restarted receiver from old captures") {

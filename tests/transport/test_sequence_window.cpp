@@ -255,3 +255,63 @@ TEST_CASE("SequenceWindow matches a reference model over 8-bit numbers with many
     REQUIRE(w.highest() == highest);
   }
 }
+
+TEST_CASE("ReplayWindow keeps the 64 highest counters whatever their spacing") {
+  ReplayWindow w;
+  CHECK(w.empty());
+  CHECK(w.classify(5) == WindowPosition::first);
+  CHECK(w.record(1'000'000) == WindowPosition::first);
+  CHECK(w.classify(999'999) == WindowPosition::behind);  // below everything kept
+  CHECK(w.record(1'030'000) == WindowPosition::ahead);   // 30 ms later
+  CHECK(w.record(1'010'000) == WindowPosition::in_window_new);
+  CHECK(w.record(1'010'000) == WindowPosition::seen);
+  CHECK(w.record(1'000'000) == WindowPosition::seen);
+  CHECK(w.size() == 3);
+  for (std::uint64_t i = 1; i <= 61; ++i)
+    REQUIRE(w.record(1'030'000 + i * 10'000) == WindowPosition::ahead);
+  CHECK(w.size() == 64);
+  CHECK(w.lowest() == 1'000'000);
+  CHECK(w.classify(1'000'001) == WindowPosition::in_window_new);
+  // One more: 1 000 000 drops out and becomes a replay.
+  CHECK(w.record(2'000'000) == WindowPosition::ahead);
+  CHECK(w.size() == 64);
+  CHECK(w.lowest() == 1'010'000);
+  CHECK(w.classify(1'000'000) == WindowPosition::behind);
+  CHECK(w.classify(1'005'000) == WindowPosition::behind);
+  CHECK(w.classify(1'020'000) == WindowPosition::in_window_new);
+  // A reordered counter in a full window: kept, the lowest dropped.
+  CHECK(w.record(1'020'000) == WindowPosition::in_window_new);
+  CHECK(w.lowest() == 1'020'000);
+  CHECK(w.classify(1'010'000) == WindowPosition::behind);
+  CHECK(w.highest() == 2'000'000);
+}
+
+TEST_CASE("ReplayWindow matches a reference model of the 64 highest accepted counters") {
+  ReplayWindow w;
+  std::set<std::uint64_t> kept;  // reference
+  auto reference = [&](std::uint64_t c) {
+    if (kept.empty()) return WindowPosition::first;
+    if (c > *kept.rbegin()) return WindowPosition::ahead;
+    if (c < *kept.begin()) return WindowPosition::behind;
+    return kept.count(c) ? WindowPosition::seen : WindowPosition::in_window_new;
+  };
+  std::mt19937_64 rng(5);
+  std::uint64_t clock = 1'000'000;
+  for (int i = 0; i < 20000; ++i) {
+    clock += rng() % 20'000;
+    // Mostly fresh counters, some reordered / duplicated / replayed ones from the recent past.
+    const std::uint64_t c = (rng() % 3 == 0) ? clock - rng() % 400'000 : clock;
+    const WindowPosition expected = reference(c);
+    INFO("step " << i << ": counter " << c);
+    REQUIRE(w.classify(c) == expected);
+    REQUIRE(w.record(c) == expected);
+    if (expected == WindowPosition::first || expected == WindowPosition::ahead ||
+        expected == WindowPosition::in_window_new) {
+      kept.insert(c);
+      if (kept.size() > ReplayWindow::kSize) kept.erase(kept.begin());
+    }
+    REQUIRE(w.size() == kept.size());
+    REQUIRE(w.lowest() == *kept.begin());
+    REQUIRE(w.highest() == *kept.rbegin());
+  }
+}

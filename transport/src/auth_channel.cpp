@@ -161,7 +161,7 @@ bool AuthenticatedChannel::verify(ReceivedPacket& received) {
       ++counters_.rejected_table_full;
       return false;
     }
-    it = windows_.emplace(key, SequenceWindow(64)).first;
+    it = windows_.emplace(key, ReplayWindow{}).first;
   }
   switch (it->second.record(counter)) {
     case WindowPosition::seen:

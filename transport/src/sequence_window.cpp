@@ -67,6 +67,32 @@ void SequenceWindow::reset(std::uint64_t number) {
   seen_ = 1u;
 }
 
+WindowPosition ReplayWindow::classify(std::uint64_t counter) const {
+  if (count_ == 0) return WindowPosition::first;
+  if (counter > kept_[count_ - 1]) return WindowPosition::ahead;
+  if (counter < kept_[0]) return WindowPosition::behind;
+  const auto end = kept_.begin() + static_cast<std::ptrdiff_t>(count_);
+  return std::binary_search(kept_.begin(), end, counter) ? WindowPosition::seen
+                                                         : WindowPosition::in_window_new;
+}
+
+WindowPosition ReplayWindow::record(std::uint64_t counter) {
+  const WindowPosition position = classify(counter);
+  if (position == WindowPosition::seen || position == WindowPosition::behind) return position;
+  auto end = kept_.begin() + static_cast<std::ptrdiff_t>(count_);
+  auto at = std::lower_bound(kept_.begin(), end, counter);
+  if (count_ == kSize) {
+    // Drop the lowest: shift [1, at) down by one and put the counter just below `at`.
+    std::move(kept_.begin() + 1, at, kept_.begin());
+    *(at - 1) = counter;
+    return position;
+  }
+  std::move_backward(at, end, end + 1);
+  *at = counter;
+  ++count_;
+  return position;
+}
+
 const char* to_string(SequenceDecision d) {
   switch (d) {
     case SequenceDecision::accept_first:

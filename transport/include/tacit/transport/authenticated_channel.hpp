@@ -16,8 +16,8 @@
 // Receiving (take / wait), in order, each reject counted by cause:
 //   too short for a trailer → rejected_too_short; tag wrong (foreign key, forged, corrupted,
 //   truncated) → rejected_bad_mac; |counter − counter clock| > max_skew_ns (when enabled) →
-//   rejected_skew; per-sender window (SequenceWindow, 64 counters below the highest): counter
-//   seen → rejected_duplicate, older than the window → rejected_replay; a new sender while
+//   rejected_skew; per-sender window (ReplayWindow: the 64 highest counters accepted): counter
+//   kept → rejected_duplicate, below the lowest kept → rejected_replay; a new sender while
 //   max_senders are tracked → rejected_table_full. Only authenticated packets create a window.
 #include <chrono>
 #include <cstdint>
@@ -134,7 +134,7 @@ class AuthenticatedChannel final : public Channel {
   mutable std::mutex mutex_;
   std::uint64_t last_counter_ = 0;
   bool sent_any_ = false;
-  std::unordered_map<std::uint32_t, SequenceWindow> windows_;
+  std::unordered_map<std::uint32_t, ReplayWindow> windows_;
   std::deque<ReceivedPacket> pending_;
   std::vector<ReceivedPacket> scratch_;
   AuthCounters counters_;

@@ -21,6 +21,7 @@
 //     too) — a network duplicate does not arrive that late.
 // Without a key nothing better is possible: an old packet replayed by anyone is accepted as a
 // "restart". Use a team key (AuthenticatedChannel) where that matters.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
@@ -75,6 +76,34 @@ class SequenceWindow {
   bool has_highest_ = false;
   std::uint64_t highest_ = 0;
   std::uint64_t seen_ = 0;  ///< bit i: highest − i recorded (bit 0 = the highest itself)
+};
+
+/// The replay window of the authenticated channel: the kSize highest counters accepted from one
+/// sender, for counters that are unique and increasing but not dense (µs of a clock: two packets
+/// sent 10 ms apart are 10 000 apart, so a bitmap over the numbers below the highest would span
+/// only 64 µs). A counter above the highest is ahead; one of the kept counters is seen; one
+/// between the lowest and the highest kept, not kept, is in the window (reordered); one below the
+/// lowest kept is behind (a replay, or a packet overtaken by kSize later ones). No wrap-around:
+/// 64-bit counters of µs do not wrap.
+class ReplayWindow {
+ public:
+  static constexpr std::size_t kSize = 64;
+
+  WindowPosition classify(std::uint64_t counter) const;
+  /// Records `counter` when it is first / ahead / in_window_new (the lowest kept counter is
+  /// dropped when kSize are kept) and returns where it fell before; seen and behind change
+  /// nothing.
+  WindowPosition record(std::uint64_t counter);
+  bool empty() const { return count_ == 0; }
+  std::size_t size() const { return count_; }
+  /// Highest counter recorded; 0 when empty().
+  std::uint64_t highest() const { return count_ ? kept_[count_ - 1] : 0; }
+  /// Lowest counter still kept; 0 when empty().
+  std::uint64_t lowest() const { return count_ ? kept_[0] : 0; }
+
+ private:
+  std::array<std::uint64_t, kSize> kept_{};  ///< ascending, count_ valid entries
+  std::size_t count_ = 0;
 };
 
 /// What SequenceFilter::check() decided for one packet.
