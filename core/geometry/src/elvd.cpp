@@ -27,12 +27,16 @@ using Triple = std::array<std::size_t, 3>;
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 /// Two distances closer than this are a tie (m of ELVD distance).
 constexpr double kTie = 1e-7;
+/// A site within this of a node's distance is listed among the node's sites.
+constexpr double kTieList = 10.0 * kTie;
 /// Newton tolerance on the distance equations.
 constexpr double kSolveTol = 1e-11;
 /// Longest piece of a site segment represented by one seed generator.
 constexpr double kGeneratorSpacing = 1.0;
 /// Above this many sites, proximity queries use a grid (SiteGrid).
 constexpr std::size_t kGridMinSites = 24;
+/// Above this many nodes, the merge test of add_node() uses a hash of node positions.
+constexpr std::size_t kNodeHashMin = 32;
 /// Up to this many seed generators the Delaunay triangles are found by brute force.
 constexpr std::size_t kBruteForceDelaunay = 16;
 /// The ELVD distance is 2-Lipschitz in P, so the difference of two distances is 4-Lipschitz.
@@ -59,6 +63,7 @@ Pair ordered(std::size_t a, std::size_t b) {
 /// A deduplicated site: foci a = F_i, b = F_{i+1}.
 struct Site {
   Vec2 a, b;
+  Vec2 mid;          // (a + b) / 2
   double sep = 0.0;  // |ab|
   bool point = true;
   std::size_t input = 0;  // input index
@@ -89,18 +94,18 @@ inline double site_dist_grad_curv(const Site& s, Vec2 p, Vec2& grad, double& cur
   curv = (lu > 0.0 && lv > 0.0) ? 1.0 / lu + 1.0 / lv : std::numeric_limits<double>::infinity();
   return lu + lv - s.sep;
 }
-/// Distance and its gradient at once (shares the square roots).
+/// Distance and its gradient at once (shares the square roots; one division per focus).
 inline double site_dist_grad(const Site& s, Vec2 p, Vec2& grad) {
   const Vec2 u = p - s.a;
   const double lu = len(u);
-  const Vec2 gu = lu > 0.0 ? u / lu : Vec2{};
+  const Vec2 gu = lu > 0.0 ? u * (1.0 / lu) : Vec2{};
   if (s.point) {
     grad = gu * 2.0;
     return 2.0 * lu;
   }
   const Vec2 v = p - s.b;
   const double lv = len(v);
-  grad = gu + (lv > 0.0 ? v / lv : Vec2{});
+  grad = gu + (lv > 0.0 ? v * (1.0 / lv) : Vec2{});
   return lu + lv - s.sep;
 }
 
@@ -196,6 +201,38 @@ class SiteGrid {
     }
   }
 
+  /// The three nearest sites at p, exactly as a scan of all sites in index order would find them
+  /// (ties to the lowest index). Visits grid rings around p's cell and stops once no unvisited
+  /// site can be nearer than the current third: after rings 0..r every unvisited midpoint M is at
+  /// least r * cell from p (p's own cell, clamped, is ring 0), so by d(P, s) >= 2 |P - M| - |F F'|
+  /// (triangle inequality: |PF| + |PF'| >= |2P - F - F'| = 2 |P - M|) its distance is at least
+  /// 2 r cell - max |F F'|.
+  template <class Dist, class Visit>
+  void for_nearest(Vec2 p, Dist&& bound_reached, Visit&& f) const {
+    auto clampi = [](double v, int hi) {
+      return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(hi)));
+    };
+    const int cx = clampi((p.x - origin_.x) / cell_, nx_ - 1);
+    const int cy = clampi((p.y - origin_.y) / cell_, ny_ - 1);
+    const int rmax = std::max({cx, nx_ - 1 - cx, cy, ny_ - 1 - cy});
+    for (int r = 0; r <= rmax; ++r) {
+      for (int iy = std::max(cy - r, 0); iy <= std::min(cy + r, ny_ - 1); ++iy) {
+        const bool edge_row = iy == cy - r || iy == cy + r;
+        for (int ix = std::max(cx - r, 0); ix <= std::min(cx + r, nx_ - 1); ++ix) {
+          if (!edge_row && ix != cx - r && ix != cx + r) {
+            ix = cx + r - 1;  // interior of the ring: visited before; jump to its right edge
+            continue;
+          }
+          const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+          for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) f(items_[k]);
+        }
+      }
+      // 1e-9 relative slack for the rounding of the cell index.
+      if (bound_reached(2.0 * r * cell_ * (1.0 - 1e-9) - max_sep_ - 1e-12)) return;
+    }
+  }
+  bool enabled() const { return enabled_; }
+
  private:
   std::size_t cell_of(Vec2 m) const {
     const int ix = std::clamp(static_cast<int>((m.x - origin_.x) / cell_), 0, nx_ - 1);
@@ -266,34 +303,66 @@ class Builder {
     return site_dist(s_[i], p);
   }
 
+  /// The three nearest sites at p (ties to the lowest index), through the grid when it is on.
   Top3 nearest3(Vec2 p) {
     Top3 t;
-    evals_ += s_.size();
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-      const double di = site_dist(s_[i], p);
-      if (di < t.d1) {
+    std::size_t i3 = kNone;
+    // (d, i) < (d', i') lexicographically: the result does not depend on the visiting order.
+    auto before = [](double d1, std::size_t i1, double d2, std::size_t i2) {
+      return d1 < d2 || (d1 == d2 && i1 < i2);
+    };
+    auto visit = [&](std::size_t i) {
+      // d(p, s) >= 2 |p - M| - |F F'|: a site whose bound exceeds the third distance cannot
+      // enter (squared comparison, with slack for rounding).
+      const Site& si = s_[i];
+      const double reach = t.d3 + si.sep;
+      if (4.0 * (p - si.mid).squared_norm() > reach * reach * (1.0 + 1e-9) + 1e-12) return;
+      ++evals_;
+      const double di = site_dist(si, p);
+      if (before(di, i, t.d1, t.i1)) {
         t.d3 = t.d2;
+        i3 = t.i2;
         t.d2 = t.d1;
         t.i2 = t.i1;
         t.d1 = di;
         t.i1 = i;
-      } else if (di < t.d2) {
+      } else if (before(di, i, t.d2, t.i2)) {
         t.d3 = t.d2;
+        i3 = t.i2;
         t.d2 = di;
         t.i2 = i;
-      } else if (di < t.d3) {
+      } else if (before(di, i, t.d3, i3)) {
         t.d3 = di;
+        i3 = i;
       }
+    };
+    if (!grid_.enabled()) {
+      for (std::size_t i = 0; i < s_.size(); ++i) visit(i);
+      return t;
     }
+    // Unvisited sites are at >= lb: strictly beyond the third nearest, they cannot change it.
+    grid_.for_nearest(
+        p, [&](double lb) { return lb > t.d3; }, visit);
     return t;
   }
 
   // --- nodes ----------------------------------------------------------------------------------
-  std::optional<Vec2> solve_triple(const Triple& t, Vec2 seed);
+  /// Newton on d_a = d_b = d_c from seed; nullopt if it does not converge, or leaves the bounds
+  /// by more than twice the seed margin, or ends farther than `radius` from the seed (iterates
+  /// beyond 2 x radius are abandoned early).
+  std::optional<Vec2> solve_triple(const Triple& t, Vec2 seed,
+                                   double radius = std::numeric_limits<double>::infinity());
   /// kNone if p is a valid node of t (no site nearer), else the nearest intruding site.
   std::size_t intruder(Vec2 p, const Triple& t);
   /// Adds (or merges) a validated node whose nearest sites are at distance dist.
   std::size_t add_node(Vec2 p, double dist);
+  /// add_node() for the point of the last intruder() call that found no intruder: the tie list
+  /// comes from the distances intruder() kept (close_).
+  std::size_t add_node_after_intruder(Vec2 p, double dist);
+  std::size_t push_node(Node n);
+  /// The lowest-index node within merge_distance of p, or kNone.
+  std::size_t find_node_within_merge(Vec2 p) const;
+  static std::uint64_t node_cell_key(long long ix, long long iy);
   void seed_nodes();
   void seed_triples(std::span<const std::size_t> labels, Vec2 seed);
   void try_triple(Triple t, Vec2 seed, int depth);
@@ -319,9 +388,28 @@ class Builder {
   std::vector<Node> nodes_;
   std::vector<BNode> bnodes_;
   std::vector<End> ends_;
-  std::vector<std::vector<std::size_t>> node_ends_;             // ends of each node
-  std::unordered_map<std::uint64_t, std::vector<Vec2>> tried_;  // solutions of each triple
+  std::vector<std::vector<std::size_t>> node_ends_;                         // ends of each node
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> node_cells_;  // merge_distance cells
+  struct CloseSite {
+    std::size_t l;
+    double d;
+  };
+  std::vector<CloseSite> close_;  // sites near the tie distance at the last intruder() point
+  // Solutions of each triple: tried_[key] is the newest in solutions_, linked by `next`.
+  std::unordered_map<std::uint64_t, std::size_t> tried_;
+  struct Solution {
+    Vec2 p;
+    std::size_t next;
+  };
+  std::vector<Solution> solutions_;
   double seed_margin_ = 2.0;  // seeds farther outside the bounds than this are skipped
+  /// Newton iterates farther outside the bounds than twice the seed margin are abandoned: a
+  /// node must lie inside the bounds, and the solutions used to seed flips come from seeds
+  /// within seed_margin_ of them (a diverging solve walks off at 2 m per iteration otherwise).
+  bool inside_solve_box(Vec2 p) const {
+    const double m = 8.0 * seed_margin_;
+    return p.x >= b_.xmin - m && p.x <= b_.xmax + m && p.y >= b_.ymin - m && p.y <= b_.ymax + m;
+  }
   struct Arc {
     Pair pair;
     std::size_t from_node, to_node;
@@ -341,7 +429,7 @@ class Builder {
 // ------------------------------------------------------------------------------------------------
 // Nodes: Newton on d_a = d_b = d_c.
 
-std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed) {
+std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius) {
   const Site& A = s_[t[0]];
   const Site& B = s_[t[1]];
   const Site& C = s_[t[2]];
@@ -356,7 +444,10 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed) {
   residual(p, r1, r2);
   for (int it = 0; it < 60; ++it) {
     const double norm = std::max(std::abs(r1), std::abs(r2));
-    if (norm < kSolveTol) return p;
+    if (norm < kSolveTol) {
+      if (len(p - seed) > radius) return std::nullopt;
+      return p;
+    }
     const Vec2 j1 = ga - gb;
     const Vec2 j2 = ga - gc;
     const double det = j1.x * j2.y - j1.y * j2.x;
@@ -378,19 +469,34 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed) {
     p = q;
     r1 = q1;
     r2 = q2;
-    if (!is_finite(p) || len(p) > 1e5) return std::nullopt;
+    if (!is_finite(p) || !inside_solve_box(p) || len(p - seed) > 2.0 * radius) {
+      return std::nullopt;
+    }
   }
-  if (std::max(std::abs(r1), std::abs(r2)) < 1e-9) return p;
+  if (std::max(std::abs(r1), std::abs(r2)) < 1e-9 && len(p - seed) <= radius) return p;
   return std::nullopt;
 }
 
 std::size_t Builder::intruder(Vec2 p, const Triple& t) {
-  const double dt = (d(t[0], p) + d(t[1], p) + d(t[2], p)) / 3.0;
+  const double d0 = d(t[0], p), d1 = d(t[1], p), d2 = d(t[2], p);
+  const double dt = (d0 + d1 + d2) / 3.0;
+  // Every site within the tie tolerance of dt is kept for add_node(), which then needs no second
+  // proximity query (the tie list of a node is {l : d(l, p) <= dist + kTieList}, dist = d0, and
+  // |d0 - dt| < 1e-9 for a solved triple, so dt + 2 kTieList covers it).
+  close_.clear();
+  close_.push_back({t[0], d0});
+  close_.push_back({t[1], d1});
+  close_.push_back({t[2], d2});
+  const double keep = dt + 2.0 * kTieList;
   std::size_t worst = kNone;
   double worst_d = dt - kTie;
-  grid_.for_within(p, dt, [&](std::size_t l) {
+  grid_.for_within(p, keep, [&](std::size_t l) {
     if (l == t[0] || l == t[1] || l == t[2]) return;
+    // d(p, l) >= 2 |p - M_l| - |F F'|_l > keep: neither kept nor an intruder (worst_d < keep).
+    const double reach = keep + s_[l].sep;
+    if (4.0 * (p - s_[l].mid).squared_norm() > reach * reach * (1.0 + 1e-9) + 1e-12) return;
     const double dl = d(l, p);
+    if (dl <= keep) close_.push_back({l, dl});
     if (dl < worst_d || (dl == worst_d && worst != kNone && l < worst)) {
       worst_d = dl;
       worst = l;
@@ -399,19 +505,75 @@ std::size_t Builder::intruder(Vec2 p, const Triple& t) {
   return worst;
 }
 
-std::size_t Builder::add_node(Vec2 p, double dist) {
-  const double tol = kTie * 10.0;
-  for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    if (len(nodes_[i].p - p) <= opt_.merge_distance) {
-      // Same node found again (e.g. from another triple of a >= 4-site node): merge site lists.
-      Node& n = nodes_[i];
-      grid_.for_within(p, n.d + tol, [&](std::size_t l) {
-        if (std::abs(d(l, p) - n.d) <= tol && !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
-          n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), l), l);
-        }
-      });
-      return i;
+std::uint64_t Builder::node_cell_key(long long ix, long long iy) {
+  return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy & 0xffffffffLL);
+}
+
+std::size_t Builder::find_node_within_merge(Vec2 p) const {
+  if (nodes_.size() <= kNodeHashMin) {
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      if (len(nodes_[i].p - p) <= opt_.merge_distance) return i;
     }
+    return kNone;
+  }
+  // Nodes are hashed by cells of merge_distance: a node within merge_distance of p lies in one of
+  // the 3 x 3 cells around p's. The lowest index wins (as the scan above would find).
+  const double c = opt_.merge_distance;
+  const long long ix = static_cast<long long>(std::floor(p.x / c));
+  const long long iy = static_cast<long long>(std::floor(p.y / c));
+  std::size_t best = kNone;
+  for (long long dy = -1; dy <= 1; ++dy) {
+    for (long long dx = -1; dx <= 1; ++dx) {
+      const auto it = node_cells_.find(node_cell_key(ix + dx, iy + dy));
+      if (it == node_cells_.end()) continue;
+      for (std::size_t i : it->second) {
+        if (i < best && len(nodes_[i].p - p) <= opt_.merge_distance) best = i;
+      }
+    }
+  }
+  return best;
+}
+
+std::size_t Builder::add_node_after_intruder(Vec2 p, double dist) {
+  if (find_node_within_merge(p) != kNone) return add_node(p, dist);
+  Node n;
+  n.p = p;
+  n.d = dist;
+  for (const CloseSite& c : close_) {
+    if (c.d <= dist + kTieList) n.tie.push_back(c.l);
+  }
+  return push_node(std::move(n));
+}
+
+std::size_t Builder::push_node(Node n) {
+  std::sort(n.tie.begin(), n.tie.end());
+  nodes_.push_back(std::move(n));
+  node_ends_.emplace_back();
+  const double c = opt_.merge_distance;
+  auto hash = [&](std::size_t i) {
+    node_cells_[node_cell_key(static_cast<long long>(std::floor(nodes_[i].p.x / c)),
+                              static_cast<long long>(std::floor(nodes_[i].p.y / c)))]
+        .push_back(i);
+  };
+  if (nodes_.size() == kNodeHashMin + 1) {
+    for (std::size_t i = 0; i < nodes_.size(); ++i) hash(i);  // the hash starts here
+  } else if (nodes_.size() > kNodeHashMin + 1) {
+    hash(nodes_.size() - 1);
+  }
+  return nodes_.size() - 1;
+}
+
+std::size_t Builder::add_node(Vec2 p, double dist) {
+  const double tol = kTieList;
+  if (const std::size_t i = find_node_within_merge(p); i != kNone) {
+    // Same node found again (e.g. from another triple of a >= 4-site node): merge site lists.
+    Node& n = nodes_[i];
+    grid_.for_within(p, n.d + tol, [&](std::size_t l) {
+      if (std::abs(d(l, p) - n.d) <= tol && !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
+        n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), l), l);
+      }
+    });
+    return i;
   }
   Node n;
   n.p = p;
@@ -420,35 +582,46 @@ std::size_t Builder::add_node(Vec2 p, double dist) {
     const double dl = d(l, p);
     if (dl <= dist + tol) n.tie.push_back(l);
   });
-  std::sort(n.tie.begin(), n.tie.end());
-  nodes_.push_back(std::move(n));
-  node_ends_.emplace_back();
-  return nodes_.size() - 1;
+  return push_node(std::move(n));
 }
 
 void Builder::try_triple(Triple t, Vec2 seed, int depth) {
   std::sort(t.begin(), t.end());
   if (t[0] == t[1] || t[1] == t[2]) return;
-  std::optional<Vec2> p = solve_triple(t, seed);
+  // Only a solution near its seed is a local repair of the seed diagram: one farther from the
+  // seed than the triple's own extent (the farthest segment midpoint plus the longest segment)
+  // belongs to another part of the diagram, where its own seeds find it; following it sends the
+  // flips below wandering across the whole diagram.
+  auto solve_near = [&](Vec2 from) {
+    double reach = 0.0, sep = 0.0;
+    for (std::size_t i : t) {
+      reach = std::max(reach, len(from - s_[i].mid));
+      sep = std::max(sep, s_[i].sep);
+    }
+    return solve_triple(t, from, reach + sep);
+  };
+  std::optional<Vec2> p = solve_near(seed);
   if (!p) {
     // Second chance from the centroid of the three segment midpoints.
     Vec2 c{};
     for (std::size_t i : t) c += (s_[i].a + s_[i].b) * 0.5;
-    p = solve_triple(t, c / 3.0);
+    p = solve_near(c / 3.0);
     if (!p) return;
   }
   // A triple can have several equidistant points (e.g. a site whose region is squeezed between
   // two others has two nodes with them), so it is solved from every seed; a (triple, solution)
   // seen before is not processed again, which also ends flip cycles.
-  auto& solutions = tried_[(static_cast<std::uint64_t>(t[0]) << 42) |
-                           (static_cast<std::uint64_t>(t[1]) << 21) | t[2]];
-  for (const Vec2 q : solutions) {
-    if (len(q - *p) < 1e-6) return;
+  const auto [head, fresh] = tried_.try_emplace(
+      (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2],
+      kNone);
+  for (std::size_t k = head->second; k != kNone; k = solutions_[k].next) {
+    if (len(solutions_[k].p - *p) < 1e-6) return;
   }
-  solutions.push_back(*p);
+  solutions_.push_back({*p, head->second});
+  head->second = solutions_.size() - 1;
   const std::size_t bad = intruder(*p, t);
   if (bad == kNone) {
-    if (b_.strictly_contains(*p)) add_node(*p, d(t[0], *p));
+    if (b_.strictly_contains(*p)) add_node_after_intruder(*p, d(t[0], *p));
     return;
   }
   // The triple's equidistant point is inside another site's region: the diagram is locally
@@ -1242,6 +1415,7 @@ Elvd elliptical_line_voronoi(std::span<const AsymmetricSite> sites, const Bounds
     s.sep = len(s.b - s.a);
     s.point = s.sep == 0.0;
     if (s.point) s.b = s.a;
+    s.mid = (s.a + s.b) * 0.5;
     s.input = i;
     bool duplicate = false;
     for (const Site& o : internal) {
