@@ -5,6 +5,13 @@ foreach(t test_cli_solve test_cli_errors)
   target_compile_definitions(${t} PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
   add_dependencies(${t} tacit)
 endforeach()
+# tacit team-up: real tacitd processes and tacit-sim-live over DDS (both vendors, mixed, faults).
+if(TARGET tacitd AND TARGET tacit-sim-live AND TACIT_WITH_CYCLONEDDS AND TACIT_WITH_FASTDDS)
+  tacit_add_test(test_team_up SOURCES test_team_up.cpp LIBS nlohmann_json::nlohmann_json
+                 LABELS multiprocess)
+  target_compile_definitions(test_team_up PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
+  add_dependencies(test_team_up tacit tacitd tacit-sim-live)
+endif()
 # In-process: the JSON form of a TeamEvent.
 tacit_add_test(test_cli_event_json SOURCES test_cli_event_json.cpp
                LIBS tacit_cli_solve tacit_core_codec)

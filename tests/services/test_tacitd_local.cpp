@@ -2,6 +2,8 @@
 // rejects by cause, the match clock), role and status out, and the discovery hold of DaemonCore.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+#include <unistd.h>
 #include <cmath>
 #include <memory>
 
@@ -172,4 +174,61 @@ TEST_CASE("a starting daemon holds its events until discovery matched the team o
     }
   }
   CHECK(core.counters().events_published > 0);  // after the 3 s grace
+}
+
+TEST_CASE("with a team key, forged and replayed packets never reach the agent and are counted") {
+  char tmpl[] = "/tmp/tacit-key-XXXXXX";
+  const int fd = mkstemp(tmpl);
+  REQUIRE(fd >= 0);
+  const std::string key_hex(64, 'a');
+  REQUIRE(write(fd, key_hex.data(), key_hex.size()) == 64);
+  close(fd);
+  REQUIRE(chmod(tmpl, 0600) == 0);
+  auto cfg = [&](int robot) {
+    return parse_daemon_config("team: 5\nrobot: " + std::to_string(robot) +
+                                   "\nteam_size: 2\ntransport: cyclonedds\nmode: perfect\n"
+                                   "perception: static\nteam_key_file: " +
+                                   std::string(tmpl) + "\n",
+                               "robot.yaml");
+  };
+  ManualClock clock;
+  InprocBus bus;
+  const DaemonConfig c1 = cfg(1), c2 = cfg(2);
+  ShapedLink l1(c1, TransportContext{&clock, &bus}), l2(c2, TransportContext{&clock, &bus});
+  CHECK(l1.max_payload() == 112);
+  StaticPoseSource s1(c1.initial_pose), s2(c2.initial_pose);
+  LogRoleSink sink1, sink2;
+  DaemonCore r1(to_agent_config(c1), 1, l1.channel(), l1, s1, sink1, l1.max_payload());
+  DaemonCore r2(to_agent_config(c2), 2, l2.channel(), l2, s2, sink2, l2.max_payload());
+  // An attacker on the radio: hears everything, knows no key, claims to be robot 2.
+  auto raw_transport = make_inproc_transport({}, {&clock, &bus});
+  ChannelConfig cc;
+  cc.team = 5;
+  cc.sender = 2;
+  auto attacker = raw_transport->open_channel(cc);
+  ChannelConfig listen = cc;
+  listen.sender = 9;
+  auto listener = raw_transport->open_channel(listen);
+
+  r2.step(0.0);  // robot 2's genuine event
+  std::vector<ReceivedPacket> captured;
+  REQUIRE(listener->take(captured) == 1);
+  r1.step(0.0);
+  CHECK(r1.counters().events_decoded == 1);
+  // Replay the captured packet as is, then forge one with a payload of our own.
+  REQUIRE(attacker->publish_packet(captured[0].packet) == TransportStatus::ok);
+  TeamEvent forged;
+  forged.sender = 2;
+  REQUIRE(attacker->publish(encode_event(forged, 112)) == TransportStatus::ok);
+  TeamPacket flipped = captured[0].packet;
+  flipped.payload[3] ^= 0x01;
+  REQUIRE(attacker->publish_packet(flipped) == TransportStatus::ok);
+  clock.advance(33'333'333);
+  r1.step(1 / 30.0);
+  CHECK(r1.counters().events_decoded == 1);  // nothing new got through
+  std::map<std::string, std::uint64_t> auth;
+  for (const auto& [name, n] : l1.auth_counters()) auth[name] = n;
+  CHECK(auth["rejected_duplicate"] + auth["rejected_replay"] == 1);
+  CHECK(auth["rejected_bad_mac"] == 2);
+  unlink(tmpl);
 }

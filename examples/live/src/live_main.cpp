@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     dds = make_transport(tc, TransportContext{&clock, nullptr});
     LocalChannelConfig pc;
     pc.publish = kLocalPerception;
-    pc.history_depth = 8;
+    pc.history_depth = 32;  // unkeyed: the depth covers all robots' frames of a tick
     perception_out = dds->open_local(pc);
     LocalChannelConfig rc;
     rc.subscribe = kLocalRole | kLocalStatus;

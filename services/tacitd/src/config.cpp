@@ -1,4 +1,5 @@
 #include "tacit/daemon/config.hpp"
+#include "tacit/transport/team_key.hpp"
 
 #include <arpa/inet.h>
 
@@ -138,7 +139,7 @@ const std::vector<std::string> kTopKeys = {
     "team",      "robot",      "team_size",      "transport",   "domain",
     "interface", "topic",      "shaper_profile", "mode",        "roles",
     "tick_rate", "log_level",  "match_duration", "team_budget", "initial_pose",
-    "seed",      "stats_file", "perception",     "state_file"};
+    "seed",      "stats_file", "perception",     "state_file",  "team_key_file"};
 
 }  // namespace
 
@@ -270,6 +271,17 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
         r.one_of(root["perception"], "perception", {"dds", "static"}, "perception source");
   if (root["seed"]) c.seed = r.unsigned64(root["seed"], "seed");
   if (root["stats_file"]) c.stats_file = r.string(root["stats_file"], "stats_file");
+  if (root["team_key_file"]) {
+    const YAML::Node n = root["team_key_file"];
+    const std::string given = r.string(n, "team_key_file");
+    if (given.empty()) r.fail(n, "team_key_file", "empty path (omit the key for none)");
+    c.team_key_file = resolve_relative(origin, given);
+    try {
+      c.team_key = std::make_shared<const TeamKey>(load_team_key(c.team_key_file));
+    } catch (const TeamKeyError& e) {
+      r.fail(n, "team_key_file", std::string("unusable key file: ") + e.what());
+    }
+  }
   if (root["state_file"]) {
     const std::string given = r.string(root["state_file"], "state_file");
     if (given.empty())

@@ -8,13 +8,15 @@
 namespace tacit {
 
 DaemonCore::DaemonCore(const AgentConfig& agent_config, std::uint64_t seed, Channel& channel,
-                       const BudgetView& budget, PerceptionSource& source, OutputSink& sink)
+                       const BudgetView& budget, PerceptionSource& source, OutputSink& sink,
+                       std::size_t max_payload)
     : agent_(agent_config, seed),
       channel_(channel),
       budget_(budget),
       source_(source),
       sink_(sink),
-      team_(agent_config.team) {}
+      team_(agent_config.team),
+      max_payload_(max_payload) {}
 
 void DaemonCore::receive() {
   inbox_.clear();
@@ -25,6 +27,12 @@ void DaemonCore::receive() {
       ++counters_.packets_other_team;
       continue;
     }
+    const SequenceDecision seq = duplicates_.check(p.packet, p.receive_stamp_ns);
+    if (!is_accepted(seq)) {
+      ++counters_.packets_duplicate;
+      continue;
+    }
+    if (seq == SequenceDecision::accept_restart) ++counters_.sender_restarts;
     DecodeOptions options;
     options.expected_sender = static_cast<RobotId>(p.packet.sender);
     const DecodeResult r = decode_event(p.packet.payload, options);
@@ -36,6 +44,17 @@ void DaemonCore::receive() {
     ++counters_.events_decoded;
     counters_.heard_from.insert(r.event.sender);
     counters_.last_heard[r.event.sender] = last_now_;
+    if (last_event_heard_ >= 0 && last_now_ - last_event_heard_ >= kSilenceSeconds &&
+        last_now_ - last_silence_hello_ >= kSilenceHelloInterval) {
+      agent_.request_team_state();
+      last_silence_hello_ = last_now_;
+      ++counters_.silence_hellos;
+      spdlog::info(
+          "t={:.2f} first event after {:.1f} s of radio silence: asking the team for its "
+          "state",
+          last_now_, last_now_ - last_event_heard_);
+    }
+    last_event_heard_ = last_now_;
     agent_.on_event(r.event);
   }
 }
@@ -55,7 +74,7 @@ void DaemonCore::send(const TeamEvent& event, double now) {
   }
   std::vector<std::uint8_t> payload;
   try {
-    payload = encode_event(event);
+    payload = encode_event(event, max_payload_);
   } catch (const CodecError& e) {
     ++counters_.encode_errors;
     spdlog::warn("event not sent, the codec refused it: {}", e.what());
@@ -117,6 +136,7 @@ DaemonStatus DaemonCore::status(double now) const {
   };
   for (const auto& [status, n] : counters_.decode_rejects) add("packet." + status, n);
   add("packet.other_team", counters_.packets_other_team);
+  add("packet.duplicate", counters_.packets_duplicate);
   add("packet.invalid_event", agent_.counters().events_invalid);
   add("packet.stale_event", agent_.counters().events_stale);
   const PerceptionRejects& pr = agent_.perception_rejects();

@@ -19,6 +19,7 @@
 #include "tacit/daemon/logging.hpp"
 #include "tacit/daemon/notify.hpp"
 #include "tacit/daemon/shaped_link.hpp"
+#include "tacit/transport/team_key.hpp"
 
 namespace tacit {
 namespace {
@@ -97,6 +98,11 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   nlohmann::json shaper;
   for (const auto& [name, value] : link.shaper_counters()) shaper[name] = value;
   j["shaper"] = shaper;
+  nlohmann::json auth = nlohmann::json::object();
+  for (const auto& [name, value] : link.auth_counters()) auth[name] = value;
+  j["auth"] = auth;
+  j["packets_duplicate"] = c.packets_duplicate;
+  j["sender_restarts"] = c.sender_restarts;
   j["shaper_profile"] = shaper_path;
   j["budget_used"] = link.used();
   j["budget_remaining"] = link.remaining();
@@ -107,6 +113,7 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   j["rejects"] = core.status(now).rejects;
   j["sends_held_for_discovery"] = c.sends_held_for_discovery;
   j["sends_in_match"] = core.own_sends_in_match();
+  j["silence_hellos"] = c.silence_hellos;
   nlohmann::json team = nlohmann::json::array();
   for (const auto& [robot, role] : core.status(now).team_roles)
     team.push_back({{"robot", robot}, {"role", role_name(role)}});
@@ -184,6 +191,7 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
     if (dds_perception) {
       lc.subscribe = kLocalPerception;
       lc.perception_robot = static_cast<std::uint16_t>(config.robot);
+      lc.history_depth = 32;  // one unkeyed topic for the whole team (docs/topics.md)
     }
     local = link->transport().open_local(lc);
   } catch (const std::exception& e) {
@@ -198,8 +206,9 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
                                            link->transport().backend_name());
   std::unique_ptr<DaemonCore> core;
   try {
-    core = std::make_unique<DaemonCore>(to_agent_config(config), config.effective_seed(),
-                                        link->channel(), *link, *source, *sink);
+    core =
+        std::make_unique<DaemonCore>(to_agent_config(config), config.effective_seed(),
+                                     link->channel(), *link, *source, *sink, link->max_payload());
   } catch (const std::exception& e) {
     spdlog::error("cannot start the agent: {}", e.what());
     return kExitRuntimeError;
@@ -217,6 +226,9 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
 
   std::string shaper_path =
       config.shaper_profile_path.empty() ? "<built-in SPL defaults>" : config.shaper_profile_path;
+  if (config.team_key)
+    spdlog::info("team packets are authenticated (key {} fingerprint {})", config.team_key_file,
+                 team_key_fingerprint(*config.team_key));
   spdlog::info(
       "started: team {} robot {}/{} transport {} domain {} interface {} mode {} at {} Hz, "
       "shaper {}, perception {}",
@@ -287,6 +299,9 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
     }
     if (now >= next_status) {
       DaemonStatus s = core->status(match_time);
+      for (const auto& [name, n] : link->auth_counters())
+        if (name.rfind("rejected_", 0) == 0 && n > 0)
+          s.rejects["packet.auth_" + name.substr(9)] += n;
       s.waiting_for_input = source->needs_input() && !source->clock_reference();
       sink->publish_status(s);
       notifier.status(status_line(s));

@@ -1,12 +1,17 @@
 #include "tacit/daemon/shaped_link.hpp"
 
 #include "tacit/netem/shaper.hpp"
+#include "tacit/transport/authenticated_channel.hpp"
+#include "tacit/transport/team_key.hpp"
 
 namespace tacit {
 
 struct ShapedLink::Impl {
+  SystemClock counter_clock;  ///< the authentication's send counters (must outlive `outer`)
   std::unique_ptr<Transport> transport;
-  std::unique_ptr<ShapedChannel> channel;
+  ShapedChannel* channel = nullptr;      ///< the shaper, owned by `outer`
+  std::unique_ptr<Channel> outer;        ///< the shaper, or the authentication over it
+  AuthenticatedChannel* auth = nullptr;  ///< == outer when authenticated
 };
 
 ShapedLink::ShapedLink(const DaemonConfig& config, const TransportContext& context)
@@ -21,19 +26,38 @@ ShapedLink::ShapedLink(const DaemonConfig& config, const TransportContext& conte
   const ShaperProfile defaults{};
   const ShaperProfile& profile = config.shaper_profile ? *config.shaper_profile : defaults;
   if (context.clock == nullptr) throw TransportError("ShapedLink: context.clock is required");
-  impl_->channel =
+  std::unique_ptr<ShapedChannel> shaped =
       open_shaped_channel(*impl_->transport, cc, profile, *context.clock, config.effective_seed());
+  impl_->channel = shaped.get();
+  if (config.team_key) {
+    AuthChannelOptions options;
+    options.team = config.team;
+    options.sender = static_cast<std::uint16_t>(config.robot);
+    auto auth = std::make_unique<AuthenticatedChannel>(std::move(shaped), *config.team_key,
+                                                       impl_->counter_clock, options);
+    impl_->auth = auth.get();
+    impl_->outer = std::move(auth);
+  } else {
+    impl_->outer = std::move(shaped);
+  }
 }
 
 ShapedLink::~ShapedLink() {
   if (impl_) {
-    impl_->channel.reset();
+    impl_->outer.reset();
     impl_->transport.reset();
   }
 }
 
 Channel& ShapedLink::channel() {
-  return *impl_->channel;
+  return *impl_->outer;
+}
+std::size_t ShapedLink::max_payload() const {
+  return impl_->auth ? kMaxAuthenticatedPayload : kMaxTeamPayload;
+}
+std::vector<std::pair<std::string, std::uint64_t>> ShapedLink::auth_counters() const {
+  if (!impl_->auth) return {};
+  return counters_as_list(impl_->auth->auth_counters());
 }
 Transport& ShapedLink::transport() {
   return *impl_->transport;
@@ -51,7 +75,7 @@ std::vector<std::pair<std::string, std::uint64_t>> ShapedLink::shaper_counters()
   return counters_as_list(impl_->channel->shaper_counters());
 }
 void ShapedLink::close() {
-  impl_->channel->close();
+  impl_->outer->close();
 }
 
 }  // namespace tacit

@@ -121,6 +121,13 @@ class TeamAgent {
   /// Outcome of publishing AgentOutput::event_to_send: accepted = the network took it.
   void on_event_sent(const TeamEvent& event, bool accepted, double now);
 
+  /// The robot may have missed teammates' events (e.g. its radio was silent for seconds): its
+  /// next event carries kReasonHello and every teammate that has not sent since answers with its
+  /// state. No effect in the fixed-rate and every-tick modes.
+  void request_team_state() {
+    if (!traits_.every_tick && !traits_.fixed_rate) event_policy_.raise(kReasonHello);
+  }
+
   /// After a restart mid-match: the packets this robot had already sent (BudgetManager::resume).
   void resume_own_sends(int own_sent) { budget_.resume(own_sent); }
 

@@ -21,6 +21,7 @@ namespace tacit {
 // cannot be included in one translation unit (both define tacit::BudgetParams), so the daemon
 // keeps netem types and agent types in separate files.
 struct ShaperProfile;
+struct TeamKey;  // tacit/transport/team_key.hpp
 
 /// A config that cannot be used. what() = "<origin>:<line>:<column>: <key>: <reason>" (line and
 /// column 1-based; 0 when no position applies, e.g. a file that cannot be opened).
@@ -81,6 +82,11 @@ struct DaemonConfig {
   /// send, read at start: a daemon restarted mid-match (crash, kill -9) keeps within its share
   /// of the budget. Empty: none (a restarted daemon then counts from 0). Relative to the config.
   std::string state_file;
+  /// Team key file (64 hex digits, mode 0600 or 0400, owned by the daemon's user): every team
+  /// packet is then signed and checked (docs/reliability.md). Empty: no authentication.
+  std::string team_key_file;
+  /// Loaded from team_key_file at parse time (null without one).
+  std::shared_ptr<const TeamKey> team_key;
 
   /// The seed actually used: `seed` or 1000·team + robot.
   std::uint64_t effective_seed() const;

@@ -17,6 +17,7 @@
 #include "tacit/daemon/budget_view.hpp"
 #include "tacit/daemon/io.hpp"
 #include "tacit/transport/channel.hpp"
+#include "tacit/transport/sequence_window.hpp"
 
 namespace tacit {
 
@@ -33,6 +34,9 @@ struct DaemonCounters {
   std::set<int> heard_from;                              ///< robot ids of decoded events
   std::map<int, double> last_heard;            ///< robot id → match time of its last event
   std::uint64_t sends_held_for_discovery = 0;  ///< events kept back until the team was matched
+  std::uint64_t silence_hellos = 0;            ///< team-state requests after a radio silence
+  std::uint64_t packets_duplicate = 0;  ///< rejected by the sequence window (duplicate/replay)
+  std::uint64_t sender_restarts = 0;    ///< a sender's sequence started again (accepted)
 };
 
 /// How long a starting daemon keeps its events back while DDS discovery has not matched every
@@ -40,13 +44,21 @@ struct DaemonCounters {
 /// team_size − 1 or this many seconds after the first tick, whichever comes first.
 inline constexpr double kDiscoveryGraceSeconds = 3.0;
 
+/// After this long without a single teammate event the radio was probably out (a blackout, a
+/// stopped process): on the next event heard the daemon asks the team for its state
+/// (TeamAgent::request_team_state), at most once per kSilenceHelloInterval.
+inline constexpr double kSilenceSeconds = 3.0;
+inline constexpr double kSilenceHelloInterval = 30.0;
+
 class DaemonCore {
  public:
   /// `channel`, `budget`, `source` and `sink` are not owned and must outlive the core. `team` is
   /// the own team number (packets of other teams are ignored). Throws std::invalid_argument if the
   /// agent config is invalid.
+  /// `max_payload`: the largest encoded event the channel takes (128; 112 when authenticated).
   DaemonCore(const AgentConfig& agent_config, std::uint64_t seed, Channel& channel,
-             const BudgetView& budget, PerceptionSource& source, OutputSink& sink);
+             const BudgetView& budget, PerceptionSource& source, OutputSink& sink,
+             std::size_t max_payload = kEventMaxBytes);
 
   /// One tick at match time `now` (s, non-decreasing) in `game_state`. The team's packet count
   /// given to the agent is the larger of the budget view's and `reported_team_packets` (the
@@ -82,10 +94,14 @@ class DaemonCore {
   std::uint16_t team_;
   DaemonCounters counters_;
   std::vector<ReceivedPacket> inbox_;
+  std::size_t max_payload_;
+  SequenceFilter duplicates_;  ///< per-sender duplicate / replay window on the sequence
   RoleId role_ = kNoRole;
   double last_now_ = 0.0;
   std::uint64_t resumed_sends_ = 0;
   double first_tick_ = -1.0;
+  double last_event_heard_ = -1.0;
+  double last_silence_hello_ = -1e9;
   bool team_matched_ = false;
   Vec2 target_;
   std::vector<std::pair<RobotId, RoleId>> team_roles_;

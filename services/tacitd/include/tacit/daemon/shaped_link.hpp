@@ -26,8 +26,13 @@ class ShapedLink final : public BudgetView {
   ShapedLink(const ShapedLink&) = delete;
   ShapedLink& operator=(const ShapedLink&) = delete;
 
-  /// The shaped team channel.
+  /// The team channel: shaped, and signed/checked when config.team_key is set
+  /// (AuthenticatedChannel over the ShapedChannel).
   Channel& channel();
+  /// Largest event payload the channel takes (128, or 112 with authentication).
+  std::size_t max_payload() const;
+  /// The authentication's counters by name; empty without a key.
+  std::vector<std::pair<std::string, std::uint64_t>> auth_counters() const;
   /// The transport (its DDS participant) the channel is on: the local topics open here too.
   Transport& transport();
   /// Budget packets counted by the shaper (own sends + heard teammates).

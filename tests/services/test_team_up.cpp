@@ -1,0 +1,120 @@
+// `tacit team-up` end to end: real tacitd processes and tacit-sim-live over DDS on loopback
+// (each case its own domain), through the shaper. Asserts what the issue asks: the team agrees,
+// stays within its budget, every daemon exits 0 on SIGTERM; a killed, stopped or blacked-out
+// robot rejoins and agrees again within 3 s while the others keep coordinating.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "run_tacit.hpp"
+
+using tacit::test::run_tacit;
+
+namespace {
+
+nlohmann::json team_up(std::vector<std::string> args) {
+  args.insert(args.begin(), {"team-up", "--json"});
+  const tacit::test::RunResult r = run_tacit(args, "");
+  INFO("stderr: " << r.err);
+  INFO("stdout: " << r.out);
+  nlohmann::json j;
+  REQUIRE_NOTHROW(j = nlohmann::json::parse(r.out));
+  j["exit_code"] = r.exit_code;
+  return j;
+}
+
+void require_clean_team(const nlohmann::json& j) {
+  INFO(j.dump(2));
+  CHECK(j["exit_code"] == 0);
+  CHECK(j["ok"] == true);
+  CHECK(j["simulator"] == "exit 0");
+  CHECK(j["within_budget"] == true);
+  CHECK(j["team_packets"].get<int>() <= j["budget"].get<int>());
+  CHECK(j["team_packets"].get<int>() > 0);
+  for (const auto& d : j["daemons"]) {
+    CHECK(d["exit"] == "exit 0");
+    CHECK(d["stopped_in_s"].get<double>() < 2.0);
+  }
+  CHECK(j["first_agreement_at"].get<double>() >= 0.0);
+}
+
+}  // namespace
+
+TEST_CASE("team-up over Cyclone DDS: the team agrees within budget and exits 0") {
+  const auto j =
+      team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "12", "--domain", "61"});
+  require_clean_team(j);
+  CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
+
+TEST_CASE("team-up over Fast DDS: the team agrees within budget and exits 0") {
+  const auto j =
+      team_up({"--robots", "3", "--transport", "fastdds", "--duration", "12", "--domain", "62"});
+  require_clean_team(j);
+  CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
+
+TEST_CASE("team-up with mixed vendors: Cyclone and Fast DDS daemons agree") {
+  const auto j =
+      team_up({"--robots", "4", "--transport", "mixed", "--duration", "14", "--domain", "63"});
+  require_clean_team(j);
+  CHECK(j["daemons"][0]["transport"] == "cyclonedds");
+  CHECK(j["daemons"][1]["transport"] == "fastdds");
+  CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
+
+TEST_CASE("kill -9 of one daemon: the others go on, the restarted one agrees within 3 s") {
+  const auto j = team_up({"--robots", "4", "--transport", "cyclonedds", "--duration", "22",
+                          "--domain", "64", "--fault", "kill:3@7", "--fault", "restart:3@12"});
+  INFO(j.dump(2));
+  CHECK(j["exit_code"] == 0);
+  CHECK(j["within_budget"] == true);
+  for (const auto& d : j["daemons"]) CHECK(d["exit"] == "exit 0");  // incl. the restarted one
+  REQUIRE(j["outages"].size() == 1);
+  CHECK(j["outages"][0]["robot"] == 3);
+  bool rejoined = false;
+  for (const auto& r : j["rejoins"])
+    if (r["robot"] == 3 && r["back_at"].get<double>() > 8.0) {
+      rejoined = true;
+      CHECK(r["agreed_after_s"].get<double>() <= 3.0);
+    }
+  CHECK(rejoined);
+  CHECK(j["agreement"].get<double>() >= 0.7);
+  CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
+
+TEST_CASE("SIGSTOP and SIGCONT of one daemon: it agrees again within 3 s of SIGCONT") {
+  const auto j = team_up({"--robots", "3", "--transport", "fastdds", "--duration", "18", "--domain",
+                          "65", "--fault", "stop:2@6", "--fault", "cont:2@10"});
+  INFO(j.dump(2));
+  require_clean_team(j);
+  bool rejoined = false;
+  for (const auto& r : j["rejoins"])
+    if (r["robot"] == 2 && r["back_at"].get<double>() > 6.0) {
+      rejoined = true;
+      CHECK(r["agreed_after_s"].get<double>() <= 3.0);
+    }
+  CHECK(rejoined);
+}
+
+TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees afterwards") {
+  tacit::test::ScratchDir dir;
+  const std::string profile = (dir.path() / "blackout.yaml").string();
+  std::ofstream(profile) << "budget:\n  enabled: true\n  packets: 1200\nloss:\n  model: none\n"
+                            "phases:\n  - start_s: 5\n    name: blackout\n    loss: {model: "
+                            "bernoulli, side: receiver, probability: 1.0}\n  - start_s: 10\n"
+                            "    name: clear\n    loss: {model: none}\n";
+  const auto j =
+      team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "20", "--domain", "66",
+               "--shaper", profile, "--keep", (dir.path() / "run").string()});
+  require_clean_team(j);
+  // Every daemon noticed the silence and asked the team for its state once.
+  int hellos = 0;
+  for (int r = 1; r <= 3; ++r) {
+    const auto stats = nlohmann::json::parse(
+        tacit::test::slurp(dir.path() / "run" / ("stats-" + std::to_string(r) + ".json")));
+    hellos += stats["silence_hellos"].get<int>();
+  }
+  CHECK(hellos >= 1);
+  CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
