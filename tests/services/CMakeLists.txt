@@ -27,6 +27,11 @@ if(TARGET tacit_daemon)
                  LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_tacitd_process PRIVATE TACIT_TACITD="$<TARGET_FILE:tacitd>")
   add_dependencies(test_tacitd_process tacitd)
+  # Separate hosts: network namespaces made by the test (root; says why and skips otherwise).
+  tacit_add_test(test_tacitd_netns SOURCES test_tacitd_netns.cpp
+                 LIBS nlohmann_json::nlohmann_json LABELS multiprocess)
+  target_compile_definitions(test_tacitd_netns PRIVATE TACIT_TACITD="$<TARGET_FILE:tacitd>")
+  add_dependencies(test_tacitd_netns tacitd)
 endif()
 if(TARGET tacit_daemon)
   tacit_add_test(test_tacitd_install SOURCES test_tacitd_install.cpp)

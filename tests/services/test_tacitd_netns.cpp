@@ -1,0 +1,196 @@
+// Separate hosts: three network namespaces joined by a bridge (in a fourth, "hub", namespace),
+// one tacitd in each on its own address 10.77.<n>.x — Cyclone DDS, Fast DDS, Cyclone DDS. They
+// must discover each other over SPDP multicast on the bridge, hear each other's events and agree
+// on one assignment, and exit 0 on SIGTERM. Only addresses inside the namespaces are used. Where
+// namespaces cannot be made (not root, no CAP_SYS_ADMIN, no `ip`), the test says why and skips.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::string ip_binary() {
+  for (const char* p : {"/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip", "/bin/ip"})
+    if (access(p, X_OK) == 0) return p;
+  return {};
+}
+
+int sh(const std::string& command) {
+  return std::system((command + " >/dev/null 2>&1").c_str());
+}
+
+/// The namespaces of this test process (names carry the pid), removed on destruction.
+class Network {
+ public:
+  explicit Network(int hosts) : hosts_(hosts), tag_(std::to_string(getpid() % 100000)) {}
+  ~Network() { teardown(); }
+  Network(const Network&) = delete;
+  Network& operator=(const Network&) = delete;
+
+  std::string ns(int host) const { return "tacit" + tag_ + "-" + std::to_string(host); }
+  std::string hub() const { return "tacit" + tag_ + "-hub"; }
+  std::string address(int host) const {
+    return "10.77." + std::to_string(getpid() % 200 + 1) + "." + std::to_string(host);
+  }
+
+  /// Builds the network; returns an empty string, or why it cannot be built.
+  std::string build() {
+    const std::string ip = ip_binary();
+    if (ip.empty()) return "no `ip` binary (iproute2)";
+    if (geteuid() != 0) return "not root: cannot create network namespaces";
+    if (sh(ip + " netns add " + hub()) != 0) return "`ip netns add` failed (no CAP_SYS_ADMIN?)";
+    made_.push_back(hub());
+    const std::string subnet = address(0).substr(0, address(0).rfind('.'));
+    std::vector<std::string> steps = {ip + " -n " + hub() + " link set lo up",
+                                      ip + " -n " + hub() + " link add br0 type bridge",
+                                      ip + " -n " + hub() + " link set br0 up"};
+    for (int h = 1; h <= hosts_; ++h) {
+      const std::string n = ns(h), v = "v" + std::to_string(h);
+      if (sh(ip + " netns add " + n) != 0) return "`ip netns add " + n + "` failed";
+      made_.push_back(n);
+      steps.push_back(ip + " -n " + n + " link set lo up");
+      steps.push_back(ip + " -n " + n + " link add eth0 type veth peer name " + v + " netns " +
+                      hub());
+      steps.push_back(ip + " -n " + n + " addr add " + address(h) + "/24 dev eth0");
+      steps.push_back(ip + " -n " + n + " link set eth0 multicast on up");
+      steps.push_back(ip + " -n " + n + " route add 224.0.0.0/4 dev eth0");
+      steps.push_back(ip + " -n " + hub() + " link set " + v + " master br0");
+      steps.push_back(ip + " -n " + hub() + " link set " + v + " up");
+    }
+    (void)subnet;
+    for (const std::string& s : steps)
+      if (sh(s) != 0) return "network set-up step failed: " + s;
+    return {};
+  }
+
+  void teardown() {
+    const std::string ip = ip_binary();
+    for (const std::string& n : made_) sh(ip + " netns del " + n);
+    made_.clear();
+  }
+
+ private:
+  int hosts_;
+  std::string tag_;
+  std::vector<std::string> made_;
+};
+
+/// tacitd inside a namespace (`ip netns exec` execs it: same pid). Killed on destruction.
+class HostDaemon {
+ public:
+  HostDaemon(const std::string& ns, const std::string& config, const std::string& stats,
+             const std::string& log) {
+    std::vector<std::string> args = {ip_binary(), "netns", "exec",         ns,   TACIT_TACITD,
+                                     "--config",  config,  "--stats-file", stats};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
+    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+    const int rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) pid_ = -1;
+  }
+  ~HostDaemon() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  HostDaemon(const HostDaemon&) = delete;
+  HostDaemon& operator=(const HostDaemon&) = delete;
+  bool started() const { return pid_ > 0; }
+  void terminate() const { ::kill(pid_, SIGTERM); }
+  std::optional<int> wait(std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("daemons in separate network namespaces discover each other and agree over DDS") {
+  constexpr int kHosts = 3;
+  Network net(kHosts);
+  const std::string why = net.build();
+  if (!why.empty()) {
+    WARN("SKIPPED: " << why);
+    return;
+  }
+  char tmpl[] = "/tmp/tacit-netns-XXXXXX";
+  REQUIRE(mkdtemp(tmpl) != nullptr);
+  const fs::path dir = tmpl;
+  const char* transports[kHosts] = {"cyclonedds", "fastdds", "cyclonedds"};
+  std::vector<std::unique_ptr<HostDaemon>> daemons;
+  for (int h = 1; h <= kHosts; ++h) {
+    const fs::path cfg = dir / ("robot-" + std::to_string(h) + ".yaml");
+    std::ofstream(cfg) << "team: 3\nrobot: " << h << "\nteam_size: " << kHosts
+                       << "\ntransport: " << transports[h - 1]
+                       << "\ndomain: 7\ninterface: " << net.address(h)
+                       << "\nmode: tacit\nperception: static\ntick_rate: 20\n"
+                       << "initial_pose: {x: " << -1.2 * h << ", y: " << 0.4 * h << "}\n";
+    daemons.push_back(std::make_unique<HostDaemon>(
+        net.ns(h), cfg.string(), (dir / ("stats-" + std::to_string(h) + ".json")).string(),
+        (dir / ("robot-" + std::to_string(h) + ".log")).string()));
+    REQUIRE(daemons.back()->started());
+  }
+  std::this_thread::sleep_for(8s);
+  for (auto& d : daemons) d->terminate();
+  std::vector<nlohmann::json> stats;
+  for (int h = 1; h <= kHosts; ++h) {
+    INFO("robot " << h << " log:\n" << slurp(dir / ("robot-" + std::to_string(h) + ".log")));
+    CHECK(daemons[h - 1]->wait(3000ms) == 0);
+    stats.push_back(nlohmann::json::parse(slurp(dir / ("stats-" + std::to_string(h) + ".json"))));
+  }
+  for (int h = 1; h <= kHosts; ++h) {
+    INFO("stats of robot " << h << ": " << stats[h - 1].dump());
+    std::vector<int> others;
+    for (int o = 1; o <= kHosts; ++o)
+      if (o != h) others.push_back(o);
+    CHECK(stats[h - 1]["heard_from"].get<std::vector<int>>() == others);
+    CHECK(stats[h - 1]["team_roles"].size() == kHosts);
+    CHECK(stats[h - 1]["team_roles"] == stats[0]["team_roles"]);  // one agreed assignment
+  }
+  fs::remove_all(dir);
+}
