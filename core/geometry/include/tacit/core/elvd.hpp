@@ -25,8 +25,9 @@ struct ElvdOptions {
   double boundary_tolerance = 1e-4;
   /// Trace the bisectors: fills `edges` and `bisector_polylines`, and discovers nodes the seeds
   /// missed by walking the diagram from every known node and boundary node. Without it only the
-  /// seeds (Newton from the generators' Delaunay triangles) give nodes: ~4x faster, but in stress
-  /// tests ~1 % of the nodes were missed (see docs/geometry.md).
+  /// seeds (Newton from the generators' Delaunay triangles, with local flips) give nodes: 6-13x
+  /// faster, but they miss nodes: ~1-5 % on spread random scenes, 13 % on the tacit-bench core
+  /// scenes and ~25 % in dense clusters of crossing areas of interest (see docs/geometry.md).
   bool trace_bisectors = true;
   /// Largest tracing step, i.e. the largest spacing of polyline points (steps are shorter near
   /// nodes, sites and the bounds). > 0. For smooth pictures use e.g. 0.05.
