@@ -173,6 +173,7 @@ TEST_CASE("a tiny sweep: budget held at every level - sweep.json schema - sweep.
   const auto tree = test::parse_xml(svg);
   REQUIRE(test::count_elements(tree, "polyline") == 4);  // 2 modes x 2 panels
   REQUIRE(svg.find("striker overlap") != std::string::npos);
+  REQUIRE(svg.find("fill=\"none\" fill=") == std::string::npos);  // no attribute twice
   REQUIRE(svg.find("agreement") != std::string::npos);
   REQUIRE_THROWS_AS(sweep_svg({}, "x"), std::invalid_argument);
   REQUIRE_THROWS_AS(sweep_json(config, {}, budget), std::invalid_argument);

@@ -274,7 +274,7 @@ void panel(SvgWriter& svg, std::span<const SweepPoint> points, double x0, double
       }
       svg.circle(x, Y(v.mean), 3, "fill=\"" + colour + "\"");
     }
-    svg.polyline(line, "fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"2\"");
+    svg.polyline(line, "stroke=\"" + colour + "\" stroke-width=\"2\"");  // fill="none" is implied
   }
 }
 
