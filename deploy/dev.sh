@@ -3,6 +3,11 @@
 #   bash deploy/dev.sh setup   install missing Debian packages, configure and build into build/
 #   bash deploy/dev.sh demo    setup, then the main job (see README "Quick start")
 #   bash deploy/dev.sh test    setup, then the whole test suite (ctest)
+#   bash deploy/dev.sh asan    the whole test suite under ASan+UBSan (gcc) in build-asan/
+#   bash deploy/dev.sh tsan    the whole test suite under TSan (gcc) in build-tsan/
+#   bash deploy/dev.sh fuzz [SECONDS]  the libFuzzer targets (clang) in build-fuzz/, each for
+#                              SECONDS (default 30) over its corpus; a finding fails the command
+# (asan/tsan/fuzz: presets in CMakePresets.json; commands and results in docs/reliability.md)
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release, built with -O2 — GCC 12's
 # -O3 raises false -Wrestrict warnings in libstdc++; RelWithDebInfo adds debug info at a higher
 # compile time), JOBS (default: nproc), CI=true turns on -Werror.
@@ -22,10 +27,12 @@ packages=(
   nlohmann-json3-dev libsodium-dev
   iproute2 procps
 )
+# Only `fuzz` needs these (libFuzzer and the sanitizer runtimes of clang).
+fuzz_packages=(clang libclang-rt-14-dev)
 
 install_missing() {
   local missing=()
-  for p in "${packages[@]}"; do
+  for p in "${packages[@]}" "$@"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$p")
     fi
@@ -56,6 +63,48 @@ configure_and_build() {
   cmake --build "$build_dir" -j "$jobs"
 }
 
+# Configures (preset $1, binary dir $here/build-$1), builds everything, runs ctest with the
+# preset's sanitizer options. -Werror comes from the preset (on, as in CI).
+sanitizer_suite() {
+  local preset=$1
+  install_missing
+  cd "$here"
+  cmake --preset "$preset" >/dev/null
+  cmake --build "$here/build-$preset" -j "$jobs"
+  exec ctest --preset "$preset" -j "$jobs"
+}
+
+# Builds the fuzz targets and runs each for $1 seconds (default 30) over its seed corpus in the
+# repository (tests/fuzz/corpus/<target>, read only) plus a corpus of its own in
+# build-fuzz/fuzz/corpus/<target> (new inputs land there). A crash, leak, UB report, timeout or
+# oracle failure stops the command with libFuzzer's exit code; the input is saved as
+# build-fuzz/fuzz/artifacts/<target>-crash-<sha1>.
+fuzz_all() {
+  local seconds=${1:-30}
+  install_missing "${fuzz_packages[@]}"
+  cd "$here"
+  cmake --preset fuzz >/dev/null
+  cmake --build "$here/build-fuzz" -j "$jobs" --target tacit_fuzzers
+  local out=$here/build-fuzz/fuzz
+  mkdir -p "$out/artifacts"
+  for t in fuzz_decode_event fuzz_daemon_config fuzz_shaper_profile; do
+    local dict=()
+    [ -f "$here/tests/fuzz/$t.dict" ] && dict=(-dict="$here/tests/fuzz/$t.dict")
+    mkdir -p "$out/corpus/$t"
+    echo "tacit: fuzzing $t for ${seconds}s" >&2
+    local log=$out/$t.log rc=0
+    "$out/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$out/artifacts/$t-" "${dict[@]}" "$out/corpus/$t" \
+      "$here/tests/fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
+    if [ "$rc" -ne 0 ]; then
+      tail -n 60 "$log" >&2
+      echo "tacit: $t failed (exit $rc), full log: $log" >&2
+      exit 1
+    fi
+    grep -E '^#[0-9]+[[:space:]]+DONE|^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)' "$log" >&2 || true
+  done
+}
+
 cmd=${1:-setup}
 case "$cmd" in
   setup)
@@ -74,8 +123,14 @@ case "$cmd" in
     cd "$build_dir"
     exec ctest --output-on-failure -j "$jobs" --timeout 300
     ;;
+  asan | tsan)
+    sanitizer_suite "$cmd"
+    ;;
+  fuzz)
+    fuzz_all "${2:-30}"
+    ;;
   *)
-    echo "usage: bash deploy/dev.sh setup|demo|test" >&2
+    echo "usage: bash deploy/dev.sh setup|demo|test|asan|tsan|fuzz [SECONDS]" >&2
     exit 2
     ;;
 esac
