@@ -3,3 +3,6 @@
 add_executable(tacit-sim-live src/live_main.cpp src/remote_agent.cpp)
 target_link_libraries(tacit-sim-live PRIVATE tacit_soccer tacit_transport CLI11::CLI11
                                              nlohmann_json::nlohmann_json tacit_warnings)
+# A perception flood (some of it malformed) to soak a tacitd: bench/memory_soak.sh.
+add_executable(tacit-perception-flood src/perception_flood.cpp)
+target_link_libraries(tacit-perception-flood PRIVATE tacit_transport CLI11::CLI11 tacit_warnings)

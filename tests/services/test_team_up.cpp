@@ -102,10 +102,10 @@ TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees aft
   const std::string profile = (dir.path() / "blackout.yaml").string();
   std::ofstream(profile) << "budget:\n  enabled: true\n  packets: 1200\nloss:\n  model: none\n"
                             "phases:\n  - start_s: 5\n    name: blackout\n    loss: {model: "
-                            "bernoulli, side: receiver, probability: 1.0}\n  - start_s: 10\n"
+                            "bernoulli, side: receiver, probability: 1.0}\n  - start_s: 15\n"
                             "    name: clear\n    loss: {model: none}\n";
   const auto j =
-      team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "20", "--domain", "66",
+      team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "26", "--domain", "66",
                "--shaper", profile, "--keep", (dir.path() / "run").string()});
   require_clean_team(j);
   // Every daemon noticed the silence and asked the team for its state once.

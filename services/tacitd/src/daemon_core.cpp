@@ -16,7 +16,10 @@ DaemonCore::DaemonCore(const AgentConfig& agent_config, std::uint64_t seed, Chan
       source_(source),
       sink_(sink),
       team_(agent_config.team),
-      max_payload_(max_payload) {}
+      max_payload_(max_payload),
+      silence_seconds_(
+          std::max(kSilenceMinSeconds, kSilenceIntervals * agent_config.match_duration /
+                                           std::max(1, agent_config.team_budget))) {}
 
 void DaemonCore::receive() {
   inbox_.clear();
@@ -44,15 +47,13 @@ void DaemonCore::receive() {
     ++counters_.events_decoded;
     counters_.heard_from.insert(r.event.sender);
     counters_.last_heard[r.event.sender] = last_now_;
-    if (last_event_heard_ >= 0 && last_now_ - last_event_heard_ >= kSilenceSeconds &&
-        last_now_ - last_silence_hello_ >= kSilenceHelloInterval) {
-      agent_.request_team_state();
-      last_silence_hello_ = last_now_;
-      ++counters_.silence_hellos;
-      spdlog::info(
-          "t={:.2f} first event after {:.1f} s of radio silence: asking the team for its "
-          "state",
-          last_now_, last_now_ - last_event_heard_);
+    if (r.event.reasons & kReasonHello) {
+      silence_hello_due_ = -1.0;  // someone asked already: its answers reach us too
+    } else if (last_event_heard_ >= 0 && last_now_ - last_event_heard_ >= silence_seconds_ &&
+               last_now_ - last_silence_hello_ >= kSilenceHelloInterval && silence_hello_due_ < 0) {
+      silence_hello_due_ = last_now_ + kSilenceHelloStagger * (agent_.config().robot - 1);
+      spdlog::info("t={:.2f} first event after {:.1f} s of radio silence", last_now_,
+                   last_now_ - last_event_heard_);
     }
     last_event_heard_ = last_now_;
     agent_.on_event(r.event);
@@ -97,6 +98,13 @@ AgentOutput DaemonCore::step(double now, GameState game_state,
   last_now_ = now;
   if (first_tick_ < 0) first_tick_ = now;
   receive();
+  if (silence_hello_due_ >= 0 && now >= silence_hello_due_) {
+    agent_.request_team_state();
+    last_silence_hello_ = now;
+    silence_hello_due_ = -1.0;
+    ++counters_.silence_hellos;
+    spdlog::info("t={:.2f} asking the team for its state after a radio silence", now);
+  }
   std::optional<PerceptionFrame> frame = source_.latest(now);
   if (!frame) frame.emplace();
   frame->time = now;

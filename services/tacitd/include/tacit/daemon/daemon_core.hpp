@@ -44,11 +44,16 @@ struct DaemonCounters {
 /// team_size − 1 or this many seconds after the first tick, whichever comes first.
 inline constexpr double kDiscoveryGraceSeconds = 3.0;
 
-/// After this long without a single teammate event the radio was probably out (a blackout, a
-/// stopped process): on the next event heard the daemon asks the team for its state
-/// (TeamAgent::request_team_state), at most once per kSilenceHelloInterval.
-inline constexpr double kSilenceSeconds = 3.0;
+/// Radio silence: no teammate event for max(kSilenceMinSeconds, kSilenceIntervals × the team's
+/// mean interval between packets, match_duration / team_budget) — 8 s at the SPL rate — means the
+/// radio was probably out (a blackout, a stopped process). On the next event heard the daemon
+/// asks the team for its state (TeamAgent::request_team_state), at most once per
+/// kSilenceHelloInterval; robot r waits 0.3·(r−1) s first and does not ask if someone else's
+/// hello arrives meanwhile (one hello is answered by everyone: one round, not N).
+inline constexpr double kSilenceMinSeconds = 3.0;
+inline constexpr double kSilenceIntervals = 8.0;
 inline constexpr double kSilenceHelloInterval = 30.0;
+inline constexpr double kSilenceHelloStagger = 0.3;
 
 class DaemonCore {
  public:
@@ -102,6 +107,8 @@ class DaemonCore {
   double first_tick_ = -1.0;
   double last_event_heard_ = -1.0;
   double last_silence_hello_ = -1e9;
+  double silence_seconds_ = kSilenceMinSeconds;
+  double silence_hello_due_ = -1.0;  ///< when to ask, or < 0
   bool team_matched_ = false;
   Vec2 target_;
   std::vector<std::pair<RobotId, RoleId>> team_roles_;
