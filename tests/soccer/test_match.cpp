@@ -278,3 +278,38 @@ TEST_CASE("cognition runs every cognition_every-th tick for every robot - percei
   c.sim.cognition_hz = 10.0;
   REQUIRE(c.sim.cognition_every() == 3);  // round(2.5) away from zero
 }
+
+TEST_CASE("the agents of a match in 2 or 3 threads give bit-identical results") {
+  for (const char* mode : {"event-elvd", "tacit"}) {
+    INFO(mode);
+    MatchConfig c = short_match(0.5, 5);
+    c.mode = mode;
+    c.keep_role_trace = true;
+    const MatchResult one = run_match(c, team_agent_factory());
+    for (int threads : {2, 3}) {
+      INFO(threads);
+      c.agent_threads = threads;
+      const MatchResult many = run_match(c, team_agent_factory());
+      REQUIRE(many.sim_seconds == one.sim_seconds);
+      REQUIRE(many.packets_sent == one.packets_sent);
+      REQUIRE(many.packets_delivered == one.packets_delivered);
+      REQUIRE(many.goals_for == one.goals_for);
+      REQUIRE(many.goals_against == one.goals_against);
+      REQUIRE(many.kicks == one.kicks);
+      REQUIRE(many.falls == one.falls);
+      REQUIRE(many.roles.overlap_s_per_min == one.roles.overlap_s_per_min);
+      REQUIRE(many.roles.agreement == one.roles.agreement);
+      REQUIRE(many.trace->ticks() == one.trace->ticks());
+      for (std::size_t k = 0; k < one.trace->ticks(); ++k)
+        for (int robot = 1; robot <= 7; ++robot)
+          REQUIRE(many.trace->role(k, robot) == one.trace->role(k, robot));
+    }
+  }
+  MatchConfig bad = short_match(0.1);
+  bad.agent_threads = 0;
+  REQUIRE_THROWS_WITH(run_match(bad, fixed_role_factory(distinct_role, 0)),
+                      Catch::Contains("agent_threads"));
+  bad.agent_threads = 8;
+  REQUIRE_THROWS_WITH(run_match(bad, fixed_role_factory(distinct_role, 0)),
+                      Catch::Contains("agent_threads"));
+}

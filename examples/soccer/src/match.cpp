@@ -12,6 +12,7 @@
 #include "tacit/soccer/perception.hpp"
 #include "tacit/soccer/trace.hpp"
 #include "tacit/transport/inproc.hpp"
+#include "tick_pool.hpp"
 
 namespace tacit::soccer {
 namespace {
@@ -44,6 +45,9 @@ void MatchConfig::validate() const {
   if (mode.empty()) throw std::invalid_argument("MatchConfig.mode: must not be empty");
   if (team_budget < 0) throw std::invalid_argument("MatchConfig.team_budget: must be >= 0");
   if (trace_every < 1) throw std::invalid_argument("MatchConfig.trace_every: must be >= 1");
+  if (agent_threads < 1 || agent_threads > kMaxPlayers) {
+    throw std::invalid_argument("MatchConfig.agent_threads: must be in 1..7");
+  }
   if (shaper) validate_shaper_profile(*shaper, "MatchConfig.shaper");
 }
 
@@ -120,6 +124,34 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
   DecodeOptions decode_options;
   std::size_t tick_index = 0;
   const auto cognition_every = static_cast<std::size_t>(sp.cognition_every());
+  int used = 0;
+  bool cognition = true;
+  double tick_now = 0.0;
+  GameState tick_state = GameState::ready;
+  const std::function<void(std::size_t)> step = [&](std::size_t i) {
+    const int number = static_cast<int>(i) + 1;
+    const PerceptionFrame& frame = perception[i].observe(world, head_target[i]);
+    decisions[i] = cognition ? &agents[i]->tick(tick_now, frame, tick_state, used)
+                             : &agents[i]->perceive(tick_now, frame, tick_state, used);
+    const AgentBelief b = agents[i]->belief();
+    BehaviourInput in;
+    in.role = decisions[i]->role;
+    in.target = decisions[i]->target;
+    in.believed_pose = b.pose;
+    in.ball_valid = b.ball_valid;
+    in.believed_ball = b.ball;
+    in.game_state = tick_state;
+    in.kickoff_pose = world.kickoff_pose(Side::own, number);
+    own_cmd[i] = own_behaviour(in, sp);
+    head_target[i].reset();
+    if (b.ball_valid &&
+        distance(b.ball, b.pose.position) < sp.perception.head_track_ball_distance) {
+      head_target[i] = normalize_angle((b.ball - b.pose.position).angle() - b.pose.heading);
+    }
+  };
+  std::optional<detail::TickPool> pool;
+  const int threads = std::min(config.agent_threads, n);
+  if (threads > 1) pool.emplace(threads - 1, step);
 
   while (!world.finished()) {
     const double now = world.time();
@@ -143,29 +175,15 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
       }
     }
 
-    // 2.-3. Perceive, coordinate, behave.
-    const int used = static_cast<int>(std::min<std::uint64_t>(ledger.used(), 1u << 30));
-    const bool cognition = tick_index % cognition_every == 0;
-    for (std::size_t i = 0; i < un; ++i) {
-      const int number = static_cast<int>(i) + 1;
-      const PerceptionFrame& frame = perception[i].observe(world, head_target[i]);
-      decisions[i] = cognition ? &agents[i]->tick(now, frame, state, used)
-                               : &agents[i]->perceive(now, frame, state, used);
-      const AgentBelief b = agents[i]->belief();
-      BehaviourInput in;
-      in.role = decisions[i]->role;
-      in.target = decisions[i]->target;
-      in.believed_pose = b.pose;
-      in.ball_valid = b.ball_valid;
-      in.believed_ball = b.ball;
-      in.game_state = state;
-      in.kickoff_pose = world.kickoff_pose(Side::own, number);
-      own_cmd[i] = own_behaviour(in, sp);
-      head_target[i].reset();
-      if (b.ball_valid &&
-          distance(b.ball, b.pose.position) < sp.perception.head_track_ball_distance) {
-        head_target[i] = normalize_angle((b.ball - b.pose.position).angle() - b.pose.heading);
-      }
+    // 2.-3. Perceive, coordinate, behave (robot i touches only robot i's state: see tick_pool).
+    used = static_cast<int>(std::min<std::uint64_t>(ledger.used(), 1u << 30));
+    cognition = tick_index % cognition_every == 0;
+    tick_now = now;
+    tick_state = state;
+    if (pool) {
+      pool->run(un);
+    } else {
+      for (std::size_t i = 0; i < un; ++i) step(i);
     }
 
     // 4. Publish the events.

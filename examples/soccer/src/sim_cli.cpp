@@ -37,6 +37,7 @@ MatchConfig base_config(const CommonOptions& c, const std::string& mode, std::ui
     m.shaper = std::make_shared<const ShaperProfile>(load_shaper_profile(c.shaper_path));
   }
   m.unlimited_budget = mode_has_unlimited_budget(mode);
+  m.agent_threads = c.agent_threads;
   m.validate();
   return m;
 }

@@ -13,6 +13,7 @@ struct CommonOptions {
   int opponents = 7;
   double tick_hz = 30.0;
   std::string shaper_path;  ///< YAML shaper profile; empty: SPL defaults (clean channel)
+  int agent_threads = 1;    ///< threads per match for the robots' steps (same results)
 };
 
 struct MatchCommandOptions {

@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1.0, 200.0));
     cmd->add_option("--shaper", c.shaper_path, "YAML shaper profile (default: clean SPL channel)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--agent-threads", c.agent_threads,
+                    "threads per match for the robots (results identical; default 1)")
+        ->check(CLI::Range(1, 7));
   };
 
   MatchCommandOptions match;

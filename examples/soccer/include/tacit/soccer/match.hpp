@@ -109,6 +109,9 @@ struct MatchConfig {
   std::string trace_path;        ///< JSON-lines trace file (trace.hpp); empty: none
   int trace_every = 1;           ///< write every n-th tick (>= 1)
   bool keep_role_trace = false;  ///< keep the RoleTrace in MatchResult (tests, tools)
+  /// Threads that run the robots' steps 2-3 of a tick (1: the calling thread alone; at most
+  /// 7). Results are bit-identical for every value: robot i's step touches only robot i's state.
+  int agent_threads = 1;
   /// Throws std::invalid_argument (or ShaperProfileError) naming the first bad field.
   void validate() const;
 };
