@@ -4,7 +4,9 @@
 // robot rejoins and agrees again within 3 s while the others keep coordinating.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "run_tacit.hpp"
 
@@ -117,4 +119,32 @@ TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees aft
   }
   CHECK(hellos >= 1);
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
+
+TEST_CASE("tacit status shows every daemon of a running team with its role") {
+  nlohmann::json team;
+  std::thread run([&team] {
+    team =
+        team_up({"--robots", "3", "--transport", "fastdds", "--duration", "12", "--domain", "67"});
+  });
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  const tacit::test::RunResult st = run_tacit({"status", "--once", "--json", "--transport",
+                                               "cyclonedds", "--domain", "67", "--listen", "4"},
+                                              "");
+  run.join();
+  INFO("status: " << st.out << st.err);
+  REQUIRE(st.exit_code == 0);
+  const auto j = nlohmann::json::parse(st.out);
+  REQUIRE(j["robots"].size() == 3);
+  for (const auto& r : j["robots"]) {
+    CHECK(r["team"] == 1);
+    CHECK(r["backend"] == "fastdds");
+    CHECK(r["role"] != "none");
+    CHECK(r["budget_remaining"].get<int>() <= 12);
+  }
+  const tacit::test::RunResult table =
+      run_tacit({"status", "--once", "--domain", "67", "--listen", "0.5"}, "");
+  CHECK(table.exit_code == 0);
+  CHECK(table.out.find("robots heard") != std::string::npos);
+  CHECK(team["exit_code"] == 0);
 }
