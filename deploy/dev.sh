@@ -25,7 +25,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libboost-dev libspdlog-dev catch2 libyaml-cpp-dev libcli11-dev libsystemd-dev
   nlohmann-json3-dev libsodium-dev
-  iproute2 procps
+  iproute2 procps openssl
 )
 # Only `fuzz` needs these (libFuzzer and the sanitizer runtimes of clang).
 fuzz_packages=(clang libclang-rt-14-dev)
@@ -115,7 +115,9 @@ case "$cmd" in
     install_missing
     configure_and_build
     shift || true
-    exec "$build_dir/bin/tacit-exchange" --shaper "$here/deploy/shaper/spl.yaml" "$@"
+    # A team of 5 tacitd over Cyclone DDS through the SPL shaper, fed by the live simulator, 60 s
+    # (docs/cli.md "tacit team-up"); extra arguments override, e.g. --transport mixed.
+    exec "$build_dir/bin/tacit" team-up --robots 5 --transport cyclonedds --duration 60 "$@"
     ;;
   test)
     install_missing
