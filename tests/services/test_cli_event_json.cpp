@@ -21,7 +21,7 @@ TEST_CASE("reason and game-state names are a bijection with the enum values") {
     ++named;
     CHECK(reason_from_name(*name) == mask);
   }
-  CHECK(named == 10);
+  CHECK(named == 12);
   CHECK(reason_name(kReasonModelDrift) == "model_drift");
   CHECK(!reason_from_name("nope"));
   for (int s = 0; s <= 4; ++s) {
