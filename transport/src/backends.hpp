@@ -68,6 +68,12 @@ class ReceiveQueue {
         ++own_samples_ignored_;
         return;
       }
+      // The IDL bound, enforced here: Fast DDS 2.9's generated deserializer does not (a
+      // foreign writer can send 60 000 bytes); such a sample never reaches the application.
+      if (packet.payload.size() > kMaxTeamPayload) {
+        ++oversize_dropped_;
+        return;
+      }
       if (inbox_.size() >= capacity_) {
         ++inbox_overflow_;
         return;
@@ -116,6 +122,7 @@ class ReceiveQueue {
     c.own_samples_ignored = own_samples_ignored_;
     c.inbox_overflow = inbox_overflow_;
     c.bytes_received = bytes_received_;
+    c.oversize_dropped = oversize_dropped_;
   }
 
  private:
@@ -131,6 +138,7 @@ class ReceiveQueue {
   std::uint64_t own_samples_ignored_ = 0;
   std::uint64_t inbox_overflow_ = 0;
   std::uint64_t bytes_received_ = 0;
+  std::uint64_t oversize_dropped_ = 0;
 };
 
 }  // namespace tacit::detail

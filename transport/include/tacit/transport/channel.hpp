@@ -23,6 +23,7 @@ struct ChannelCounters {
   std::uint64_t inbox_overflow = 0;     ///< received samples dropped because the inbox was full
   std::uint64_t bytes_published = 0;    ///< payload bytes
   std::uint64_t bytes_received = 0;
+  std::uint64_t oversize_dropped = 0;   ///< received samples over kMaxTeamPayload: dropped
 };
 
 /// Quality of service of a channel. Team traffic is best-effort keep-last: lost is lost, the
