@@ -301,8 +301,10 @@ TEST_CASE("SIGHUP reloads the shaper profile and the log level and a bad file ke
   d.signal(SIGHUP);
   REQUIRE(d.wait_for_log("SIGHUP: reloaded shaper profile " + profile + " and log level warn", 5s));
 
-  // Perfect mode sends at every tick (20 Hz): give it a second to run into the new budget.
-  std::this_thread::sleep_for(1s);
+  // Perfect mode sends at every tick (20 Hz) once the discovery hold is over (no teammate ever
+  // shows up here: 3 s after the first tick, docs/tacitd.md): then a second to run into the
+  // new budget.
+  std::this_thread::sleep_for(4s);
   dir.write("profile.yaml", "budget:\n  packets: many\n");
   d.signal(SIGHUP);
   REQUIRE(d.wait_for_log("SIGHUP: reload failed", 5s));
