@@ -99,6 +99,9 @@ TEST_CASE("SIGSTOP and SIGCONT of one daemon: it agrees again within 3 s of SIGC
   CHECK(rejoined);
 }
 
+// The budget is generous on purpose: what is tested is the recovery after 10 s of silence, not
+// a budget spent into a dead radio (at the SPL rate, 26 packets for 26 s, the robots can spend
+// their shares during the blackout and then have nothing left to resynchronise with).
 TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees afterwards") {
   tacit::test::ScratchDir dir;
   const std::string profile = (dir.path() / "blackout.yaml").string();
@@ -108,7 +111,7 @@ TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees aft
                             "    name: clear\n    loss: {model: none}\n";
   const auto j =
       team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "26", "--domain", "66",
-               "--shaper", profile, "--keep", (dir.path() / "run").string()});
+               "--budget", "200", "--shaper", profile, "--keep", (dir.path() / "run").string()});
   require_clean_team(j);
   // Every daemon noticed the silence and asked the team for its state once.
   int hellos = 0;
