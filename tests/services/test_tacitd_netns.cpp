@@ -60,7 +60,6 @@ class Network {
     if (geteuid() != 0) return "not root: cannot create network namespaces";
     if (sh(ip + " netns add " + hub()) != 0) return "`ip netns add` failed (no CAP_SYS_ADMIN?)";
     made_.push_back(hub());
-    const std::string subnet = address(0).substr(0, address(0).rfind('.'));
     std::vector<std::string> steps = {ip + " -n " + hub() + " link set lo up",
                                       ip + " -n " + hub() + " link add br0 type bridge",
                                       ip + " -n " + hub() + " link set br0 up"};
@@ -77,7 +76,6 @@ class Network {
       steps.push_back(ip + " -n " + hub() + " link set " + v + " master br0");
       steps.push_back(ip + " -n " + hub() + " link set " + v + " up");
     }
-    (void)subnet;
     for (const std::string& s : steps)
       if (sh(s) != 0) return "network set-up step failed: " + s;
     return {};

@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
   const auto n = static_cast<std::size_t>(robots);
   soccer::RoleTrace trace(robots);
   std::vector<RoleId> roles(n), assignments(n * n);
-  std::vector<std::uint8_t> on_field_b(n), active_b(n);
+  std::unique_ptr<bool[]> on_field_b(new bool[n]()), active_b(new bool[n]());  // RoleTrace spans
   std::vector<bool> was_alive(n, false);
   std::vector<double> back_at(n, -1.0);
   nlohmann::json rejoins = nlohmann::json::array();
@@ -185,13 +185,9 @@ int main(int argc, char** argv) {
       tail_time += dt;
       if (all_agree) agree_tail += dt;
     }
-    std::vector<bool> of(on_field_b.begin(), on_field_b.end()),
-        ac(active_b.begin(), active_b.end());
-    std::unique_ptr<bool[]> ofa(new bool[n]), aca(new bool[n]);
-    for (std::size_t i = 0; i < n; ++i) ofa[i] = of[i], aca[i] = ac[i];
     trace.add_tick(dt, v.world.game_state() == GameState::playing, roles,
-                   std::span<const bool>(ofa.get(), n), std::span<const bool>(aca.get(), n),
-                   assignments);
+                   std::span<const bool>(on_field_b.get(), n),
+                   std::span<const bool>(active_b.get(), n), assignments);
     if (g_stop || s >= duration) return false;
     // Real time: wait until the wall clock catches up with the simulation.
     const double ahead = now / speed - steady();

@@ -110,12 +110,13 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   j["reload_errors"] = run.reload_errors;
   j["watchdog_pings"] = run.watchdog_pings;
   j["late_ticks"] = run.late_ticks;
-  j["rejects"] = core.status(now).rejects;
+  const DaemonStatus status = core.status(now);
+  j["rejects"] = status.rejects;
   j["sends_held_for_discovery"] = c.sends_held_for_discovery;
   j["sends_in_match"] = core.own_sends_in_match();
   j["silence_hellos"] = c.silence_hellos;
   nlohmann::json team = nlohmann::json::array();
-  for (const auto& [robot, role] : core.status(now).team_roles)
+  for (const auto& [robot, role] : status.team_roles)
     team.push_back({{"robot", robot}, {"role", role_name(role)}});
   j["team_roles"] = team;
   return j;
