@@ -10,6 +10,7 @@ add_library(tacit_daemon STATIC
   src/io.cpp
   src/local_io.cpp
   src/logging.cpp
+  src/memory_usage.cpp
   src/notify.cpp
   src/run.cpp
   src/shaped_link.cpp)

@@ -209,6 +209,11 @@ void require_all_heard(const std::vector<nlohmann::json>& stats) {
     CHECK(stats[i]["events_decoded"].get<int>() > 5);
     CHECK(stats[i]["decode_rejects"].empty());
     CHECK(stats[i]["agent"]["events_applied"].get<int>() > 0);
+    // Its own memory (docs/reliability.md "Memory under sustained input").
+    CHECK(stats[i]["memory"]["rss_kb"].get<std::int64_t>() > 1000);
+    CHECK(stats[i]["memory"]["peak_rss_kb"].get<std::int64_t>() >=
+          stats[i]["memory"]["rss_kb"].get<std::int64_t>());
+    CHECK(stats[i]["memory"]["heap_in_use_bytes"].get<std::int64_t>() >= 0);
   }
 }
 

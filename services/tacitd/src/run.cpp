@@ -17,6 +17,7 @@
 #include "tacit/daemon/agent_config.hpp"
 #include "tacit/daemon/local_io.hpp"
 #include "tacit/daemon/logging.hpp"
+#include "tacit/daemon/memory_usage.hpp"
 #include "tacit/daemon/notify.hpp"
 #include "tacit/daemon/shaped_link.hpp"
 #include "tacit/transport/team_key.hpp"
@@ -57,6 +58,9 @@ class SignalFd {
  private:
   int fd_ = -1;
 };
+
+/// While running, the statistics file is rewritten every this many status periods (1 s each).
+constexpr std::uint64_t kStatsRewriteSeconds = 10;
 
 std::string status_line(const DaemonStatus& s) {
   return "role " + role_name(s.role) + ", budget left " + std::to_string(s.budget_remaining) +
@@ -119,6 +123,11 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   for (const auto& [robot, role] : status.team_roles)
     team.push_back({{"robot", robot}, {"role", role_name(role)}});
   j["team_roles"] = team;
+  const MemoryUsage m = read_memory_usage();
+  j["memory"] = {{"rss_kb", m.rss_kb},
+                 {"peak_rss_kb", m.peak_rss_kb},
+                 {"heap_in_use_bytes", m.heap_in_use_bytes},
+                 {"heap_free_bytes", m.heap_free_bytes}};
   return j;
 }
 
@@ -250,6 +259,7 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
   auto next_tick = start;
   auto next_watchdog = start;
   auto next_status = start;
+  std::uint64_t status_count = 0;
   double match_time = 0.0;
   bool waiting_logged = false;
   int exit_code = kExitOk;
@@ -307,6 +317,11 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
       sink->publish_status(s);
       notifier.status(status_line(s));
       next_status = now + std::chrono::seconds(1);
+      // The statistics file is rewritten while running too, so a monitor (or the memory soak)
+      // can follow the counters; the final one is written on exit.
+      if (!stats_file.empty() && ++status_count % kStatsRewriteSeconds == 0 &&
+          !write_stats(stats_file, stats_json(config, *core, *link, run, match_time, shaper_path)))
+        spdlog::warn("cannot write the statistics file {}", stats_file);
     }
     auto wake = next_tick;
     if (wd_period && next_watchdog < wake) wake = next_watchdog;
