@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
 #include <boost/polygon/voronoi.hpp>
@@ -25,6 +27,8 @@ using Pair = std::array<std::size_t, 2>;
 using Triple = std::array<std::size_t, 3>;
 
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+/// Marks a boundary node index among node indices (ends of a pair in the certificate).
+constexpr std::size_t kBnodeFlag = std::size_t{1} << 62;
 /// Two distances closer than this are a tie (m of ELVD distance).
 constexpr double kTie = 1e-7;
 /// A site within this of a node's distance is listed among the node's sites.
@@ -58,6 +62,10 @@ inline Vec2 perp(Vec2 v) {
 }
 Pair ordered(std::size_t a, std::size_t b) {
   return a < b ? Pair{a, b} : Pair{b, a};
+}
+/// Key of an (unordered) pair of internal site ids.
+std::uint64_t pair_key(Pair p) {
+  return (static_cast<std::uint64_t>(std::min(p[0], p[1])) << 32) | std::max(p[0], p[1]);
 }
 
 /// A deduplicated site: foci a = F_i, b = F_{i+1}.
@@ -273,7 +281,7 @@ struct End {
 
 /// The three nearest sites at a point (i1 nearest, i2 second; d1 <= d2 <= d3).
 struct Top3 {
-  std::size_t i1 = kNone, i2 = kNone;
+  std::size_t i1 = kNone, i2 = kNone, i3 = kNone;
   double d1 = std::numeric_limits<double>::infinity();
   double d2 = std::numeric_limits<double>::infinity();
   double d3 = std::numeric_limits<double>::infinity();
@@ -306,7 +314,7 @@ class Builder {
   /// The three nearest sites at p (ties to the lowest index), through the grid when it is on.
   Top3 nearest3(Vec2 p) {
     Top3 t;
-    std::size_t i3 = kNone;
+    std::size_t& i3 = t.i3;
     // (d, i) < (d', i') lexicographically: the result does not depend on the visiting order.
     auto before = [](double d1, std::size_t i1, double d2, std::size_t i2) {
       return d1 < d2 || (d1 == d2 && i1 < i2);
@@ -377,7 +385,23 @@ class Builder {
   ArcResult trace(const End& e);
   std::size_t arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b);
   void mark_arrival(std::size_t node, Pair pair, Vec2 from);
-  void trace_all();
+  /// Traces every arc not traced yet, from every node and boundary node (new nodes included);
+  /// with `only`, just the arcs whose pair of sites is in it.
+  void trace_all(const std::unordered_set<std::uint64_t>* only = nullptr);
+  void ensure_ends(std::size_t node);
+
+  // --- completeness certificate (certify_nodes) ------------------------------------------------
+  /// The pairs of sites with an odd number of arc ends (nodes and boundary nodes listing both),
+  /// sorted; fills ends_of_pair_.
+  void odd_pairs(std::vector<std::uint64_t>& odd);
+  /// Follows the (a, b) arc from one of its ends with a cheap march and adds the node it ends at.
+  void probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h = 0.02);
+  /// Newton on t from seed, re-solved with an intruder in place of t[2] (up to 3 times); adds the
+  /// node if valid. True if a node was added or found.
+  bool settle_node(Triple t, Vec2 seed);
+  /// Marches the four arcs leaving every crossing of two site segments inside the bounds.
+  void probe_crossings();
+  void certify();
 
   std::vector<Site> s_;
   SiteGrid grid_;
@@ -388,7 +412,12 @@ class Builder {
   std::vector<Node> nodes_;
   std::vector<BNode> bnodes_;
   std::vector<End> ends_;
-  std::vector<std::vector<std::size_t>> node_ends_;                         // ends of each node
+  std::vector<std::vector<std::size_t>> node_ends_;  // ends of each node
+  std::vector<char> ends_made_;                      // ends_made_[i]: node_ends_[i] is filled
+  std::size_t ends_made_for_ = 0;    // nodes_[0 .. ends_made_for_) were passed to ensure_ends
+  std::size_t bnodes_with_end_ = 0;  // bnodes_[0 .. bnodes_with_end_) have their end
+  // Arc ends of each pair of sites (odd_pairs()): node index, or kBnodeFlag | boundary node index.
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> ends_of_pair_;
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> node_cells_;  // merge_distance cells
   struct CloseSite {
     std::size_t l;
@@ -549,6 +578,7 @@ std::size_t Builder::push_node(Node n) {
   std::sort(n.tie.begin(), n.tie.end());
   nodes_.push_back(std::move(n));
   node_ends_.emplace_back();
+  ends_made_.push_back(0);
   const double c = opt_.merge_distance;
   auto hash = [&](std::size_t i) {
     node_cells_[node_cell_key(static_cast<long long>(std::floor(nodes_[i].p.x / c)),
@@ -1272,16 +1302,21 @@ void Builder::mark_arrival(std::size_t ni, Pair pair, Vec2 from) {
   }
 }
 
-void Builder::trace_all() {
-  for (std::size_t i = 0; i < bnodes_.size(); ++i) make_bnode_end(i);
-  std::size_t ends_made_for = 0;  // nodes_[0 .. ends_made_for) have their ends
+void Builder::ensure_ends(std::size_t ni) {
+  if (ends_made_[ni]) return;
+  ends_made_[ni] = 1;
+  make_node_ends(ni);
+}
+
+void Builder::trace_all(const std::unordered_set<std::uint64_t>* only) {
+  auto wanted = [&](Pair p) { return only == nullptr || only->count(pair_key(p)) != 0; };
+  while (bnodes_with_end_ < bnodes_.size()) make_bnode_end(bnodes_with_end_++);
   auto make_pending_ends = [&]() {
-    while (ends_made_for < nodes_.size()) make_node_ends(ends_made_for++);
+    while (ends_made_for_ < nodes_.size()) ensure_ends(ends_made_for_++);
   };
   make_pending_ends();
-  std::size_t bnodes_with_end = bnodes_.size();
   for (std::size_t ei = 0; ei < ends_.size(); ++ei) {
-    if (ends_[ei].done) continue;
+    if (ends_[ei].done || !wanted(ends_[ei].pair)) continue;
     if (!budget_left()) {
       complete_ = false;
       return;
@@ -1298,9 +1333,9 @@ void Builder::trace_all() {
       const Vec2 from = r.points.size() >= 2 ? r.points[r.points.size() - 2] : e.start;
       mark_arrival(r.to_node, e.pair, from);
     } else if (r.to_bnode != kNone) {
-      if (r.to_bnode >= bnodes_with_end) {
+      if (r.to_bnode >= bnodes_with_end_) {
         // A new boundary node found by this trace: its (only) end is this arc.
-        while (bnodes_with_end < bnodes_.size()) make_bnode_end(bnodes_with_end++);
+        while (bnodes_with_end_ < bnodes_.size()) make_bnode_end(bnodes_with_end_++);
       }
       for (auto& other : ends_) {
         if (other.bnode == r.to_bnode) {
@@ -1317,6 +1352,228 @@ void Builder::trace_all() {
   }
 }
 
+// ------------------------------------------------------------------------------------------------
+// Completeness certificate of the seeds (certify_nodes): every bisector arc of the diagram has two
+// ends, each a node or a boundary node listing its two sites (a closed loop has none; where the
+// two site segments cross, the singular point is the end of four arcs). So for every pair of sites
+// the ends found must be even in number. A missing node (a, b, c) makes the pairs (a, b), (a, c)
+// and (b, c) odd, unless other missing nodes make them even again (see docs/geometry.md); an odd
+// pair is repaired by following its arcs from their known ends.
+
+void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
+  ends_of_pair_.clear();
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const std::vector<std::size_t>& tie = nodes_[i].tie;
+    if (tie.size() == 3) {
+      // A node of three sites: three arcs, one of each pair.
+      ends_of_pair_[pair_key({tie[0], tie[1]})].push_back(i);
+      ends_of_pair_[pair_key({tie[0], tie[2]})].push_back(i);
+      ends_of_pair_[pair_key({tie[1], tie[2]})].push_back(i);
+    } else {
+      // Four or more sites: only the pairs adjacent around the node have an arc; the branches
+      // found by probing (make_node_ends) say which.
+      ensure_ends(i);
+      for (std::size_t e : node_ends_[i]) ends_of_pair_[pair_key(ends_[e].pair)].push_back(i);
+    }
+  }
+  for (std::size_t j = 0; j < bnodes_.size(); ++j) {
+    ends_of_pair_[pair_key(bnodes_[j].pair)].push_back(kBnodeFlag | j);
+  }
+  odd.clear();
+  for (const auto& [key, ends] : ends_of_pair_) {
+    if (ends.size() % 2 != 0) odd.push_back(key);
+  }
+  std::sort(odd.begin(), odd.end());  // deterministic order
+}
+
+bool Builder::settle_node(Triple t, Vec2 seed) {
+  for (int k = 0; k < 3; ++k) {
+    const auto x = solve_triple(t, seed, 2.0);
+    if (!x) return false;
+    const std::size_t bad = intruder(*x, t);
+    if (bad == kNone) {
+      if (!b_.strictly_contains(*x)) return false;
+      add_node_after_intruder(*x, d(t[0], *x));
+      return true;
+    }
+    // Another site is nearer there: the (a, b) arc ends at its node instead.
+    t[2] = bad;
+    seed = *x;
+  }
+  return false;
+}
+
+void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h) {
+  // March along the bisector d_a = d_b (tangent step, Newton back onto it) while a and b stay the
+  // two nearest sites. With g the gap of the third-nearest site m and r its rate of decrease per
+  // metre of arc (from the last step), the step is the larger of g / 4 (g is 4-Lipschitz, so no
+  // site can overtake within it) and 0.7 g / r (where the linear trend of g reaches 30 % of it),
+  // at least 2 mm, at most twice the last step and 0.5 m. When m's gap would vanish within the
+  // next step, Newton on (a, b, m) is tried for the node ahead. Nothing here is a proof: a node it
+  // adds is validated (a true node), and the parity count decides what is left to do.
+  Vec2 p = start, t = dir;
+  std::size_t prev_m = kNone;
+  double prev_g = std::numeric_limits<double>::infinity();
+  int newton_tries = 0;
+  for (int step = 0; step < 80 && budget_left(); ++step) {
+    // A step is accepted when it continues the arc smoothly (chord within ~25 deg and new
+    // tangent within 45 deg of the current tangent), otherwise halved: the march must not turn
+    // back or jump to another branch (near a focus the bisector bends on the focus' scale).
+    Vec2 q = p + t * h;
+    Vec2 tn;
+    bool ok = correct(q, a, b);
+    if (ok) {
+      const double cl = len(q - p);
+      tn = unit_or_zero(perp(site_grad(s_[a], q) - site_grad(s_[b], q)));
+      if (tn.dot(t) < 0.0) tn = -tn;
+      ok = cl > 0.0 && (q - p).dot(t) >= 0.9 * cl && cl <= 2.0 * h && tn.dot(t) >= 0.7;
+    }
+    if (!ok) {
+      h *= 0.5;
+      if (h < 1e-5) return;  // cannot follow it cheaply (left to the parity count)
+      continue;
+    }
+    if (!b_.contains(q)) return;  // the arc ends on the boundary (the scan's boundary node)
+    const Top3 n3 = nearest3(q);
+    const bool ab_nearest = (n3.i1 == a || n3.i1 == b) && (n3.i2 == a || n3.i2 == b);
+    if (!ab_nearest) {
+      // A third site came nearer within the step: the arc ends at its node, between p and q.
+      const std::size_t l = (n3.i1 != a && n3.i1 != b) ? n3.i1 : n3.i2;
+      settle_node({a, b, l}, (p + q) * 0.5);
+      return;
+    }
+    const std::size_t m = n3.i3;
+    const double g = n3.d3 - n3.d2;
+    const double moved = len(q - p);
+    const double rate = m == prev_m && prev_g > g ? (prev_g - g) / moved : 0.0;
+    double next = std::max(0.25 * g, rate > 0.0 ? 0.7 * g / rate : 2.0 * h);
+    next = std::clamp(std::min(next, 2.0 * h), 2e-3, 0.5);
+    if (rate > 0.0 && g < 1.5 * rate * next && newton_tries < 2) {
+      // m's gap would vanish within the step: its node is near.
+      ++newton_tries;
+      const auto x = solve_triple({a, b, m}, q, 2.0 * next + 0.05);
+      if (x && (*x - q).dot(t) > 0.0 && b_.strictly_contains(*x)) {
+        const Triple tr{a, b, m};
+        if (intruder(*x, tr) == kNone) {
+          add_node_after_intruder(*x, d(a, *x));
+          return;
+        }
+      }
+    }
+    prev_m = m;
+    prev_g = g;
+    p = q;
+    t = tn;
+    h = next;
+  }
+}
+
+void Builder::probe_crossings() {
+  // Where two site segments cross, both distances vanish and four arcs of their bisector leave
+  // the crossing point X (two branches cross there): X is an end of four arcs that no node lists,
+  // and the nodes at their other ends come in pairs of the same triple (a third site c on both
+  // sides of the crossing), which the parity count cannot see. Each of the four arcs is marched
+  // from X. Near X, d_a ~ alpha_a (n_a . v)^2 (alpha = (1/u + 1/(f - u)) / 2, u and f - u the
+  // distances from X to the foci along the segment), so the branches are the lines
+  // sqrt(alpha_a) |n_a . v| = sqrt(alpha_b) |n_b . v|.
+  for (std::size_t a = 0; a < s_.size(); ++a) {
+    const Site& A = s_[a];
+    if (A.point) continue;
+    grid_.for_within(A.mid, A.sep, [&](std::size_t b) {
+      if (b <= a || s_[b].point) return;
+      const Site& B = s_[b];
+      const auto z = common_zero_set(A, B);
+      if (!z || len(z->first - z->second) > 0.0) return;  // no crossing, or collinear overlap
+      const Vec2 x = z->first;
+      if (!b_.strictly_contains(x)) return;
+      double focus = std::numeric_limits<double>::infinity();  // distance to the nearest focus
+      auto alpha = [&](const Site& S) {
+        const double u = len(x - S.a), w = len(x - S.b);
+        focus = std::min({focus, u, w});
+        return (u > 1e-9 && w > 1e-9) ? 0.5 * (1.0 / u + 1.0 / w) : 0.0;
+      };
+      const double ka = std::sqrt(alpha(A)), kb = std::sqrt(alpha(B));
+      if (!(ka > 0.0 && kb > 0.0)) return;  // crossing at a focus: no simple branch structure
+      const Vec2 na = unit_or_zero(perp(A.b - A.a)), nb = unit_or_zero(perp(B.b - B.a));
+      for (const double sign : {1.0, -1.0}) {
+        const Vec2 dir = unit_or_zero(perp(na * ka - nb * (sign * kb)));
+        for (const double orient : {1.0, -1.0}) {
+          if (!budget_left()) return;
+          probe_arc(x, dir * orient, a, b, std::clamp(0.25 * focus, 1e-4, 0.02));
+        }
+      }
+    });
+  }
+}
+
+void Builder::certify() {
+  std::vector<std::uint64_t> odd;
+  probe_crossings();
+  // 1. Cheap marches from the known ends of every odd pair, while they find nodes.
+  std::set<std::pair<std::size_t, std::uint64_t>> probed;  // (end, pair) marched from
+  for (int round = 0; round < 32; ++round) {
+    odd_pairs(odd);
+    if (odd.empty()) return;
+    const std::size_t before = nodes_.size();
+    for (const std::uint64_t key : odd) {
+      const std::size_t a = static_cast<std::size_t>(key >> 32);
+      const std::size_t b = static_cast<std::size_t>(key & 0xffffffffULL);
+      const std::vector<std::size_t> ends = ends_of_pair_[key];
+      for (const std::size_t code : ends) {
+        const bool bnode = (code & kBnodeFlag) != 0;
+        const std::size_t idx = code & ~kBnodeFlag;
+        if (!probed.emplace(code, key).second) continue;
+        if (!budget_left()) {
+          complete_ = false;
+          return;
+        }
+        if (bnode) {
+          const BNode& bn = bnodes_[idx];
+          Vec2 dir = unit_or_zero(perp(site_grad(s_[a], bn.p) - site_grad(s_[b], bn.p)));
+          if (dir.dot(bn.inward) < 0.0) dir = -dir;
+          probe_arc(bn.p, dir, a, b);
+          continue;
+        }
+        const Node& n = nodes_[idx];
+        if (n.tie.size() == 3) {
+          // The (a, b) arc leaves the node where the third site c falls behind:
+          // (grad d_c - grad d_a) . dir > 0.
+          const std::size_t c = n.tie[0] != a && n.tie[0] != b   ? n.tie[0]
+                                : n.tie[1] != a && n.tie[1] != b ? n.tie[1]
+                                                                 : n.tie[2];
+          const Vec2 ga = site_grad(s_[a], n.p);
+          Vec2 dir = unit_or_zero(perp(ga - site_grad(s_[b], n.p)));
+          if ((site_grad(s_[c], n.p) - ga).dot(dir) < 0.0) dir = -dir;
+          probe_arc(n.p, dir, a, b);
+        } else {
+          for (const std::size_t e : node_ends_[idx]) {
+            if (pair_key(ends_[e].pair) == key) probe_arc(ends_[e].start, ends_[e].dir, a, b);
+          }
+        }
+      }
+    }
+    if (nodes_.size() == before) break;
+  }
+  // 2. The certified tracer on the arcs of the pairs still odd (and of the pairs the nodes it
+  //    finds make odd).
+  std::unordered_set<std::uint64_t> active;
+  for (int round = 0; round < 32; ++round) {
+    odd_pairs(odd);
+    if (odd.empty()) return;
+    const std::size_t before_active = active.size(), before_nodes = nodes_.size();
+    active.insert(odd.begin(), odd.end());
+    trace_all(&active);
+    if (!budget_left()) {
+      complete_ = false;
+      return;
+    }
+    if (active.size() == before_active && nodes_.size() == before_nodes) break;
+  }
+  // 3. Still odd (e.g. an arc the tracer could not follow): trace everything.
+  odd_pairs(odd);
+  if (!odd.empty()) trace_all();
+}
+
 Elvd Builder::run(std::span<const AsymmetricSite> input) {
   Elvd out;
   out.foci.reserve(input.size());
@@ -1324,7 +1581,12 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
   if (s_.size() >= 2) {
     if (s_.size() >= 3) seed_nodes();
     scan_boundary();
-    if (opt_.trace_bisectors) trace_all();
+    if (opt_.trace_bisectors) {
+      trace_all();
+    } else if (opt_.certify_nodes) {
+      certify();
+      arcs_.clear();  // a part of the arcs only: edges and polylines are for trace_bisectors
+    }
   }
 
   // Nodes sorted by (x, y); remap.
