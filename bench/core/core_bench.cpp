@@ -34,6 +34,7 @@ const std::vector<std::string> kStages{"psi",
                                        "merge",
                                        "v_pvd",
                                        "v_elvd",
+                                       "v_elvd_certified",
                                        "v_elvd_traced",
                                        "coord_greedy_pvd",
                                        "coord_greedy_elvd",
@@ -97,6 +98,9 @@ SceneReport run_scene(int n, std::size_t ticks, std::uint64_t seed) {
   ElvdOptions untraced;
   untraced.trace_bisectors = false;
   const ElvdOptions traced;  // trace_bisectors = true by default
+  ElvdOptions certified;     // the seeds completed by the parity certificate (certify_nodes)
+  certified.trace_bisectors = false;
+  certified.certify_nodes = true;
 
   std::optional<TeamAgent> agent_pvd, agent_elvd;
   if (n <= kMaxAgentTeam) {
@@ -136,9 +140,11 @@ SceneReport run_scene(int n, std::size_t ticks, std::uint64_t seed) {
     DistributedWorldModel dwm;
     t["merge"] = timed([&] { dwm = merge_world_model(lm, teammates, merge_params); });
     PointVoronoi pvd;
-    Elvd elvd, elvd_traced;
+    Elvd elvd, elvd_traced, elvd_certified;
     t["v_pvd"] = timed([&] { pvd = point_voronoi(pvd_sites, bounds); });
     t["v_elvd"] = timed([&] { elvd = elliptical_line_voronoi(elvd_sites, bounds, untraced); });
+    t["v_elvd_certified"] =
+        timed([&] { elvd_certified = elliptical_line_voronoi(elvd_sites, bounds, certified); });
     t["v_elvd_traced"] =
         timed([&] { elvd_traced = elliptical_line_voronoi(elvd_sites, bounds, traced); });
     const std::vector<AsymmetricSite> pvd_w_sites = [&] {
@@ -214,6 +220,7 @@ struct RatioDef {
 };
 const std::vector<RatioDef> kRatios{
     {"v_elvd_over_pvd", "v_elvd", "v_pvd"},
+    {"v_elvd_certified_over_pvd", "v_elvd_certified", "v_pvd"},
     {"v_elvd_traced_over_untraced", "v_elvd_traced", "v_elvd"},
     {"coord_hungarian_over_greedy", "coord_hungarian_elvd", "coord_greedy_elvd"},
     {"pipeline_elvd_over_pvd", "pipeline_elvd", "pipeline_pvd"},

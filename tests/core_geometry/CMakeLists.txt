@@ -5,3 +5,4 @@ tacit_add_test(test_elvd_bruteforce SOURCES test_elvd_bruteforce.cpp LIBS tacit_
 tacit_add_test(test_voronoi_correction SOURCES test_voronoi_correction.cpp LIBS tacit_core_geometry)
 tacit_add_test(test_voronoi_nodes SOURCES test_voronoi_nodes.cpp LIBS tacit_core_geometry)
 tacit_add_test(test_elvd_seeds SOURCES test_elvd_seeds.cpp LIBS tacit_core_geometry)
+tacit_add_test(test_elvd_certified SOURCES test_elvd_certified.cpp LIBS tacit_core_geometry)

@@ -1,0 +1,132 @@
+// The certified ELVD (trace_bisectors = false, certify_nodes = true: the seeds completed by the
+// parity certificate and marches from segment crossings) against the traced ELVD, itself checked
+// against brute force in test_elvd_bruteforce, on the scenes of test_elvd_bruteforce and
+// test_elvd_seeds (fixed seeds). What must hold exactly: every node reported is a node by the
+// definition, the seeds' nodes are among its nodes, and the boundary nodes are the traced
+// diagram's. The traced nodes it misses, and the true nodes it finds that the traced diagram
+// misses, are counted and bounded by what was measured.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "geometry_test_util.hpp"
+#include "tacit/core/elvd.hpp"
+
+using namespace tacit;
+
+namespace {
+
+// Measured on test_elvd_seeds' scenes (13 December 2026): of 6108 traced nodes the certified mode
+// misses 8 (the seeds alone 806), and it finds 5 true nodes the traced diagram misses.
+constexpr std::size_t kMeasuredSeedsSceneMisses = 8;
+constexpr std::size_t kMeasuredSeedsSceneExtra = 5;
+
+ElvdOptions certified() {
+  ElvdOptions o;
+  o.trace_bisectors = false;
+  o.certify_nodes = true;
+  return o;
+}
+
+ElvdOptions seeds_only() {
+  ElvdOptions o;
+  o.trace_bisectors = false;
+  return o;
+}
+
+bool has_point(const std::vector<Vec2>& pts, Vec2 q, double tol) {
+  return std::any_of(pts.begin(), pts.end(), [&](Vec2 p) { return distance(p, q) <= tol; });
+}
+
+struct Tally {
+  std::size_t reference = 0, missed = 0, missed_by_seeds = 0, extra = 0, scenes = 0;
+  std::size_t incomplete_refs = 0;
+};
+
+/// Compares the certified nodes of `sites` with the traced ones; adds to the tally.
+void compare(const std::vector<AsymmetricSite>& sites, const Bounds& b, Tally& t) {
+  const Elvd ref = elliptical_line_voronoi(sites, b);
+  const Elvd cert = elliptical_line_voronoi(sites, b, certified());
+  const Elvd seeds = elliptical_line_voronoi(sites, b, seeds_only());
+  CHECK(cert.complete);
+  CHECK(cert.edges.empty());
+  CHECK(cert.bisector_polylines.empty());
+  const auto foci = test::foci_of(sites);
+  for (std::size_t i = 0; i < cert.nodes.size(); ++i) {
+    const Vec2 p = cert.nodes[i];
+    CAPTURE(p.x, p.y);
+    CHECK(b.strictly_contains(p));
+    REQUIRE(cert.node_sites[i].size() >= 3);
+    const double dmin = test::min_distance(p, foci);
+    for (std::size_t s : cert.node_sites[i]) {
+      CHECK(confocal_ellipse_distance(p, foci[s].first, foci[s].second) <= dmin + 1e-6);
+    }
+    // Not a node of the reference (within 1 mm): a node the traced diagram missed (it is a node
+    // by the definition, checked above).
+    if (!has_point(ref.nodes, p, 1e-3)) ++t.extra;
+  }
+  // The seeds' nodes are among the certified ones (the certificate only adds).
+  for (Vec2 q : seeds.nodes) CHECK(has_point(cert.nodes, q, 1e-9));
+  REQUIRE(cert.boundary_nodes.size() == seeds.boundary_nodes.size());
+  for (Vec2 q : cert.boundary_nodes) CHECK(has_point(ref.boundary_nodes, q, 1e-9));
+  ++t.scenes;
+  if (!ref.complete) ++t.incomplete_refs;
+  t.reference += ref.nodes.size();
+  for (Vec2 q : ref.nodes) {
+    if (!has_point(cert.nodes, q, 1e-3)) ++t.missed;
+    if (!has_point(seeds.nodes, q, 1e-3)) ++t.missed_by_seeds;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("elvd certified: the brute-force scenes give the traced nodes") {
+  Tally t;
+  const Bounds field = test::spl_bounds();
+  for (std::uint32_t seed = 1; seed <= 24; ++seed) {
+    CAPTURE(seed);
+    compare(test::random_sites(seed, 3 + seed % 9, field, 1.2, 0.25, 0.5), field, t);
+  }
+  const Bounds box{-2.0, -1.5, 2.0, 1.5};
+  for (std::uint32_t seed = 50; seed < 62; ++seed) {
+    CAPTURE(seed);
+    compare(test::random_sites(seed, 4 + seed % 7, box, 2.0, 0.1, 0.3), box, t);
+  }
+  for (std::uint32_t seed = 900; seed < 910; ++seed) {
+    CAPTURE(seed);
+    compare(test::random_sites(seed, 7, field, 0.8, 0.0), field, t);
+  }
+  INFO("reference " << t.reference << ", missed " << t.missed
+                    << " (seeds alone: " << t.missed_by_seeds << "), extra " << t.extra);
+  CHECK(t.reference > 100);
+  CHECK(t.missed == 0);
+  CHECK(t.extra == 0);
+}
+
+TEST_CASE("elvd certified: the seeds test scenes give the traced nodes up to 100 sites") {
+  // test_elvd_seeds' scenes: 7 .. 100 sites, f up to 1 or 2.5 m, some point sites, every fourth
+  // scene a dense cluster (positions scaled by 0.4).
+  Tally t;
+  const Bounds field = test::spl_bounds();
+  for (std::uint32_t seed = 400; seed < 460; ++seed) {
+    CAPTURE(seed);
+    const std::size_t n = 7 + (seed * 13) % 94;
+    const double f_max = seed % 3 == 0 ? 2.5 : 1.0;
+    const double p_point = seed % 5 == 0 ? 0.3 : 0.0;
+    auto sites = test::random_sites(seed, n, field, f_max, p_point);
+    if (seed % 4 == 3) {
+      for (auto& s : sites) s.at = s.at * 0.4;
+    }
+    compare(sites, field, t);
+  }
+  INFO("reference " << t.reference << ", missed " << t.missed
+                    << " (seeds alone: " << t.missed_by_seeds << "), extra " << t.extra
+                    << ", incomplete references " << t.incomplete_refs);
+  CHECK(t.reference > 5000);
+  CHECK(t.missed_by_seeds > 500);  // not vacuous: the seeds alone miss many of these
+  // Not zero: parity cannot see two missing nodes of the same triple (docs/geometry.md).
+  CHECK(t.missed <= kMeasuredSeedsSceneMisses);
+  CHECK(t.extra <= kMeasuredSeedsSceneExtra);
+}
