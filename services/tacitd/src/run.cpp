@@ -253,9 +253,12 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
   const auto start = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / config.tick_rate));
-  const auto wd_period = notifier.watchdog_period()
-                             ? std::optional<Clock::duration>(*notifier.watchdog_period())
-                             : std::nullopt;
+  // Zero when systemd asks for no watchdog. (A plain duration: GCC 12 at -O1 under TSan warns
+  // of a maybe-uninitialized std::optional<duration> here.)
+  const Clock::duration wd_period = notifier.watchdog_period()
+                                        ? Clock::duration(*notifier.watchdog_period())
+                                        : Clock::duration::zero();
+  const bool watchdog_on = wd_period > Clock::duration::zero();
   auto next_tick = start;
   auto next_watchdog = start;
   auto next_status = start;
@@ -304,9 +307,9 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
       }
     }
     now = Clock::now();
-    if (wd_period && now >= next_watchdog) {
+    if (watchdog_on && now >= next_watchdog) {
       if (notifier.watchdog()) ++run.watchdog_pings;
-      next_watchdog = now + *wd_period;
+      next_watchdog = now + wd_period;
     }
     if (now >= next_status) {
       DaemonStatus s = core->status(match_time);
@@ -324,7 +327,7 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
         spdlog::warn("cannot write the statistics file {}", stats_file);
     }
     auto wake = next_tick;
-    if (wd_period && next_watchdog < wake) wake = next_watchdog;
+    if (watchdog_on && next_watchdog < wake) wake = next_watchdog;
     if (next_status < wake) wake = next_status;
     const auto wait = wake - Clock::now();
     const auto ns = std::max<std::int64_t>(
