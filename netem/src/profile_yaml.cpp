@@ -375,10 +375,15 @@ ShaperProfile load_shaper_profile(const std::string& path) {
     throw ShaperProfileError(path, 0, "", "not a regular file (a directory or a device?)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ShaperProfileError(path, 0, "", "cannot open the profile file");
-  std::string text(kMaxShaperProfileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  // Read in 4 KiB chunks up to one byte past the limit (not one 1 MiB buffer per call: the
+  // profiles are about 1 KiB, and the config fuzzer loads one per input).
+  std::string text;
+  char chunk[4096];
+  while (text.size() <= kMaxShaperProfileBytes && in) {
+    in.read(chunk, static_cast<std::streamsize>(sizeof chunk));
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw ShaperProfileError(path, 0, "", "cannot read the profile file");
-  text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxShaperProfileBytes)
     throw ShaperProfileError(path, 0, "",
                              "larger than " + std::to_string(kMaxShaperProfileBytes) + " bytes");

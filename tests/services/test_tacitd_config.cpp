@@ -267,6 +267,31 @@ TEST_CASE("missing file gives a ConfigError naming the file at line 0") {
   }
 }
 
+TEST_CASE("a device a directory or an oversized file is refused without reading it all") {
+  const auto reason_of = [](const std::string& path) {
+    try {
+      tacit::load_daemon_config(path);
+    } catch (const ConfigError& e) {
+      CHECK(e.origin() == path);
+      CHECK(e.line() == 0);
+      return e.reason();
+    }
+    FAIL("no error for " << path);
+    return std::string();
+  };
+  CHECK(contains(reason_of("/dev/zero"), "not a regular file"));  // would never end
+  const TempDir dir;
+  CHECK(contains(reason_of(dir.path.string()), "not a regular file"));
+  const std::string big =
+      dir.write("big.yaml", kMinimal + "# " + std::string(tacit::kMaxDaemonConfigBytes, 'x'));
+  CHECK(contains(reason_of(big), "larger than " + std::to_string(tacit::kMaxDaemonConfigBytes)));
+  // Just under the limit still loads (the chunked read keeps every byte).
+  const std::string fits = dir.write(
+      "fits.yaml", kMinimal + "# " +
+                       std::string(tacit::kMaxDaemonConfigBytes - kMinimal.size() - 3, 'x') + "\n");
+  CHECK(tacit::load_daemon_config(fits).robot == tacit::parse_daemon_config(kMinimal, "m").robot);
+}
+
 TEST_CASE("shaper profile is relative to the config folder and validated at load time") {
   const TempDir dir;
   dir.write("clean.yaml", "budget:\n  enabled: true\n  packets: 77\n");

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <cstddef>
 #include <memory>
 #include "tacit/core/coordination_mode.hpp"
 #include "tacit/core/pose2.hpp"
@@ -100,7 +101,11 @@ struct DaemonConfig {
 /// (to_agent_config() of it does not throw).
 DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string& origin);
 
-/// Reads `path` and parses it; ConfigError with line 0 if the file cannot be read.
+/// Largest config file load_daemon_config reads (the repository's are about 1 KiB).
+inline constexpr std::size_t kMaxDaemonConfigBytes = 1 << 20;
+
+/// Reads `path` and parses it; ConfigError with line 0 if the file cannot be opened or read, is
+/// not a regular file (a directory, /dev/zero, a FIFO) or is larger than kMaxDaemonConfigBytes.
 DaemonConfig load_daemon_config(const std::string& path);
 
 /// Throws std::invalid_argument if the TeamAgent would refuse this config (AgentConfig::validate
