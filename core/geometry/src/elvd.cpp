@@ -382,6 +382,8 @@ class Builder {
   void make_node_ends(std::size_t node);
   void make_bnode_end(std::size_t bnode);
   bool correct(Vec2& p, std::size_t a, std::size_t b);
+  /// Puts p back on the (a, b) bisector along the unit direction n, moving it at most h.
+  bool correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b);
   ArcResult trace(const End& e);
   std::size_t arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b);
   void mark_arrival(std::size_t node, Pair pair, Vec2 from);
@@ -394,6 +396,13 @@ class Builder {
   /// The pairs of sites with an odd number of arc ends (nodes and boundary nodes listing both),
   /// sorted; fills ends_of_pair_.
   void odd_pairs(std::vector<std::uint64_t>& odd);
+  struct ArcNeighbours {
+    std::size_t intruder = kNone;  // the nearest site nearer than a and b, or kNone
+    std::size_t m = kNone;         // else the nearest other site, if its gap is below the cap
+    double g = 0.0;                // its gap d_m - max(d_a, d_b), or the cap
+  };
+  /// The sites around a point q of the (a, b) bisector that matter to the march (grid query).
+  ArcNeighbours arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap);
   /// Follows the (a, b) arc from one of its ends with a cheap march and adds the node it ends at.
   void probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h = 0.02);
   /// Newton on t from seed, re-solved with an intruder in place of t[2] (up to 3 times); adds the
@@ -401,6 +410,11 @@ class Builder {
   bool settle_node(Triple t, Vec2 seed);
   /// Marches the four arcs leaving every crossing of two site segments inside the bounds.
   void probe_crossings();
+  /// Marches the region boundary of every site inside the bounds with no node or boundary node.
+  void probe_lonely_sites();
+  /// True if the (a, b) arc leaving the crossing X along v seems to end at a known node.
+  bool arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, std::size_t b,
+                              const std::vector<std::size_t>& ends);
   void certify();
 
   std::vector<Site> s_;
@@ -417,7 +431,15 @@ class Builder {
   std::size_t ends_made_for_ = 0;    // nodes_[0 .. ends_made_for_) were passed to ensure_ends
   std::size_t bnodes_with_end_ = 0;  // bnodes_[0 .. bnodes_with_end_) have their end
   // Arc ends of each pair of sites (odd_pairs()): node index, or kBnodeFlag | boundary node index.
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> ends_of_pair_;
+  // Sorted (pair key, end) entries.
+  std::vector<std::pair<std::uint64_t, std::size_t>> ends_of_pair_;
+  /// The ends of a pair recorded by the last odd_pairs() call.
+  void ends_of(std::uint64_t key, std::vector<std::size_t>& out) const {
+    out.clear();
+    auto it = std::lower_bound(ends_of_pair_.begin(), ends_of_pair_.end(),
+                               std::make_pair(key, std::size_t{0}));
+    for (; it != ends_of_pair_.end() && it->first == key; ++it) out.push_back(it->second);
+  }
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> node_cells_;  // merge_distance cells
   struct CloseSite {
     std::size_t l;
@@ -873,6 +895,29 @@ bool Builder::correct(Vec2& p, std::size_t a, std::size_t b) {
   }
   evals_ += 2;
   return std::abs(site_dist(A, p) - site_dist(B, p)) < 1e-9;
+}
+
+bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b) {
+  // 1-D Newton on g(s) = d_a(p + s n) - d_b(p + s n). Unlike correct() it converges fast near a
+  // crossing of the two segments too, where grad g vanishes and the bisector is singular.
+  const Site& A = s_[a];
+  const Site& B = s_[b];
+  Vec2 ga, gb;
+  double s = 0.0;
+  for (int it = 0; it < 10; ++it) {
+    evals_ += 2;
+    const Vec2 q = p + n * s;
+    const double g = site_dist_grad(A, q, ga) - site_dist_grad(B, q, gb);
+    if (std::abs(g) < 1e-9) {  // a march point, not a result: 1e-9 m of distance is plenty
+      p = q;
+      return true;
+    }
+    const double slope = (ga - gb).dot(n);
+    if (!(std::abs(slope) > 1e-12)) return false;
+    s -= g / slope;
+    if (!(std::abs(s) <= h)) return false;  // not near the predicted point
+  }
+  return false;
 }
 
 void Builder::make_node_ends(std::size_t ni) {
@@ -1366,24 +1411,52 @@ void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
     const std::vector<std::size_t>& tie = nodes_[i].tie;
     if (tie.size() == 3) {
       // A node of three sites: three arcs, one of each pair.
-      ends_of_pair_[pair_key({tie[0], tie[1]})].push_back(i);
-      ends_of_pair_[pair_key({tie[0], tie[2]})].push_back(i);
-      ends_of_pair_[pair_key({tie[1], tie[2]})].push_back(i);
+      ends_of_pair_.emplace_back(pair_key({tie[0], tie[1]}), i);
+      ends_of_pair_.emplace_back(pair_key({tie[0], tie[2]}), i);
+      ends_of_pair_.emplace_back(pair_key({tie[1], tie[2]}), i);
     } else {
       // Four or more sites: only the pairs adjacent around the node have an arc; the branches
       // found by probing (make_node_ends) say which.
       ensure_ends(i);
-      for (std::size_t e : node_ends_[i]) ends_of_pair_[pair_key(ends_[e].pair)].push_back(i);
+      for (std::size_t e : node_ends_[i]) ends_of_pair_.emplace_back(pair_key(ends_[e].pair), i);
     }
   }
   for (std::size_t j = 0; j < bnodes_.size(); ++j) {
-    ends_of_pair_[pair_key(bnodes_[j].pair)].push_back(kBnodeFlag | j);
+    ends_of_pair_.emplace_back(pair_key(bnodes_[j].pair), kBnodeFlag | j);
   }
+  std::sort(ends_of_pair_.begin(), ends_of_pair_.end());
   odd.clear();
-  for (const auto& [key, ends] : ends_of_pair_) {
-    if (ends.size() % 2 != 0) odd.push_back(key);
+  for (std::size_t k = 0; k < ends_of_pair_.size();) {
+    std::size_t e = k + 1;
+    while (e < ends_of_pair_.size() && ends_of_pair_[e].first == ends_of_pair_[k].first) ++e;
+    if ((e - k) % 2 != 0) odd.push_back(ends_of_pair_[k].first);
+    k = e;
   }
-  std::sort(odd.begin(), odd.end());  // deterministic order
+}
+
+Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap) {
+  ArcNeighbours r;
+  r.g = cap;
+  const double dab = std::max(d(a, q), d(b, q));
+  const double keep = dab + cap;
+  double best = std::numeric_limits<double>::infinity();
+  grid_.for_within(q, keep, [&](std::size_t l) {
+    if (l == a || l == b) return;
+    // d(q, l) >= 2 |q - M_l| - |F F'|_l >= keep: neither nearer than a, b nor within the cap.
+    const double reach = keep + s_[l].sep;
+    if (4.0 * (q - s_[l].mid).squared_norm() > reach * reach * (1.0 + 1e-9) + 1e-12) return;
+    const double dl = d(l, q);
+    if (dl < dab) {
+      if (dl < best || (dl == best && l < r.intruder)) {
+        best = dl;
+        r.intruder = l;
+      }
+    } else if (dl - dab < r.g || (dl - dab == r.g && r.m != kNone && l < r.m)) {
+      r.g = dl - dab;
+      r.m = l;
+    }
+  });
+  return r;
 }
 
 bool Builder::settle_node(Triple t, Vec2 seed) {
@@ -1408,9 +1481,9 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
   // two nearest sites. With g the gap of the third-nearest site m and r its rate of decrease per
   // metre of arc (from the last step), the step is the larger of g / 4 (g is 4-Lipschitz, so no
   // site can overtake within it) and 0.7 g / r (where the linear trend of g reaches 30 % of it),
-  // at least 2 mm, at most twice the last step and 0.5 m. When m's gap would vanish within the
-  // next step, Newton on (a, b, m) is tried for the node ahead. Nothing here is a proof: a node it
-  // adds is validated (a true node), and the parity count decides what is left to do.
+  // at least 2 mm, at most twice the last step and 0.5 m. When m's gap would vanish within
+  // the next step, Newton on (a, b, m) is tried for the node ahead. Nothing here is a proof: a node
+  // it adds is validated (a true node), and the parity count decides what is left to do.
   Vec2 p = start, t = dir;
   std::size_t prev_m = kNone;
   double prev_g = std::numeric_limits<double>::infinity();
@@ -1421,7 +1494,7 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     // back or jump to another branch (near a focus the bisector bends on the focus' scale).
     Vec2 q = p + t * h;
     Vec2 tn;
-    bool ok = correct(q, a, b);
+    bool ok = correct_across(q, perp(t), h, a, b);
     if (ok) {
       const double cl = len(q - p);
       tn = unit_or_zero(perp(site_grad(s_[a], q) - site_grad(s_[b], q)));
@@ -1434,18 +1507,19 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
       continue;
     }
     if (!b_.contains(q)) return;  // the arc ends on the boundary (the scan's boundary node)
-    const Top3 n3 = nearest3(q);
-    const bool ab_nearest = (n3.i1 == a || n3.i1 == b) && (n3.i2 == a || n3.i2 == b);
-    if (!ab_nearest) {
+    // The sites nearer than a and b, and the nearest other site m with its gap g, exactly when
+    // g < cap (cap >= 8 h, so a capped gap still allows the next step of at most 2 h).
+    const double cap = std::max(8.0 * h, 0.1);
+    const ArcNeighbours nb = arc_neighbours(q, a, b, cap);
+    if (nb.intruder != kNone) {
       // A third site came nearer within the step: the arc ends at its node, between p and q.
-      const std::size_t l = (n3.i1 != a && n3.i1 != b) ? n3.i1 : n3.i2;
-      settle_node({a, b, l}, (p + q) * 0.5);
+      settle_node({a, b, nb.intruder}, (p + q) * 0.5);
       return;
     }
-    const std::size_t m = n3.i3;
-    const double g = n3.d3 - n3.d2;
+    const std::size_t m = nb.m;
+    const double g = nb.g;
     const double moved = len(q - p);
-    const double rate = m == prev_m && prev_g > g ? (prev_g - g) / moved : 0.0;
+    const double rate = m != kNone && m == prev_m && prev_g > g ? (prev_g - g) / moved : 0.0;
     double next = std::max(0.25 * g, rate > 0.0 ? 0.7 * g / rate : 2.0 * h);
     next = std::clamp(std::min(next, 2.0 * h), 2e-3, 0.5);
     if (rate > 0.0 && g < 1.5 * rate * next && newton_tries < 2) {
@@ -1468,6 +1542,39 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
   }
 }
 
+bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, std::size_t b,
+                                     const std::vector<std::size_t>& ends) {
+  // The known node N of (a, b) nearest to X roughly ahead along v (within ~45 deg) is accepted as
+  // the arc's end when the bisector points at 1/4, 1/2 and 3/4 of the chord X -> N have a and b as
+  // their two nearest sites. A heuristic like the march it replaces (a site entering and leaving
+  // between two samples is not seen).
+  std::size_t best = kNone;
+  double best_l = std::numeric_limits<double>::infinity();
+  auto at = [&](std::size_t code) {
+    return (code & kBnodeFlag) != 0 ? bnodes_[code & ~kBnodeFlag].p : nodes_[code].p;
+  };
+  for (const std::size_t code : ends) {
+    const Vec2 w = at(code) - x;
+    const double l = len(w);
+    if (l > 0.0 && w.dot(v) >= 0.7 * l && l < best_l) {
+      best_l = l;
+      best = code;
+    }
+  }
+  if (best == kNone || !(g0 > 0.0)) return false;  // no candidate, or a third site tied at X
+  const Vec2 n = at(best);
+  for (const double f : {0.25, 0.5, 0.75}) {
+    const Vec2 lin = x + (n - x) * f;
+    Vec2 q = lin;
+    if (!correct_across(q, unit_or_zero(perp(n - x)), 0.3 * best_l, a, b) ||
+        (q - x).dot(v) <= 0.0) {
+      return false;
+    }
+    if (arc_neighbours(q, a, b, 0.0).intruder != kNone) return false;
+  }
+  return true;
+}
+
 void Builder::probe_crossings() {
   // Where two site segments cross, both distances vanish and four arcs of their bisector leave
   // the crossing point X (two branches cross there): X is an end of four arcs that no node lists,
@@ -1476,6 +1583,7 @@ void Builder::probe_crossings() {
   // from X. Near X, d_a ~ alpha_a (n_a . v)^2 (alpha = (1/u + 1/(f - u)) / 2, u and f - u the
   // distances from X to the foci along the segment), so the branches are the lines
   // sqrt(alpha_a) |n_a . v| = sqrt(alpha_b) |n_b . v|.
+  std::vector<std::size_t> known;
   for (std::size_t a = 0; a < s_.size(); ++a) {
     const Site& A = s_[a];
     if (A.point) continue;
@@ -1495,22 +1603,71 @@ void Builder::probe_crossings() {
       const double ka = std::sqrt(alpha(A)), kb = std::sqrt(alpha(B));
       if (!(ka > 0.0 && kb > 0.0)) return;  // crossing at a focus: no simple branch structure
       const Vec2 na = unit_or_zero(perp(A.b - A.a)), nb = unit_or_zero(perp(B.b - B.a));
+      // Gap of the third-nearest site at X (d_a = d_b = 0 there): no site can enter the arcs
+      // within g0 / 4 of X (4-Lipschitz).
+      const ArcNeighbours at_x = arc_neighbours(x, a, b, 0.5);
+      const double g0 = at_x.intruder == kNone ? at_x.g : 0.0;  // 0.5 if no site within 0.5
+      ends_of(pair_key({a, b}), known);
       for (const double sign : {1.0, -1.0}) {
         const Vec2 dir = unit_or_zero(perp(na * ka - nb * (sign * kb)));
         for (const double orient : {1.0, -1.0}) {
           if (!budget_left()) return;
-          probe_arc(x, dir * orient, a, b, std::clamp(0.25 * focus, 1e-4, 0.02));
+          const Vec2 v = dir * orient;
+          if (arc_reaches_known_node(x, v, g0, a, b, known)) continue;
+          // First step: a quarter of g0 (at least 2 cm), but well inside the scale on which the
+          // bisector bends near a focus.
+          probe_arc(x, v, a, b, std::max(1e-4, std::min(std::max(0.25 * g0, 0.02), 0.25 * focus)));
         }
       }
     });
   }
 }
 
+void Builder::probe_lonely_sites() {
+  // A site whose region lies inside the bounds but has no known node nor boundary node: its
+  // region is a lens between two others (the two nodes of one triple, which parity cannot see)
+  // or enclosed by one other region (a closed loop, no node). From the segment's midpoint M
+  // (d = 0 there) towards the nearest other site's midpoint, the region's boundary is found by
+  // bisection; the arc there is marched both ways.
+  std::vector<char> has_end(s_.size(), 0);
+  for (const Node& n : nodes_) {
+    for (const std::size_t l : n.tie) has_end[l] = 1;
+  }
+  for (const BNode& bn : bnodes_) has_end[bn.pair[0]] = has_end[bn.pair[1]] = 1;
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    const Site& si = s_[i];
+    if (has_end[i] || !b_.strictly_contains(si.mid) || !budget_left()) continue;
+    const Top3 at_m = nearest3(si.mid);
+    if (at_m.i1 != i) continue;  // M on another site's segment: no region to search from here
+    const std::size_t l0 = at_m.i2;
+    if (l0 == kNone) continue;
+    Vec2 lo = si.mid, hi = s_[l0].mid;
+    std::size_t other = l0;
+    for (int k = 0; k < 40 && len(hi - lo) > 1e-9; ++k) {
+      const Vec2 mid = (lo + hi) * 0.5;
+      const Top3 t = nearest3(mid);
+      if (t.i1 == i) {
+        lo = mid;
+      } else {
+        hi = mid;
+        other = t.i1;
+      }
+    }
+    Vec2 p = (lo + hi) * 0.5;
+    if (!correct(p, i, other) || !b_.strictly_contains(p)) continue;
+    const Vec2 dir = unit_or_zero(perp(site_grad(si, p) - site_grad(s_[other], p)));
+    for (const double sign : {1.0, -1.0}) probe_arc(p, dir * sign, i, other);
+  }
+}
+
 void Builder::certify() {
   std::vector<std::uint64_t> odd;
+  odd_pairs(odd);  // the ends known of each pair, for probe_crossings()
   probe_crossings();
+  probe_lonely_sites();
   // 1. Cheap marches from the known ends of every odd pair, while they find nodes.
   std::set<std::pair<std::size_t, std::uint64_t>> probed;  // (end, pair) marched from
+  std::vector<std::size_t> ends;
   for (int round = 0; round < 32; ++round) {
     odd_pairs(odd);
     if (odd.empty()) return;
@@ -1518,7 +1675,7 @@ void Builder::certify() {
     for (const std::uint64_t key : odd) {
       const std::size_t a = static_cast<std::size_t>(key >> 32);
       const std::size_t b = static_cast<std::size_t>(key & 0xffffffffULL);
-      const std::vector<std::size_t> ends = ends_of_pair_[key];
+      ends_of(key, ends);
       for (const std::size_t code : ends) {
         const bool bnode = (code & kBnodeFlag) != 0;
         const std::size_t idx = code & ~kBnodeFlag;
