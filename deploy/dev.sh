@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # tacit developer entry point: installs what is missing, configures, builds, and runs.
+#   bash deploy/dev.sh deps    install missing Debian packages only (those of fuzz too)
 #   bash deploy/dev.sh setup   install missing Debian packages, configure and build into build/
 #   bash deploy/dev.sh demo    setup, then the main job (see README "Quick start")
 #   bash deploy/dev.sh test    setup, then the whole test suite (ctest)
@@ -93,7 +94,10 @@ fuzz_all() {
     mkdir -p "$out/corpus/$t"
     echo "tacit: fuzzing $t for ${seconds}s" >&2
     local log=$out/$t.log rc=0
-    "$out/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    # Shorter malloc stacks and a 16 MB quarantine: 1.5x the executions per second and a sixth
+    # of the memory on the YAML targets (docs/reliability.md "Commands").
+    ASAN_OPTIONS=${ASAN_OPTIONS:-malloc_context_size=2:quarantine_size_mb=16} \
+      "$out/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$out/artifacts/$t-" "${dict[@]}" "$out/corpus/$t" \
       "$here/tests/fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
     if [ "$rc" -ne 0 ]; then
@@ -107,6 +111,9 @@ fuzz_all() {
 
 cmd=${1:-setup}
 case "$cmd" in
+  deps)
+    install_missing "${fuzz_packages[@]}"
+    ;;
   setup)
     install_missing
     configure_and_build
@@ -132,7 +139,7 @@ case "$cmd" in
     fuzz_all "${2:-30}"
     ;;
   *)
-    echo "usage: bash deploy/dev.sh setup|demo|test|asan|tsan|fuzz [SECONDS]" >&2
+    echo "usage: bash deploy/dev.sh deps|setup|demo|test|asan|tsan|fuzz [SECONDS]" >&2
     exit 2
     ;;
 esac
