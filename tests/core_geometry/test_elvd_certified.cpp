@@ -8,7 +8,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "geometry_test_util.hpp"
@@ -18,10 +20,15 @@ using namespace tacit;
 
 namespace {
 
-// Measured on test_elvd_seeds' scenes (13 December 2026): of 6108 traced nodes the certified mode
-// misses 8 (the seeds alone 806), and it finds 5 true nodes the traced diagram misses.
-constexpr std::size_t kMeasuredSeedsSceneMisses = 8;
+// Measured (13 December 2026, commit of this test): on test_elvd_seeds' scenes the certified mode
+// misses 2 of the 6108 traced nodes (the seeds alone 806) and finds 5 true nodes the traced
+// diagram misses; on the 300 stress scenes below it misses 40 of 29037 (in 22 scenes) and finds 9
+// the traced diagram misses. Every miss seen is one of two nodes of the same triple, both missing
+// (docs/geometry.md).
+constexpr std::size_t kMeasuredSeedsSceneMisses = 2;
 constexpr std::size_t kMeasuredSeedsSceneExtra = 5;
+constexpr std::size_t kMeasuredStressMisses = 40;
+constexpr std::size_t kMeasuredStressExtra = 9;
 
 ElvdOptions certified() {
   ElvdOptions o;
@@ -59,9 +66,13 @@ void compare(const std::vector<AsymmetricSite>& sites, const Bounds& b, Tally& t
     CAPTURE(p.x, p.y);
     CHECK(b.strictly_contains(p));
     REQUIRE(cert.node_sites[i].size() >= 3);
+    // Listed sites tie to 1e-6 m, except in a node merged from nodes closer than merge_distance
+    // (1e-4 m: clusters around near-concurrent segment crossings, which the certified mode finds
+    // more of), whose site lists are united: a site tied at the other position is off by at most
+    // 2 x merge_distance here (2-Lipschitz). Far inside the 1 mm asked of V.
     const double dmin = test::min_distance(p, foci);
     for (std::size_t s : cert.node_sites[i]) {
-      CHECK(confocal_ellipse_distance(p, foci[s].first, foci[s].second) <= dmin + 1e-6);
+      CHECK(confocal_ellipse_distance(p, foci[s].first, foci[s].second) <= dmin + 2e-4 + 1e-6);
     }
     // Not a node of the reference (within 1 mm): a node the traced diagram missed (it is a node
     // by the definition, checked above).
@@ -129,4 +140,42 @@ TEST_CASE("elvd certified: the seeds test scenes give the traced nodes up to 100
   // Not zero: parity cannot see two missing nodes of the same triple (docs/geometry.md).
   CHECK(t.missed <= kMeasuredSeedsSceneMisses);
   CHECK(t.extra <= kMeasuredSeedsSceneExtra);
+}
+
+TEST_CASE("elvd certified: 300 stress scenes of six kinds give the traced nodes") {
+  // 3 .. 100 sites on the SPL field; by seed % 6: f up to 2.5 m; dense cluster (x 0.4); all
+  // f = 1 m with unit headings (as tacit-bench); dense with f up to 2.5 m; 30 % point sites;
+  // sites up to 1 m outside the bounds. Scenes whose traced reference is incomplete are skipped.
+  Tally t;
+  const Bounds field = test::spl_bounds();
+  for (std::uint32_t seed = 1; seed <= 300; ++seed) {
+    CAPTURE(seed);
+    std::mt19937 rng(seed * 7919u + 1);
+    const int kind = static_cast<int>(seed % 6);
+    const std::size_t n = 3 + rng() % 98;
+    const double f_max = (kind == 0 || kind == 3) ? 2.5 : 1.0;
+    const double p_point = kind == 4 ? 0.3 : 0.0;
+    auto sites = test::random_sites(seed, n, field, f_max, p_point, kind == 5 ? 1.0 : 0.0);
+    if (kind == 1 || kind == 3) {
+      for (auto& s : sites) s.at = s.at * 0.4;
+    }
+    if (kind == 2) {
+      for (auto& s : sites) {
+        s.f = 1.0;
+        s.dir = s.dir * (1.0 / std::sqrt(s.dir.squared_norm()));
+      }
+    }
+    if (!elliptical_line_voronoi(sites, field).complete) {
+      ++t.incomplete_refs;
+      continue;
+    }
+    compare(sites, field, t);
+  }
+  INFO("reference " << t.reference << ", missed " << t.missed
+                    << " (seeds alone: " << t.missed_by_seeds << "), extra " << t.extra
+                    << ", incomplete references " << t.incomplete_refs);
+  CHECK(t.reference > 25000);
+  CHECK(t.missed_by_seeds > 1000);
+  CHECK(t.missed <= kMeasuredStressMisses);
+  CHECK(t.extra <= kMeasuredStressExtra);
 }
