@@ -245,3 +245,30 @@ TEST_CASE("W correction steers the auction away from paths through an area of in
   CHECK(u(0, 0) < u(1, 0));
   CHECK(assign_priority_greedy(u).task_of_agent == std::vector<int>{-1, 0});
 }
+
+TEST_CASE("W correction: the whole-matrix form equals path_correction cell by cell") {
+  // Several agents, tasks and obstacles (one without an area of interest), K = 5: every cell must
+  // be bit-identical to max(0, U − w_W · path_correction(p_i, t_j)) (the per-column end-point memo
+  // and the prepared sites change nothing). One agent stands on a target, one on an obstacle.
+  const std::vector<AsymmetricSite> obs = {{{0.5, 0.3}, {1.0, 0.2}, 1.0},
+                                           {{-1.7, 1.1}, {-0.3, -1.0}, 1.0},
+                                           {{2.2, -1.4}, {0.0, 0.0}, 0.0},
+                                           {{-3.1, -2.2}, {0.7, 0.7}, 1.0}};
+  const std::vector<UemAgent> as = {agent_at(2, {-4.1, 0.3}, 0.4), agent_at(3, {1.5, -1.8}, -2.0),
+                                    agent_at(4, {0.5, 0.3}, 1.0), agent_at(5, {3.3, 2.9}, 3.0),
+                                    agent_at(6, {-0.123456789, -2.987654321}, -0.7)};
+  const std::vector<Task> ts = field_tasks();
+  UtilityParams p;
+  p.correction_weight = 0.7;
+  const UtilityMatrix before = build_uem(as, ts, UtilityWeights{}, p, 0.0);
+  UtilityMatrix u = before;
+  apply_voronoi_correction(u, as, ts, obs, p);
+  for (std::size_t i = 0; i < as.size(); ++i) {
+    for (std::size_t j = 0; j < ts.size(); ++j) {
+      const auto r = static_cast<Eigen::Index>(i);
+      const auto c = static_cast<Eigen::Index>(j);
+      const double w = path_correction(as[i].pose.position, ts[j].target, obs, p);
+      CHECK(u(r, c) == std::max(0.0, before(r, c) - p.correction_weight * w));
+    }
+  }
+}

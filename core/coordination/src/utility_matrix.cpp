@@ -85,16 +85,53 @@ UtilityMatrix build_uem(std::span<const UemAgent> agents, std::span<const Task> 
   return u;
 }
 
-double path_correction(Vec2 from, Vec2 to, std::span<const AsymmetricSite> obstacles,
-                       const UtilityParams& params) {
-  if (obstacles.empty()) return 0.0;
+namespace {
+
+/// W at the last path sample of one column, kept while the rows are filled: every path to task j
+/// ends at (nearly always exactly) the same point, so W there is computed once per column.
+struct EndpointMemo {
+  bool valid = false;
+  Vec2 v;
+  double w = 0.0;
+};
+
+/// mean_k W(from + (to − from)·k/K) over prepared sites; with a memo, the k = K sample is taken
+/// from it when its point is bit-for-bit the memo's (the same sum, so the same result).
+double path_correction_prepared(Vec2 from, Vec2 to, const VoronoiSites& sites,
+                                const UtilityParams& params, EndpointMemo* memo) {
   const int k = std::max(1, params.path_samples);
+  const double alpha = params.correction_alpha;
   double sum = 0.0;
   for (int s = 1; s <= k; ++s) {
     const Vec2 v = from + (to - from) * (static_cast<double>(s) / k);
-    sum += voronoi_correction(v, obstacles, params.correction_alpha);
+    if (s == k && memo != nullptr) {
+      if (!memo->valid || !(memo->v.x == v.x && memo->v.y == v.y)) {
+        memo->valid = true;
+        memo->v = v;
+        memo->w = voronoi_correction(v, sites, alpha);
+      }
+      sum += memo->w;
+    } else {
+      sum += voronoi_correction(v, sites, alpha);
+    }
   }
   return sum / k;
+}
+
+}  // namespace
+
+double path_correction(Vec2 from, Vec2 to, std::span<const AsymmetricSite> obstacles,
+                       const UtilityParams& params) {
+  if (obstacles.empty()) return 0.0;
+  if (!is_finite(from) || !is_finite(to)) {
+    throw std::invalid_argument("path_correction: path ends must be finite");
+  }
+  if (!std::isfinite(params.correction_alpha) || params.correction_alpha < 0.0) {
+    throw std::invalid_argument("path_correction: correction_alpha must be finite and >= 0");
+  }
+  VoronoiSites sites;
+  prepare_voronoi_sites(obstacles, sites);
+  return path_correction_prepared(from, to, sites, params, nullptr);
 }
 
 void apply_voronoi_correction(UtilityMatrix& uem, std::span<const UemAgent> agents,
@@ -111,9 +148,29 @@ void apply_voronoi_correction(UtilityMatrix& uem, std::span<const UemAgent> agen
       throw std::invalid_argument("apply_voronoi_correction: obstacle site is not finite");
     }
   }
-  for (std::size_t i = 0; i < agents.size(); ++i) {
-    for (std::size_t j = 0; j < tasks.size(); ++j) {
-      const double w = path_correction(agents[i].pose.position, tasks[j].target, obstacles, params);
+  for (const UemAgent& a : agents) {
+    if (!is_finite(a.pose.position)) {
+      throw std::invalid_argument("apply_voronoi_correction: agent position is not finite");
+    }
+  }
+  for (const Task& t : tasks) {
+    if (!is_finite(t.target)) {
+      throw std::invalid_argument("apply_voronoi_correction: task target is not finite");
+    }
+  }
+  if (!std::isfinite(params.correction_alpha) || params.correction_alpha < 0.0) {
+    throw std::invalid_argument(
+        "apply_voronoi_correction: correction_alpha must be finite and >= 0");
+  }
+  // The sites once per step (checked above), then W at the K samples of every path; column by
+  // column so that W at the shared end point (the task target) is computed once per column.
+  VoronoiSites sites;
+  prepare_voronoi_sites(obstacles, sites);
+  for (std::size_t j = 0; j < tasks.size(); ++j) {
+    EndpointMemo memo;
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      const double w =
+          path_correction_prepared(agents[i].pose.position, tasks[j].target, sites, params, &memo);
       double& cell = uem(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
       cell = std::max(0.0, cell - params.correction_weight * w);
     }

@@ -82,12 +82,15 @@ double utility(const UemAgent& agent, const Task& task, const UtilityWeights& we
 UtilityMatrix build_uem(std::span<const UemAgent> agents, std::span<const Task> tasks,
                         const UtilityWeights& weights, const UtilityParams& params, double now);
 
-/// Mean of W over the K path samples from `from` to `to` (see file comment).
+/// Mean of W over the K path samples from `from` to `to` (see file comment). Throws
+/// std::invalid_argument on a non-finite end, obstacle or α (with obstacles).
 double path_correction(Vec2 from, Vec2 to, std::span<const AsymmetricSite> obstacles,
                        const UtilityParams& params);
 
 /// U(i,j) ← max(0, U(i,j) − w_W·path_correction(p_i, t_j)). Sizes must match (rows = agents,
-/// cols = tasks), else std::invalid_argument. No-op for no obstacles or w_W = 0.
+/// cols = tasks), else std::invalid_argument. No-op for no obstacles or w_W = 0. Cost: the sites
+/// are prepared once (VoronoiSites) and W at a path's end, the task target, once per column;
+/// every cell is bit-identical to path_correction(p_i, t_j) (tests/core_coordination/test_uem.cpp).
 void apply_voronoi_correction(UtilityMatrix& uem, std::span<const UemAgent> agents,
                               std::span<const Task> tasks,
                               std::span<const AsymmetricSite> obstacles,
