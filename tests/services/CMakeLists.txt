@@ -37,7 +37,9 @@ endif()
 if(TARGET tacit_daemon)
   tacit_add_test(test_tacitd_install SOURCES test_tacitd_install.cpp)
   target_compile_definitions(test_tacitd_install PRIVATE TACIT_CMAKE_COMMAND="${CMAKE_COMMAND}"
-                             TACIT_BUILD_DIR="${CMAKE_BINARY_DIR}")
+                             TACIT_BUILD_DIR="${CMAKE_BINARY_DIR}"
+                             TACIT_CONSUMER_CXX_FLAGS="${CMAKE_CXX_FLAGS}"
+                             TACIT_CONSUMER_LINKER_FLAGS="${CMAKE_EXE_LINKER_FLAGS}")
   # It installs what these build: the core libraries and every program.
   add_dependencies(test_tacitd_install tacit_core_agent tacit_core_codec)
   foreach(program tacitd tacit tacit-exchange tacit-sim tacit-sim-live tacit-bench)

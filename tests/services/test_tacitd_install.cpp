@@ -95,7 +95,11 @@ TEST_CASE("installed package: find_package(tacit) and tacit::core build a consum
   const fs::path build = dir.path / "consumer-build";
   const int configured =
       run(std::string(TACIT_CMAKE_COMMAND) + " -S " + q(src) + " -B " + q(build) +
-              " -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=" + q(prefix),
+              " -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=" + q(prefix) +
+              // The compile and link flags this tree was built with: under a sanitizer preset
+              // the installed static libraries need the sanitizer's runtime in the consumer.
+              " -DCMAKE_CXX_FLAGS=" + q(TACIT_CONSUMER_CXX_FLAGS) +
+              " -DCMAKE_EXE_LINKER_FLAGS=" + q(TACIT_CONSUMER_LINKER_FLAGS),
           dir.path / "configure.log");
   INFO(slurp(dir.path / "configure.log"));
   REQUIRE(configured == 0);
