@@ -29,14 +29,16 @@ struct ElvdOptions {
   /// faster, but they miss nodes: ~1-5 % on spread random scenes, 13 % on the tacit-bench core
   /// scenes and ~25 % in dense clusters of crossing areas of interest (see docs/geometry.md).
   bool trace_bisectors = true;
-  /// Without tracing: complete the seeds' nodes ("certified" mode). The four arcs leaving every
-  /// crossing of two site segments are marched to their nodes; then, since every bisector arc
-  /// has two ends, every pair of sites must have an even number of nodes and boundary nodes
-  /// listing both, and from the known ends of every odd pair its arcs are marched (then traced
-  /// with the certified tracer, then the whole diagram is traced, while pairs stay odd). Gives
-  /// the traced diagram's nodes (not its edges or polylines) at about half its cost on the
-  /// tacit-bench scenes, still several times the seeds' cost; parity cannot see every miss
-  /// (docs/geometry.md). false (default): the seeds alone. Ignored with trace_bisectors.
+  /// Without tracing: complete the seeds' nodes ("certified" mode). Every bisector arc has two
+  /// ends, so every pair of sites must have an even number of nodes and boundary nodes listing
+  /// both; the seeds' misses come in pairs of nodes of one triple, which that count cannot see, so
+  /// first the four arcs leaving every crossing of two site segments and the boundary of every
+  /// site with no node are marched, then the arcs of every odd pair (then traced with the
+  /// certified tracer, then the whole diagram is traced, while pairs stay odd). Gives the traced
+  /// diagram's nodes (not its edges or polylines) at 1.1-2x the seeds' instructions on the
+  /// tacit-bench scenes (7x where it falls back to tracing), but not all of them: about 1 in 1000
+  /// is missed on dense scenes (two nodes of one triple joined by a short arc; docs/geometry.md).
+  /// false (default): the seeds alone. Ignored with trace_bisectors.
   bool certify_nodes = false;
   /// Largest tracing step, i.e. the largest spacing of polyline points (steps are shorter near
   /// nodes, sites and the bounds). > 0. For smooth pictures use e.g. 0.05.
