@@ -201,12 +201,10 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
 
   // V, then context, tasks, UEM, W and Φ.
   try {
-    update_position_generator(dwm_);
-    std::vector<AsymmetricSite> w_sites;
-    if (traits_.generator != PositionGenerator::none) w_sites = sites_;
+    update_position_generator(dwm_);  // sites_ stays empty without a generator: no W then
     const PersistenceState previous =
         traits_.consistent_inputs ? persistence_from_reported(dwm_, now) : persistence_;
-    assignment_ = coordinate(dwm_, nodes_, w_sites, config_.params.coordination, previous, now,
+    assignment_ = coordinate(dwm_, nodes_, sites_, config_.params.coordination, previous, now,
                              traits_.method);
     persistence_ = assignment_.persistence;
     have_assignment_ = true;

@@ -80,7 +80,7 @@ bool LocalModelEstimator::check_relative(Vec2 rel, PerceptionItem item, std::siz
   return true;
 }
 
-LocalModel LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
+const LocalModel& LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
   last_rejects_.clear();
   const PerceptionLimits& lim = params_.limits;
   const FieldDimensions& field = params_.field;
@@ -125,7 +125,8 @@ LocalModel LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
   }
 
   // --- landmarks ---
-  std::vector<LandmarkObservation> landmarks;
+  std::vector<LandmarkObservation>& landmarks = landmarks_;
+  landmarks.clear();
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     const LandmarkObservation& l = frame.landmarks[i];
     if (!std::isfinite(l.range) || !std::isfinite(l.bearing)) {
@@ -181,7 +182,8 @@ LocalModel LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
   }
 
   // --- obstacles ---
-  std::vector<ObstacleMeasurement> measurements;
+  std::vector<ObstacleMeasurement>& measurements = measurements_;
+  measurements.clear();
   for (std::size_t i = 0; i < frame.obstacles.size(); ++i) {
     const ObstacleObservation& o = frame.obstacles[i];
     if (!check_relative(o.relative, PerceptionItem::obstacle, i)) continue;
@@ -223,7 +225,7 @@ LocalModel LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
   self.active = !frame.fallen && !frame.penalized;
   self.stamp = frame.time;
   model_.ball = ball_.belief();
-  model_.obstacles = obstacles_.reported();
+  obstacles_.reported(model_.obstacles);
   return model_;
 }
 

@@ -79,7 +79,8 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
   for (ObstacleTrack& t : tracks_) predict_track(t, dt);
 
   // Usable measurements (indices into `measurements`).
-  std::vector<std::size_t> usable;
+  std::vector<std::size_t>& usable = usable_;
+  usable.clear();
   for (std::size_t j = 0; j < measurements.size(); ++j) {
     const ObstacleMeasurement& m = measurements[j];
     if (is_finite(m.position) && std::isfinite(m.distance) && m.distance >= 0.0 &&
@@ -95,7 +96,8 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
     return sigma * sigma + m.extra_variance;
   };
   // (tentative?, d2, track, measurement): confirmed tracks choose first.
-  std::vector<std::tuple<bool, double, std::size_t, std::size_t>> pairs;
+  std::vector<std::tuple<bool, double, std::size_t, std::size_t>>& pairs = pairs_;
+  pairs.clear();
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Eigen::Matrix2d p_pos = tracks_[i].p.topLeftCorner<2, 2>();
     for (std::size_t j : usable) {
@@ -110,8 +112,10 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
     }
   }
   std::sort(pairs.begin(), pairs.end());
-  std::vector<int> meas_of_track(tracks_.size(), -1);
-  std::vector<bool> meas_used(measurements.size(), false);
+  std::vector<int>& meas_of_track = meas_of_track_;
+  meas_of_track.assign(tracks_.size(), -1);
+  std::vector<bool>& meas_used = meas_used_;
+  meas_used.assign(measurements.size(), false);
   for (const auto& [tentative, d2, i, j] : pairs) {
     if (meas_of_track[i] >= 0 || meas_used[j]) continue;
     meas_of_track[i] = static_cast<int>(j);
@@ -172,7 +176,8 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
   std::erase_if(tracks_,
                 [&](const ObstacleTrack& t) { return t.confidence < params_.delete_below; });
   const double dup2 = params_.duplicate_distance * params_.duplicate_distance;
-  std::vector<bool> drop(tracks_.size(), false);
+  std::vector<bool>& drop = drop_;
+  drop.assign(tracks_.size(), false);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
       if (drop[i] || drop[j]) continue;
@@ -202,6 +207,12 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
 
 std::vector<ObstacleBelief> ObstacleTracker::reported() const {
   std::vector<ObstacleBelief> out;
+  reported(out);
+  return out;
+}
+
+void ObstacleTracker::reported(std::vector<ObstacleBelief>& out) const {
+  out.clear();
   for (const ObstacleTrack& t : tracks_) {
     if (t.hits < params_.min_hits) continue;
     const ObstacleKind kind = t.kind();
@@ -216,7 +227,6 @@ std::vector<ObstacleBelief> ObstacleTracker::reported() const {
     b.last_seen = t.last_seen;
     out.push_back(b);
   }
-  return out;
 }
 
 }  // namespace tacit

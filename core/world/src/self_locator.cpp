@@ -45,20 +45,16 @@ void SelfLocatorParams::validate() const {
 
 SelfLocator::SelfLocator(const SelfLocatorParams& params, const FieldDimensions& field,
                          const Pose2& initial, Rng& rng)
-    : params_(params), field_(field), landmarks_(field_landmarks(field)) {
+    : params_(params),
+      field_(field),
+      carpet_x_(field.half_length() + field.border),
+      carpet_y_(field.half_width() + field.border),
+      landmarks_(field_landmarks(field)) {
   params_.validate();
   if (!is_finite(initial.position) || !std::isfinite(initial.heading)) {
     throw std::invalid_argument("SelfLocator: initial pose must be finite");
   }
   initialise_around(initial, rng);
-}
-
-void SelfLocator::clamp_to_carpet(Pose2& p) const {
-  const double xmax = field_.half_length() + field_.border;
-  const double ymax = field_.half_width() + field_.border;
-  p.position.x = std::clamp(p.position.x, -xmax, xmax);
-  p.position.y = std::clamp(p.position.y, -ymax, ymax);
-  p.heading = detail::wrap_angle(p.heading);
 }
 
 void SelfLocator::set_direction(std::size_t i) {

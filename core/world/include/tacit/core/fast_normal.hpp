@@ -111,7 +111,10 @@ double fast_normal_slow(Rng& rng, std::uint64_t bits);
 inline double fast_normal(Rng& rng) {
   const std::uint64_t bits = rng();
   const auto i = static_cast<std::size_t>(bits & 0x7F);
-  const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;  // [-1, 1)
+  // bits >> 11 < 2^53: the signed conversion is exact and the same value (one instruction on
+  // x86-64, where an unsigned 64-bit conversion takes a branch and several).
+  const double u =
+      static_cast<double>(static_cast<std::int64_t>(bits >> 11)) * 0x1.0p-52 - 1.0;  // [-1, 1)
   if (std::abs(u) < detail::kZigguratRatio[i]) return u * detail::kZigguratX[i];
   return detail::fast_normal_slow(rng, bits);
 }

@@ -45,7 +45,8 @@ class LocalModelEstimator {
   /// previous frame is rejected as a whole and returns the unchanged model.
   /// Observations are used as given regardless of the fallen/penalized flags, which are copied
   /// into the self state (self.active = !fallen && !penalized).
-  LocalModel update(const PerceptionFrame& frame, Rng& rng);
+  /// The reference stays valid until the next call that changes the estimator (as model()).
+  const LocalModel& update(const PerceptionFrame& frame, Rng& rng);
 
   const LocalModel& model() const { return model_; }
 
@@ -82,6 +83,9 @@ class LocalModelEstimator {
   Vec2 walk_target_;
   PerceptionRejects rejects_;
   std::vector<PerceptionReject> last_rejects_;
+  // Scratch, reused across frames (no allocation per frame once warm).
+  std::vector<LandmarkObservation> landmarks_;
+  std::vector<ObstacleMeasurement> measurements_;
 };
 
 }  // namespace tacit

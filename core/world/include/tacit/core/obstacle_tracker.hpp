@@ -31,6 +31,7 @@
 #include <array>
 #include <optional>
 #include <span>
+#include <tuple>
 #include <vector>
 
 #include "tacit/core/perception.hpp"
@@ -100,6 +101,8 @@ class ObstacleTracker {
 
   /// Confirmed non-teammate tracks as beliefs (track order = creation order).
   std::vector<ObstacleBelief> reported() const;
+  /// The same into `out` (cleared first; its capacity is reused).
+  void reported(std::vector<ObstacleBelief>& out) const;
 
   const std::vector<ObstacleTrack>& tracks() const { return tracks_; }
   const ObstacleTrackerParams& params() const { return params_; }
@@ -114,6 +117,11 @@ class ObstacleTracker {
   std::vector<ObstacleTrack> tracks_;
   double time_ = kNever;
   int next_id_ = 0;
+  // Scratch of update(), reused across frames.
+  std::vector<std::size_t> usable_;
+  std::vector<std::tuple<bool, double, std::size_t, std::size_t>> pairs_;
+  std::vector<int> meas_of_track_;
+  std::vector<bool> meas_used_, drop_;
 };
 
 }  // namespace tacit

@@ -32,7 +32,10 @@ class Rng {
   result_type operator()() { return next(); }
 
   /// Uniform double in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// (next() >> 11 < 2^53 converts exactly through int64, the cheaper conversion.)
+  double uniform() {
+    return static_cast<double>(static_cast<std::int64_t>(next() >> 11)) * 0x1.0p-53;
+  }
 
   /// Uniform double in [lo, hi). Precondition: lo <= hi, both finite; otherwise throws
   /// std::invalid_argument.

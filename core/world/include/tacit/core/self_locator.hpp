@@ -29,6 +29,7 @@
 //   is the angle between the observed and the expected direction (polynomial atan2, error
 //   <= 2e-6 rad against bearing_stddev 0.06 rad); scratch buffers are reused (no allocation per
 //   frame once warm).
+#include <algorithm>
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -109,13 +110,23 @@ class SelfLocator {
   const SelfLocatorParams& params() const { return params_; }
 
  private:
-  void clamp_to_carpet(Pose2& p) const;
+  void clamp_to_carpet(Pose2& p) const {
+    p.position.x = std::clamp(p.position.x, -carpet_x_, carpet_x_);
+    p.position.y = std::clamp(p.position.y, -carpet_y_, carpet_y_);
+    p.heading = wrap_heading(p.heading);
+  }
+  /// detail::wrap_angle (in-range angles stay bit-identical), here for inlining.
+  static double wrap_heading(double a) {
+    constexpr double kPi = 3.141592653589793;
+    return (a > -kPi && a <= kPi) ? a : normalize_angle(a);
+  }
   void set_direction(std::size_t i);  ///< dir_[i] = exact (cos, sin) of particle i's heading
   void resample(Rng& rng, std::span<const LandmarkObservation> used, double inject_fraction);
   bool make_hypothesis(std::span<const LandmarkObservation> used, Rng& rng, Pose2& out) const;
 
   SelfLocatorParams params_;
   FieldDimensions field_;
+  double carpet_x_ = 0.0, carpet_y_ = 0.0;  ///< half extents of the carpet (field + border)
   std::vector<Landmark> landmarks_;
   std::vector<Particle> particles_;
   std::vector<Vec2> dir_;  ///< (cos, sin) of every particle's heading, same index
