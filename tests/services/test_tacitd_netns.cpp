@@ -173,6 +173,15 @@ TEST_CASE("daemons in separate network namespaces discover each other and agree 
         (dir / ("robot-" + std::to_string(h) + ".log")).string()));
     REQUIRE(daemons.back()->started());
   }
+  // 8 s of running together, counted from the slowest start: a Fast DDS daemon under TSan takes
+  // seconds to come up, and a daemon that starts late hears only what is sent after it started.
+  const auto start_deadline = std::chrono::steady_clock::now() + 30s;
+  for (int h = 1; h <= kHosts; ++h) {
+    const fs::path log = dir / ("robot-" + std::to_string(h) + ".log");
+    while (slurp(log).find("started: team") == std::string::npos &&
+           std::chrono::steady_clock::now() < start_deadline)
+      std::this_thread::sleep_for(100ms);
+  }
   std::this_thread::sleep_for(8s);
   for (auto& d : daemons) d->terminate();
   std::vector<nlohmann::json> stats;
