@@ -99,3 +99,22 @@ TEST_CASE("fast_normal: the literal layer table is Doornik's recurrence") {
   for (std::size_t i = 0; i < 128; ++i)
     CHECK(detail::kZigguratRatio[i] == Approx(x[i + 1] / x[i]).epsilon(1e-14));
 }
+
+TEST_CASE("fast_normal_local: the same values and generator state as fast_normal") {
+  // 1e5 draws include ~1200 slow-path (wedge / tail) samples, which go through the home object.
+  Rng a(77), home(77);
+  Rng local = home;
+  int slow_paths_seen = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const Rng before = local;
+    const double x = fast_normal(a);
+    const double y = fast_normal_local(local, home);
+    REQUIRE(x == y);
+    Rng one_draw = before;
+    one_draw();
+    if (!(one_draw == local)) ++slow_paths_seen;  // more than one 64-bit draw consumed
+  }
+  CHECK(slow_paths_seen > 100);
+  home = local;
+  CHECK(home == a);
+}

@@ -101,17 +101,20 @@ void SelfLocator::predict(const Odometry& odo, Rng& rng) {
                       params_.min_translation_stddev;
   const double s_th = params_.rotation_noise * rot + params_.rotation_per_translation * trans +
                       params_.min_rotation_stddev;
+  // The generator's state in a local copy (registers) for the loop; see fast_normal_local.
+  Rng local = rng;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     Particle& p = particles_[i];
     Vec2& d = dir_[i];
-    const double sx = fast_normal(rng, odo.dx, s_xy);
-    const double sy = fast_normal(rng, odo.dy, s_xy);
-    const double turn = fast_normal(rng, odo.dtheta, s_th);
+    const double sx = odo.dx + s_xy * fast_normal_local(local, rng);
+    const double sy = odo.dy + s_xy * fast_normal_local(local, rng);
+    const double turn = odo.dtheta + s_th * fast_normal_local(local, rng);
     p.pose.position += Vec2{d.x * sx - d.y * sy, d.y * sx + d.x * sy};
     p.pose.heading += turn;
     detail::rotate_by_small_angle(d.x, d.y, turn);
     clamp_to_carpet(p.pose);
   }
+  rng = local;
 }
 
 std::size_t SelfLocator::update(std::span<const LandmarkObservation> observations, Rng& rng) {

@@ -119,6 +119,21 @@ inline double fast_normal(Rng& rng) {
   return detail::fast_normal_slow(rng, bits);
 }
 
+/// The same draw as fast_normal(home), for hot loops: the caller keeps a local copy `local` of
+/// the generator (so the compiler can hold its state in registers) and passes its home object
+/// for the rare slow path, which goes through `home` (copied there and back). Afterwards the
+/// caller stores `local` back into `home`. Values and sequence are identical to fast_normal.
+inline double fast_normal_local(Rng& local, Rng& home) {
+  const std::uint64_t bits = local();
+  const auto i = static_cast<std::size_t>(bits & 0x7F);
+  const double u = static_cast<double>(static_cast<std::int64_t>(bits >> 11)) * 0x1.0p-52 - 1.0;
+  if (std::abs(u) < detail::kZigguratRatio[i]) return u * detail::kZigguratX[i];
+  home = local;
+  const double z = detail::fast_normal_slow(home, bits);
+  local = home;
+  return z;
+}
+
 /// mean + stddev * fast_normal(rng). Precondition: stddev >= 0 and finite (not checked here: the
 /// callers validate their parameters once).
 inline double fast_normal(Rng& rng, double mean, double stddev) {
