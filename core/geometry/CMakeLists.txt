@@ -6,6 +6,10 @@ add_library(tacit_core_geometry STATIC
   src/point_voronoi.cpp
   src/asymmetric_site.cpp
   src/elvd.cpp
+  src/elvd_boundary.cpp
+  src/elvd_certify.cpp
+  src/elvd_seeds.cpp
+  src/elvd_trace.cpp
   src/voronoi_correction.cpp
   src/voronoi_nodes.cpp)
 add_library(tacit::core_geometry ALIAS tacit_core_geometry)

@@ -1,0 +1,341 @@
+// ELVD step 5: the completeness certificate of the seeds' nodes (certify_nodes; docs/geometry.md
+// "ELVD").
+#include "elvd_builder.hpp"
+
+namespace tacit::elvd_detail {
+
+// ------------------------------------------------------------------------------------------------
+// Completeness certificate of the seeds (certify_nodes): every bisector arc of the diagram has two
+// ends, each a node or a boundary node listing its two sites (a closed loop has none; where the
+// two site segments cross, the singular point is the end of four arcs). So for every pair of sites
+// the ends found must be even in number. A missing node (a, b, c) makes the pairs (a, b), (a, c)
+// and (b, c) odd, unless other missing nodes make them even again (see docs/geometry.md); an odd
+// pair is repaired by following its arcs from their known ends.
+
+void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
+  ends_of_pair_.clear();
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const std::vector<std::size_t>& tie = nodes_[i].tie;
+    if (tie.size() == 3) {
+      // A node of three sites: three arcs, one of each pair.
+      ends_of_pair_.emplace_back(pair_key({tie[0], tie[1]}), i);
+      ends_of_pair_.emplace_back(pair_key({tie[0], tie[2]}), i);
+      ends_of_pair_.emplace_back(pair_key({tie[1], tie[2]}), i);
+    } else {
+      // Four or more sites: only the pairs adjacent around the node have an arc; the branches
+      // found by probing (make_node_ends) say which.
+      ensure_ends(i);
+      for (std::size_t e : node_ends_[i]) ends_of_pair_.emplace_back(pair_key(ends_[e].pair), i);
+    }
+  }
+  for (std::size_t j = 0; j < bnodes_.size(); ++j) {
+    ends_of_pair_.emplace_back(pair_key(bnodes_[j].pair), kBnodeFlag | j);
+  }
+  std::sort(ends_of_pair_.begin(), ends_of_pair_.end());
+  odd.clear();
+  for (std::size_t k = 0; k < ends_of_pair_.size();) {
+    std::size_t e = k + 1;
+    while (e < ends_of_pair_.size() && ends_of_pair_[e].first == ends_of_pair_[k].first) ++e;
+    if ((e - k) % 2 != 0) odd.push_back(ends_of_pair_[k].first);
+    k = e;
+  }
+}
+
+Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap) {
+  ArcNeighbours r;
+  r.g = cap;
+  const double dab = std::max(d(a, q), d(b, q));
+  const double keep = dab + cap;
+  double best = std::numeric_limits<double>::infinity();
+  grid_.for_within(q, keep, [&](std::size_t l) {
+    if (l == a || l == b) return;
+    // d(q, l) >= 2 |q - M_l| - |F F'|_l >= keep: neither nearer than a, b nor within the cap.
+    const double reach = keep + s_[l].sep;
+    if (4.0 * (q - s_[l].mid).squared_norm() > reach * reach * (1.0 + 1e-9) + 1e-12) return;
+    const double dl = d(l, q);
+    if (dl < dab) {
+      if (dl < best || (dl == best && l < r.intruder)) {
+        best = dl;
+        r.intruder = l;
+      }
+    } else if (dl - dab < r.g || (dl - dab == r.g && r.m != kNone && l < r.m)) {
+      r.g = dl - dab;
+      r.m = l;
+    }
+  });
+  return r;
+}
+
+bool Builder::settle_node(Triple t, Vec2 seed) {
+  for (int k = 0; k < 3; ++k) {
+    const auto x = solve_triple(t, seed, 2.0);
+    if (!x) return false;
+    const std::size_t bad = intruder(*x, t);
+    if (bad == kNone) {
+      if (!b_.strictly_contains(*x)) return false;
+      add_node_after_intruder(*x, d(t[0], *x));
+      return true;
+    }
+    // Another site is nearer there: the (a, b) arc ends at its node instead.
+    t[2] = bad;
+    seed = *x;
+  }
+  return false;
+}
+
+void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h) {
+  // March along the bisector d_a = d_b (tangent step, Newton back onto it) while a and b stay the
+  // two nearest sites. With g the gap of the third-nearest site m and r its rate of decrease per
+  // metre of arc (from the last step), the step is the larger of g / 4 (g is 4-Lipschitz, so no
+  // site can overtake within it) and 0.7 g / r (where the linear trend of g reaches 30 % of it),
+  // at least 2 mm, at most twice the last step and 0.5 m. When m's gap would vanish within
+  // the next step, Newton on (a, b, m) is tried for the node ahead. Nothing here is a proof: a node
+  // it adds is validated (a true node), and the parity count decides what is left to do.
+  Vec2 p = start, t = dir;
+  std::size_t prev_m = kNone;
+  double prev_g = std::numeric_limits<double>::infinity();
+  int newton_tries = 0;
+  for (int step = 0; step < 80 && budget_left(); ++step) {
+    // A step is accepted when it continues the arc smoothly (chord within ~25 deg and new
+    // tangent within 45 deg of the current tangent), otherwise halved: the march must not turn
+    // back or jump to another branch (near a focus the bisector bends on the focus' scale).
+    Vec2 q = p + t * h;
+    Vec2 tn;
+    bool ok = correct_across(q, perp(t), h, a, b);
+    if (ok) {
+      const double cl = len(q - p);
+      tn = unit_or_zero(perp(site_grad(s_[a], q) - site_grad(s_[b], q)));
+      if (tn.dot(t) < 0.0) tn = -tn;
+      ok = cl > 0.0 && (q - p).dot(t) >= 0.9 * cl && cl <= 2.0 * h && tn.dot(t) >= 0.7;
+    }
+    if (!ok) {
+      h *= 0.5;
+      if (h < 1e-5) return;  // cannot follow it cheaply (left to the parity count)
+      continue;
+    }
+    if (!b_.contains(q)) return;  // the arc ends on the boundary (the scan's boundary node)
+    // The sites nearer than a and b, and the nearest other site m with its gap g, exactly when
+    // g < cap (cap >= 8 h, so a capped gap still allows the next step of at most 2 h).
+    const double cap = std::max(8.0 * h, 0.1);
+    const ArcNeighbours nb = arc_neighbours(q, a, b, cap);
+    if (nb.intruder != kNone) {
+      // A third site came nearer within the step: the arc ends at its node, between p and q.
+      settle_node({a, b, nb.intruder}, (p + q) * 0.5);
+      return;
+    }
+    const std::size_t m = nb.m;
+    const double g = nb.g;
+    const double moved = len(q - p);
+    const double rate = m != kNone && m == prev_m && prev_g > g ? (prev_g - g) / moved : 0.0;
+    double next = std::max(0.25 * g, rate > 0.0 ? 0.7 * g / rate : 2.0 * h);
+    next = std::clamp(std::min(next, 2.0 * h), 2e-3, 0.5);
+    if (rate > 0.0 && g < 1.5 * rate * next && newton_tries < 2) {
+      // m's gap would vanish within the step: its node is near.
+      ++newton_tries;
+      const auto x = solve_triple({a, b, m}, q, 2.0 * next + 0.05);
+      if (x && (*x - q).dot(t) > 0.0 && b_.strictly_contains(*x)) {
+        const Triple tr{a, b, m};
+        if (intruder(*x, tr) == kNone) {
+          add_node_after_intruder(*x, d(a, *x));
+          return;
+        }
+      }
+    }
+    prev_m = m;
+    prev_g = g;
+    p = q;
+    t = tn;
+    h = next;
+  }
+}
+
+bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, std::size_t b,
+                                     const std::vector<std::size_t>& ends) {
+  // The known node N of (a, b) nearest to X roughly ahead along v (within ~45 deg) is accepted as
+  // the arc's end when the bisector points at 1/4, 1/2 and 3/4 of the chord X -> N have a and b as
+  // their two nearest sites. A heuristic like the march it replaces (a site entering and leaving
+  // between two samples is not seen).
+  std::size_t best = kNone;
+  double best_l = std::numeric_limits<double>::infinity();
+  auto at = [&](std::size_t code) {
+    return (code & kBnodeFlag) != 0 ? bnodes_[code & ~kBnodeFlag].p : nodes_[code].p;
+  };
+  for (const std::size_t code : ends) {
+    const Vec2 w = at(code) - x;
+    const double l = len(w);
+    if (l > 0.0 && w.dot(v) >= 0.7 * l && l < best_l) {
+      best_l = l;
+      best = code;
+    }
+  }
+  if (best == kNone || !(g0 > 0.0)) return false;  // no candidate, or a third site tied at X
+  const Vec2 n = at(best);
+  for (const double f : {0.25, 0.5, 0.75}) {
+    const Vec2 lin = x + (n - x) * f;
+    Vec2 q = lin;
+    if (!correct_across(q, unit_or_zero(perp(n - x)), 0.3 * best_l, a, b) ||
+        (q - x).dot(v) <= 0.0) {
+      return false;
+    }
+    if (arc_neighbours(q, a, b, 0.0).intruder != kNone) return false;
+  }
+  return true;
+}
+
+void Builder::probe_crossings() {
+  // Where two site segments cross, both distances vanish and four arcs of their bisector leave
+  // the crossing point X (two branches cross there): X is an end of four arcs that no node lists,
+  // and the nodes at their other ends come in pairs of the same triple (a third site c on both
+  // sides of the crossing), which the parity count cannot see. Each of the four arcs is marched
+  // from X. Near X, d_a ~ alpha_a (n_a . v)^2 (alpha = (1/u + 1/(f - u)) / 2, u and f - u the
+  // distances from X to the foci along the segment), so the branches are the lines
+  // sqrt(alpha_a) |n_a . v| = sqrt(alpha_b) |n_b . v|.
+  std::vector<std::size_t> known;
+  for (std::size_t a = 0; a < s_.size(); ++a) {
+    const Site& A = s_[a];
+    if (A.point) continue;
+    grid_.for_within(A.mid, A.sep, [&](std::size_t b) {
+      if (b <= a || s_[b].point) return;
+      const Site& B = s_[b];
+      const auto z = common_zero_set(A, B);
+      if (!z || len(z->first - z->second) > 0.0) return;  // no crossing, or collinear overlap
+      const Vec2 x = z->first;
+      if (!b_.strictly_contains(x)) return;
+      double focus = std::numeric_limits<double>::infinity();  // distance to the nearest focus
+      auto alpha = [&](const Site& S) {
+        const double u = len(x - S.a), w = len(x - S.b);
+        focus = std::min({focus, u, w});
+        return (u > 1e-9 && w > 1e-9) ? 0.5 * (1.0 / u + 1.0 / w) : 0.0;
+      };
+      const double ka = std::sqrt(alpha(A)), kb = std::sqrt(alpha(B));
+      if (!(ka > 0.0 && kb > 0.0)) return;  // crossing at a focus: no simple branch structure
+      const Vec2 na = unit_or_zero(perp(A.b - A.a)), nb = unit_or_zero(perp(B.b - B.a));
+      // Gap of the third-nearest site at X (d_a = d_b = 0 there): no site can enter the arcs
+      // within g0 / 4 of X (4-Lipschitz).
+      const ArcNeighbours at_x = arc_neighbours(x, a, b, 0.5);
+      const double g0 = at_x.intruder == kNone ? at_x.g : 0.0;  // 0.5 if no site within 0.5
+      ends_of(pair_key({a, b}), known);
+      for (const double sign : {1.0, -1.0}) {
+        const Vec2 dir = unit_or_zero(perp(na * ka - nb * (sign * kb)));
+        for (const double orient : {1.0, -1.0}) {
+          if (!budget_left()) return;
+          const Vec2 v = dir * orient;
+          if (arc_reaches_known_node(x, v, g0, a, b, known)) continue;
+          // First step: a quarter of g0 (at least 2 cm), but well inside the scale on which the
+          // bisector bends near a focus.
+          probe_arc(x, v, a, b, std::max(1e-4, std::min(std::max(0.25 * g0, 0.02), 0.25 * focus)));
+        }
+      }
+    });
+  }
+}
+
+void Builder::probe_lonely_sites() {
+  // A site whose region lies inside the bounds but has no known node nor boundary node: its
+  // region is a lens between two others (the two nodes of one triple, which parity cannot see)
+  // or enclosed by one other region (a closed loop, no node). From the segment's midpoint M
+  // (d = 0 there) towards the nearest other site's midpoint, the region's boundary is found by
+  // bisection; the arc there is marched both ways.
+  std::vector<char> has_end(s_.size(), 0);
+  for (const Node& n : nodes_) {
+    for (const std::size_t l : n.tie) has_end[l] = 1;
+  }
+  for (const BNode& bn : bnodes_) has_end[bn.pair[0]] = has_end[bn.pair[1]] = 1;
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    const Site& si = s_[i];
+    if (has_end[i] || !b_.strictly_contains(si.mid) || !budget_left()) continue;
+    const Top3 at_m = nearest3(si.mid);
+    if (at_m.i1 != i) continue;  // M on another site's segment: no region to search from here
+    const std::size_t l0 = at_m.i2;
+    if (l0 == kNone) continue;
+    Vec2 lo = si.mid, hi = s_[l0].mid;
+    std::size_t other = l0;
+    for (int k = 0; k < 40 && len(hi - lo) > 1e-9; ++k) {
+      const Vec2 mid = (lo + hi) * 0.5;
+      const Top3 t = nearest3(mid);
+      if (t.i1 == i) {
+        lo = mid;
+      } else {
+        hi = mid;
+        other = t.i1;
+      }
+    }
+    Vec2 p = (lo + hi) * 0.5;
+    if (!correct(p, i, other) || !b_.strictly_contains(p)) continue;
+    const Vec2 dir = unit_or_zero(perp(site_grad(si, p) - site_grad(s_[other], p)));
+    for (const double sign : {1.0, -1.0}) probe_arc(p, dir * sign, i, other);
+  }
+}
+
+void Builder::certify() {
+  std::vector<std::uint64_t> odd;
+  odd_pairs(odd);  // the ends known of each pair, for probe_crossings()
+  probe_crossings();
+  probe_lonely_sites();
+  // 1. Cheap marches from the known ends of every odd pair, while they find nodes.
+  std::set<std::pair<std::size_t, std::uint64_t>> probed;  // (end, pair) marched from
+  std::vector<std::size_t> ends;
+  for (int round = 0; round < 32; ++round) {
+    odd_pairs(odd);
+    if (odd.empty()) return;
+    const std::size_t before = nodes_.size();
+    for (const std::uint64_t key : odd) {
+      const std::size_t a = static_cast<std::size_t>(key >> 32);
+      const std::size_t b = static_cast<std::size_t>(key & 0xffffffffULL);
+      ends_of(key, ends);
+      for (const std::size_t code : ends) {
+        const bool bnode = (code & kBnodeFlag) != 0;
+        const std::size_t idx = code & ~kBnodeFlag;
+        if (!probed.emplace(code, key).second) continue;
+        if (!budget_left()) {
+          complete_ = false;
+          return;
+        }
+        if (bnode) {
+          const BNode& bn = bnodes_[idx];
+          Vec2 dir = unit_or_zero(perp(site_grad(s_[a], bn.p) - site_grad(s_[b], bn.p)));
+          if (dir.dot(bn.inward) < 0.0) dir = -dir;
+          probe_arc(bn.p, dir, a, b);
+          continue;
+        }
+        const Node& n = nodes_[idx];
+        if (n.tie.size() == 3) {
+          // The (a, b) arc leaves the node where the third site c falls behind:
+          // (grad d_c - grad d_a) . dir > 0.
+          const std::size_t c = n.tie[0] != a && n.tie[0] != b   ? n.tie[0]
+                                : n.tie[1] != a && n.tie[1] != b ? n.tie[1]
+                                                                 : n.tie[2];
+          const Vec2 ga = site_grad(s_[a], n.p);
+          Vec2 dir = unit_or_zero(perp(ga - site_grad(s_[b], n.p)));
+          if ((site_grad(s_[c], n.p) - ga).dot(dir) < 0.0) dir = -dir;
+          probe_arc(n.p, dir, a, b);
+        } else {
+          for (const std::size_t e : node_ends_[idx]) {
+            if (pair_key(ends_[e].pair) == key) probe_arc(ends_[e].start, ends_[e].dir, a, b);
+          }
+        }
+      }
+    }
+    if (nodes_.size() == before) break;
+  }
+  // 2. The certified tracer on the arcs of the pairs still odd (and of the pairs the nodes it
+  //    finds make odd).
+  std::unordered_set<std::uint64_t> active;
+  for (int round = 0; round < 32; ++round) {
+    odd_pairs(odd);
+    if (odd.empty()) return;
+    const std::size_t before_active = active.size(), before_nodes = nodes_.size();
+    active.insert(odd.begin(), odd.end());
+    trace_all(&active);
+    if (!budget_left()) {
+      complete_ = false;
+      return;
+    }
+    if (active.size() == before_active && nodes_.size() == before_nodes) break;
+  }
+  // 3. Still odd (e.g. an arc the tracer could not follow): trace everything.
+  odd_pairs(odd);
+  if (!odd.empty()) trace_all();
+}
+
+}  // namespace tacit::elvd_detail

@@ -1,0 +1,329 @@
+// ELVD step 2: nodes from the Delaunay triangles of the sites' generator points, solved by Newton
+// and validated (docs/geometry.md "ELVD").
+#include "elvd_builder.hpp"
+
+#include <boost/polygon/voronoi.hpp>
+
+namespace tacit::elvd_detail {
+
+// ------------------------------------------------------------------------------------------------
+// Nodes: Newton on d_a = d_b = d_c.
+
+std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius) {
+  const Site& A = s_[t[0]];
+  const Site& B = s_[t[1]];
+  const Site& C = s_[t[2]];
+  Vec2 p = seed, ga, gb, gc;
+  auto residual = [&](Vec2 q, double& r1, double& r2) {
+    evals_ += 3;
+    const double da = site_dist_grad(A, q, ga);
+    r1 = da - site_dist_grad(B, q, gb);
+    r2 = da - site_dist_grad(C, q, gc);
+  };
+  double r1, r2;
+  residual(p, r1, r2);
+  for (int it = 0; it < 60; ++it) {
+    const double norm = std::max(std::abs(r1), std::abs(r2));
+    if (norm < kSolveTol) {
+      if (len(p - seed) > radius) return std::nullopt;
+      return p;
+    }
+    const Vec2 j1 = ga - gb;
+    const Vec2 j2 = ga - gc;
+    const double det = j1.x * j2.y - j1.y * j2.x;
+    if (!(std::abs(det) > 1e-14)) return std::nullopt;
+    Vec2 step{-(j2.y * r1 - j1.y * r2) / det, -(-j2.x * r1 + j1.x * r2) / det};
+    const double sl = len(step);
+    if (sl > 2.0) step = step * (2.0 / sl);
+    // Backtracking on the residual norm (the gradients of the accepted point are kept).
+    double lambda = 1.0;
+    double q1, q2;
+    Vec2 q = p + step;
+    residual(q, q1, q2);
+    while (std::max(std::abs(q1), std::abs(q2)) >= norm && lambda > 1e-4) {
+      lambda *= 0.5;
+      q = p + step * lambda;
+      residual(q, q1, q2);
+    }
+    if (lambda <= 1e-4) return std::nullopt;
+    p = q;
+    r1 = q1;
+    r2 = q2;
+    if (!is_finite(p) || !inside_solve_box(p) || len(p - seed) > 2.0 * radius) {
+      return std::nullopt;
+    }
+  }
+  if (std::max(std::abs(r1), std::abs(r2)) < 1e-9 && len(p - seed) <= radius) return p;
+  return std::nullopt;
+}
+
+std::size_t Builder::intruder(Vec2 p, const Triple& t) {
+  const double d0 = d(t[0], p), d1 = d(t[1], p), d2 = d(t[2], p);
+  const double dt = (d0 + d1 + d2) / 3.0;
+  // Every site within the tie tolerance of dt is kept for add_node(), which then needs no second
+  // proximity query (the tie list of a node is {l : d(l, p) <= dist + kTieList}, dist = d0, and
+  // |d0 - dt| < 1e-9 for a solved triple, so dt + 2 kTieList covers it).
+  close_.clear();
+  close_.push_back({t[0], d0});
+  close_.push_back({t[1], d1});
+  close_.push_back({t[2], d2});
+  const double keep = dt + 2.0 * kTieList;
+  std::size_t worst = kNone;
+  double worst_d = dt - kTie;
+  grid_.for_within(p, keep, [&](std::size_t l) {
+    if (l == t[0] || l == t[1] || l == t[2]) return;
+    // d(p, l) >= 2 |p - M_l| - |F F'|_l > keep: neither kept nor an intruder (worst_d < keep).
+    const double reach = keep + s_[l].sep;
+    if (4.0 * (p - s_[l].mid).squared_norm() > reach * reach * (1.0 + 1e-9) + 1e-12) return;
+    const double dl = d(l, p);
+    if (dl <= keep) close_.push_back({l, dl});
+    if (dl < worst_d || (dl == worst_d && worst != kNone && l < worst)) {
+      worst_d = dl;
+      worst = l;
+    }
+  });
+  return worst;
+}
+
+std::uint64_t Builder::node_cell_key(long long ix, long long iy) {
+  return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy & 0xffffffffLL);
+}
+
+std::size_t Builder::find_node_within_merge(Vec2 p) const {
+  if (nodes_.size() <= kNodeHashMin) {
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      if (len(nodes_[i].p - p) <= opt_.merge_distance) return i;
+    }
+    return kNone;
+  }
+  // Nodes are hashed by cells of merge_distance: a node within merge_distance of p lies in one of
+  // the 3 x 3 cells around p's. The lowest index wins (as the scan above would find).
+  const double c = opt_.merge_distance;
+  const long long ix = static_cast<long long>(std::floor(p.x / c));
+  const long long iy = static_cast<long long>(std::floor(p.y / c));
+  std::size_t best = kNone;
+  for (long long dy = -1; dy <= 1; ++dy) {
+    for (long long dx = -1; dx <= 1; ++dx) {
+      const auto it = node_cells_.find(node_cell_key(ix + dx, iy + dy));
+      if (it == node_cells_.end()) continue;
+      for (std::size_t i : it->second) {
+        if (i < best && len(nodes_[i].p - p) <= opt_.merge_distance) best = i;
+      }
+    }
+  }
+  return best;
+}
+
+std::size_t Builder::add_node_after_intruder(Vec2 p, double dist) {
+  if (find_node_within_merge(p) != kNone) return add_node(p, dist);
+  Node n;
+  n.p = p;
+  n.d = dist;
+  for (const CloseSite& c : close_) {
+    if (c.d <= dist + kTieList) n.tie.push_back(c.l);
+  }
+  return push_node(std::move(n));
+}
+
+std::size_t Builder::push_node(Node n) {
+  std::sort(n.tie.begin(), n.tie.end());
+  nodes_.push_back(std::move(n));
+  node_ends_.emplace_back();
+  ends_made_.push_back(0);
+  const double c = opt_.merge_distance;
+  auto hash = [&](std::size_t i) {
+    node_cells_[node_cell_key(static_cast<long long>(std::floor(nodes_[i].p.x / c)),
+                              static_cast<long long>(std::floor(nodes_[i].p.y / c)))]
+        .push_back(i);
+  };
+  if (nodes_.size() == kNodeHashMin + 1) {
+    for (std::size_t i = 0; i < nodes_.size(); ++i) hash(i);  // the hash starts here
+  } else if (nodes_.size() > kNodeHashMin + 1) {
+    hash(nodes_.size() - 1);
+  }
+  return nodes_.size() - 1;
+}
+
+std::size_t Builder::add_node(Vec2 p, double dist) {
+  const double tol = kTieList;
+  if (const std::size_t i = find_node_within_merge(p); i != kNone) {
+    // Same node found again (e.g. from another triple of a >= 4-site node): merge site lists.
+    Node& n = nodes_[i];
+    grid_.for_within(p, n.d + tol, [&](std::size_t l) {
+      if (std::abs(d(l, p) - n.d) <= tol && !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
+        n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), l), l);
+      }
+    });
+    return i;
+  }
+  Node n;
+  n.p = p;
+  n.d = dist;
+  grid_.for_within(p, dist + tol, [&](std::size_t l) {
+    const double dl = d(l, p);
+    if (dl <= dist + tol) n.tie.push_back(l);
+  });
+  return push_node(std::move(n));
+}
+
+void Builder::try_triple(Triple t, Vec2 seed, int depth) {
+  std::sort(t.begin(), t.end());
+  if (t[0] == t[1] || t[1] == t[2]) return;
+  // Only a solution near its seed is a local repair of the seed diagram: one farther from the
+  // seed than the triple's own extent (the farthest segment midpoint plus the longest segment)
+  // belongs to another part of the diagram, where its own seeds find it; following it sends the
+  // flips below wandering across the whole diagram.
+  auto solve_near = [&](Vec2 from) {
+    double reach = 0.0, sep = 0.0;
+    for (std::size_t i : t) {
+      reach = std::max(reach, len(from - s_[i].mid));
+      sep = std::max(sep, s_[i].sep);
+    }
+    return solve_triple(t, from, reach + sep);
+  };
+  std::optional<Vec2> p = solve_near(seed);
+  if (!p) {
+    // Second chance from the centroid of the three segment midpoints.
+    Vec2 c{};
+    for (std::size_t i : t) c += (s_[i].a + s_[i].b) * 0.5;
+    p = solve_near(c / 3.0);
+    if (!p) return;
+  }
+  // A triple can have several equidistant points (e.g. a site whose region is squeezed between
+  // two others has two nodes with them), so it is solved from every seed; a (triple, solution)
+  // seen before is not processed again, which also ends flip cycles.
+  const auto [head, fresh] = tried_.try_emplace(
+      (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2],
+      kNone);
+  for (std::size_t k = head->second; k != kNone; k = solutions_[k].next) {
+    if (len(solutions_[k].p - *p) < 1e-6) return;
+  }
+  solutions_.push_back({*p, head->second});
+  head->second = solutions_.size() - 1;
+  const std::size_t bad = intruder(*p, t);
+  if (bad == kNone) {
+    if (b_.strictly_contains(*p)) add_node_after_intruder(*p, d(t[0], *p));
+    return;
+  }
+  // The triple's equidistant point is inside another site's region: the diagram is locally
+  // different from the seed's ("flip"). Try the triples that include the intruder.
+  if (depth >= 6) return;
+  try_triple({bad, t[1], t[2]}, *p, depth + 1);
+  try_triple({t[0], bad, t[2]}, *p, depth + 1);
+  try_triple({t[0], t[1], bad}, *p, depth + 1);
+}
+
+void Builder::seed_triples(std::span<const std::size_t> labels, Vec2 seed) {
+  const Vec2 lo{b_.xmin - seed_margin_, b_.ymin - seed_margin_};
+  const Vec2 hi{b_.xmax + seed_margin_, b_.ymax + seed_margin_};
+  if (seed.x < lo.x || seed.x > hi.x || seed.y < lo.y || seed.y > hi.y) return;
+  const std::size_t m = std::min<std::size_t>(labels.size(), 6);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t j = i + 1; j < m; ++j) {
+      for (std::size_t k = j + 1; k < m; ++k) {
+        try_triple({labels[i], labels[j], labels[k]}, seed, 0);
+      }
+    }
+  }
+}
+
+void Builder::seed_nodes() {
+  // Generators: the midpoint of every site's segment (the point itself for a point site; for a
+  // segment longer than kGeneratorSpacing, the midpoints of its pieces of at most that length),
+  // labelled with their site: far away, d(P, s) behaves like 2 |P - M| - f. The point Voronoi
+  // vertices (Delaunay circumcentres) of the generators that touch >= 3 different sites give
+  // seeds and triples for Newton. Seeds need not be complete: tracing (below) walks from every
+  // node and boundary node and finds the rest.
+  std::vector<Vec2> gen;
+  std::vector<std::size_t> label;
+  for (std::size_t i = 0; i < s_.size(); ++i) {
+    seed_margin_ = std::max(seed_margin_, 2.0 + s_[i].sep);
+    const int k = s_[i].point ? 0 : static_cast<int>(std::ceil(s_[i].sep / kGeneratorSpacing));
+    for (int j = 0; j < std::max(k, 1); ++j) {
+      gen.push_back(s_[i].a + (s_[i].b - s_[i].a) * ((j + 0.5) / std::max(k, 1)));
+      label.push_back(i);
+    }
+  }
+  if (gen.size() <= kBruteForceDelaunay) {
+    // Few generators (a typical match): empty-circumcircle test on all triples is cheaper than
+    // building Boost's diagram.
+    const std::size_t g = gen.size();
+    for (std::size_t i = 0; i < g; ++i) {
+      for (std::size_t j = i + 1; j < g; ++j) {
+        if (label[j] == label[i]) continue;
+        for (std::size_t k = j + 1; k < g; ++k) {
+          if (label[k] == label[i] || label[k] == label[j]) continue;
+          const Vec2 ab = gen[j] - gen[i], ac = gen[k] - gen[i];
+          const double den = 2.0 * ab.cross(ac);
+          if (std::abs(den) < 1e-12) continue;
+          const double ab2 = ab.squared_norm(), ac2 = ac.squared_norm();
+          const Vec2 c =
+              gen[i] + Vec2{(ac.y * ab2 - ab.y * ac2) / den, (ab.x * ac2 - ac.x * ab2) / den};
+          const double r2 = (c - gen[i]).squared_norm() * (1.0 - 1e-12);
+          bool empty = true;
+          for (std::size_t l = 0; l < g && empty; ++l) {
+            if (l != i && l != j && l != k && (gen[l] - c).squared_norm() < r2) empty = false;
+          }
+          if (!empty) continue;
+          std::size_t ids[3] = {label[i], label[j], label[k]};
+          std::sort(ids, ids + 3);
+          seed_triples(ids, c);
+          if (!budget_left()) {
+            complete_ = false;
+            return;
+          }
+        }
+      }
+    }
+    return;
+  }
+
+  using IPoint = boost::polygon::point_data<std::int32_t>;
+  constexpr double kScale = 1.0 / kPointVoronoiResolution;
+  std::vector<std::pair<IPoint, std::size_t>> ig;
+  for (std::size_t i = 0; i < gen.size(); ++i) {
+    ig.emplace_back(IPoint(static_cast<std::int32_t>(std::llround(gen[i].x * kScale)),
+                           static_cast<std::int32_t>(std::llround(gen[i].y * kScale))),
+                    label[i]);
+  }
+  std::sort(ig.begin(), ig.end(), [](const auto& x, const auto& y) {
+    if (x.first.x() != y.first.x()) return x.first.x() < y.first.x();
+    if (x.first.y() != y.first.y()) return x.first.y() < y.first.y();
+    return x.second < y.second;
+  });
+  std::vector<IPoint> pts;
+  std::vector<std::size_t> label_begin;  // labels of pts[k]: ig[label_begin[k] .. [k+1])
+  for (std::size_t k = 0; k < ig.size(); ++k) {
+    if (pts.empty() || !(pts.back() == ig[k].first)) {
+      pts.push_back(ig[k].first);
+      label_begin.push_back(k);
+    }
+  }
+  label_begin.push_back(ig.size());
+  if (pts.size() < 3) return;
+
+  boost::polygon::voronoi_diagram<double> vd;
+  boost::polygon::construct_voronoi(pts.begin(), pts.end(), &vd);
+  std::vector<std::size_t> labels;
+  for (const auto& v : vd.vertices()) {
+    labels.clear();
+    const auto* e = v.incident_edge();
+    do {
+      const std::size_t k = e->cell()->source_index();
+      for (std::size_t q = label_begin[k]; q < label_begin[k + 1]; ++q) {
+        labels.push_back(ig[q].second);
+      }
+      e = e->rot_next();
+    } while (e != v.incident_edge());
+    std::sort(labels.begin(), labels.end());
+    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+    if (labels.size() < 3) continue;
+    seed_triples(labels, {v.x() / kScale, v.y() / kScale});
+    if (!budget_left()) {
+      complete_ = false;
+      return;
+    }
+  }
+}
+
+}  // namespace tacit::elvd_detail
