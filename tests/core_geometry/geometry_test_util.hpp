@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tacit/core/asymmetric_site.hpp"
+#include "tacit/core/elvd.hpp"
 #include "tacit/core/field.hpp"
 #include "tacit/core/vec2.hpp"
 
@@ -88,6 +89,18 @@ inline double min_distance(Vec2 p, const std::vector<SiteFoci>& foci) {
   double bd = std::numeric_limits<double>::infinity();
   for (const auto& f : foci) bd = std::min(bd, confocal_ellipse_distance(p, f.first, f.second));
   return bd;
+}
+
+/// True if some point of `pts` is within `tol` of `q`.
+inline bool has_point(const std::vector<Vec2>& pts, Vec2 q, double tol = 1e-9) {
+  return std::any_of(pts.begin(), pts.end(), [&](Vec2 p) { return distance(p, q) <= tol; });
+}
+
+/// ELVD options of the seeds-only mode: no tracing, no certificate.
+inline ElvdOptions seeds_only_options() {
+  ElvdOptions o;
+  o.trace_bisectors = false;
+  return o;
 }
 
 }  // namespace tacit::test

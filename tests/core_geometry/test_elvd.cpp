@@ -12,15 +12,12 @@
 
 using namespace tacit;
 using Catch::Matchers::WithinAbs;
+using tacit::test::has_point;
 using Pair = std::array<std::size_t, 2>;
 
 namespace {
 
 const Bounds kBox{-5.0, -3.0, 5.0, 3.0};
-
-bool has_point(const std::vector<Vec2>& pts, Vec2 q, double tol) {
-  return std::any_of(pts.begin(), pts.end(), [&](Vec2 p) { return distance(p, q) <= tol; });
-}
 
 /// x where a polyline crosses y = y0 (first crossing), or NaN.
 double crossing_x(const std::vector<Vec2>& pl, double y0) {

@@ -17,6 +17,8 @@
 #include "tacit/core/elvd.hpp"
 
 using namespace tacit;
+using tacit::test::has_point;
+using tacit::test::seeds_only_options;
 
 namespace {
 
@@ -37,16 +39,6 @@ ElvdOptions certified() {
   return o;
 }
 
-ElvdOptions seeds_only() {
-  ElvdOptions o;
-  o.trace_bisectors = false;
-  return o;
-}
-
-bool has_point(const std::vector<Vec2>& pts, Vec2 q, double tol) {
-  return std::any_of(pts.begin(), pts.end(), [&](Vec2 p) { return distance(p, q) <= tol; });
-}
-
 struct Tally {
   std::size_t reference = 0, missed = 0, missed_by_seeds = 0, extra = 0, scenes = 0;
   std::size_t incomplete_refs = 0;
@@ -56,7 +48,7 @@ struct Tally {
 void compare(const std::vector<AsymmetricSite>& sites, const Bounds& b, Tally& t) {
   const Elvd ref = elliptical_line_voronoi(sites, b);
   const Elvd cert = elliptical_line_voronoi(sites, b, certified());
-  const Elvd seeds = elliptical_line_voronoi(sites, b, seeds_only());
+  const Elvd seeds = elliptical_line_voronoi(sites, b, seeds_only_options());
   CHECK(cert.complete);
   CHECK(cert.edges.empty());
   CHECK(cert.bisector_polylines.empty());

@@ -15,18 +15,10 @@
 #include "tacit/core/point_voronoi.hpp"
 
 using namespace tacit;
+using tacit::test::has_point;
+using tacit::test::seeds_only_options;
 
 namespace {
-
-ElvdOptions seeds_only() {
-  ElvdOptions o;
-  o.trace_bisectors = false;
-  return o;
-}
-
-bool has_point(const std::vector<Vec2>& pts, Vec2 q, double tol) {
-  return std::any_of(pts.begin(), pts.end(), [&](Vec2 p) { return distance(p, q) <= tol; });
-}
 
 /// Shrinks the sites towards the origin: a dense cluster (about 4 sites per m^2 at n = 100).
 std::vector<AsymmetricSite> clustered(std::vector<AsymmetricSite> s, double scale) {
@@ -67,7 +59,7 @@ TEST_CASE("elvd seeds: f = 0 without tracing equals the point Voronoi diagram up
       for (auto& p : pts) p = p * 0.3;  // dense cluster
     }
     const PointVoronoi pv = point_voronoi(pts, field);
-    const Elvd e = elliptical_line_voronoi(test::as_point_sites(pts), field, seeds_only());
+    const Elvd e = elliptical_line_voronoi(test::as_point_sites(pts), field, seeds_only_options());
     CHECK(e.complete);
     // Nodes closer than merge_distance (1e-4 m) are one ELVD node (dense clusters have a few);
     // otherwise the node lists are equal.
@@ -112,7 +104,7 @@ TEST_CASE("elvd seeds: asymmetric sites - every seed node is a traced node and m
     const bool dense = seed % 4 == 3;
     if (dense) sites = clustered(sites, 0.4);
     const Elvd ref = elliptical_line_voronoi(sites, field);
-    const Elvd fast = elliptical_line_voronoi(sites, field, seeds_only());
+    const Elvd fast = elliptical_line_voronoi(sites, field, seeds_only_options());
     CHECK(fast.complete);
     // The traced reference gives up on one of these scenes (seed 455, dense, f up to 2.5 m: an
     // arc it cannot follow; the same before the seeds were made faster); it is then no reference.

@@ -11,6 +11,7 @@
 
 using namespace tacit;
 using Catch::Matchers::WithinAbs;
+using tacit::test::has_point;
 using Pair = std::array<std::size_t, 2>;
 
 namespace {
@@ -23,10 +24,6 @@ bool on_boundary(Vec2 p, const Bounds& b, double tol = 1e-9) {
   const bool on = std::abs(p.x - b.xmin) <= tol || std::abs(p.x - b.xmax) <= tol ||
                   std::abs(p.y - b.ymin) <= tol || std::abs(p.y - b.ymax) <= tol;
   return inside && on;
-}
-
-bool has_point(const std::vector<Vec2>& pts, Vec2 q, double tol = 1e-9) {
-  return std::any_of(pts.begin(), pts.end(), [&](Vec2 p) { return distance(p, q) <= tol; });
 }
 
 /// Brute force O(n^4): circumcentres of all triples that no site is strictly nearer to.
