@@ -10,7 +10,13 @@ function(tacit_add_test name)
   target_link_libraries(${name} PRIVATE tacit_catch_main ${T_LIBS} tacit_warnings)
   # "-w NoTests": a CTest entry whose name matches no test case fails instead of passing empty.
   # (Test case names must not contain ',' ';' '[' or start with '-': Catch's test-spec syntax.)
-  if(T_LABELS)
+  if("multiprocess" IN_LIST T_LABELS)
+    # Whole teams of real-time processes (tacitd, the live simulator): one such test at a time
+    # (others may run beside it), so that two teams never share the 2 cores of a CI machine and
+    # miss their agreement bounds for want of CPU.
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
+      PROPERTIES LABELS "${T_LABELS}" RESOURCE_LOCK tacit_team_processes)
+  elseif(T_LABELS)
     catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
       PROPERTIES LABELS "${T_LABELS}")
   else()
