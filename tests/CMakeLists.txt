@@ -11,11 +11,11 @@ function(tacit_add_test name)
   # "-w NoTests": a CTest entry whose name matches no test case fails instead of passing empty.
   # (Test case names must not contain ',' ';' '[' or start with '-': Catch's test-spec syntax.)
   if("multiprocess" IN_LIST T_LABELS)
-    # Whole teams of real-time processes (tacitd, the live simulator): one such test at a time
-    # (others may run beside it), so that two teams never share the 2 cores of a CI machine and
-    # miss their agreement bounds for want of CPU.
+    # Whole teams of real-time processes (tacitd, the live simulator) run alone: beside other
+    # tests on a 2-core machine the kill -9 case's last-10-s agreement fell to 0.57-0.77 (alone:
+    # 0.89-0.92), also with a resource lock that only kept two teams apart.
     catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
-      PROPERTIES LABELS "${T_LABELS}" RESOURCE_LOCK tacit_team_processes)
+      PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)
   elseif(T_LABELS)
     catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
       PROPERTIES LABELS "${T_LABELS}")
