@@ -1,1 +1,1 @@
-tacit_add_test(test_team_agent SOURCES test_team_agent.cpp LIBS tacit_core_agent)
+tacit_add_test(test_team_agent SOURCES test_team_agent.cpp LIBS tacit_core_agent tacit_core_codec)

@@ -2,6 +2,7 @@
 #include <map>
 #include <set>
 
+#include "tacit/core/codec.hpp"
 #include "tacit/core/team_agent.hpp"
 
 using namespace tacit;
@@ -55,7 +56,10 @@ struct RunResult {
   double agreement = 0.0;  ///< fraction of ticks in the second half where all agents agreed
 };
 
-RunResult run_world(std::vector<TeamAgent>& team, double seconds, Vec2 ball, bool walk) {
+/// `through_codec`: every event reaches the teammates, and its sender's on_event_sent(), as the
+/// codec delivers it (quantize_event), like in the daemon and the simulator.
+RunResult run_world(std::vector<TeamAgent>& team, double seconds, Vec2 ball, bool walk,
+                    bool through_codec = false) {
   TestWorld world(ball);
   int agreed = 0, counted = 0;
   const double dt = 1.0 / 30.0;
@@ -66,8 +70,10 @@ RunResult run_world(std::vector<TeamAgent>& team, double seconds, Vec2 ball, boo
     for (std::size_t i = 0; i < team.size(); ++i) {
       out[i] = team[i].tick(t, world.frame_for(i, t), GameState::playing, 0);
       if (out[i].event_to_send) {
-        team[i].on_event_sent(*out[i].event_to_send, true, t);
-        sent.push_back(*out[i].event_to_send);
+        const TeamEvent e =
+            through_codec ? quantize_event(*out[i].event_to_send) : *out[i].event_to_send;
+        team[i].on_event_sent(e, true, t);
+        sent.push_back(e);
       }
     }
     if (walk)
@@ -116,6 +122,32 @@ TEST_CASE("with consistent inputs (perfect / tacit) the walking team agrees and 
     for (const AgentOutput& o : r.last) held.insert(o.role);
     CHECK(held.size() == static_cast<std::size_t>(kTeam));
     CHECK(r.last[0].role == 0);  // player 1 is the goalie
+  }
+}
+
+TEST_CASE("tacit: agents that heard the same decoded events merge the same DWM bit for bit") {
+  // Each robot stands in its own DWM as its teammates model it: the decoded event (millimetres,
+  // 10 ms stamps), weighted by the confidence they give it. Then all 7 compute one assignment on
+  // every tick, not only most of them.
+  auto team = make_team(CoordinationMode::tacit);
+  const RunResult r = run_world(team, 30.0, {1.0, 0.5}, true, true);
+  CHECK(r.agreement == 1.0);
+  const DistributedWorldModel& w0 = team[0].world();
+  for (std::size_t i = 1; i < team.size(); ++i) {
+    INFO("robot " << i + 1);
+    const DistributedWorldModel& w = team[i].world();
+    CHECK(w.ball.valid == w0.ball.valid);
+    CHECK(w.ball.position == w0.ball.position);
+    CHECK(w.ball.confidence == w0.ball.confidence);
+    REQUIRE(w.team.size() == w0.team.size());
+    for (std::size_t k = 0; k < w.team.size(); ++k) {
+      CHECK(w.team[k].robot == w0.team[k].robot);
+      CHECK(w.team[k].pose.position == w0.team[k].pose.position);
+      CHECK(w.team[k].active == w0.team[k].active);
+    }
+    REQUIRE(w.obstacles.size() == w0.obstacles.size());
+    for (std::size_t k = 0; k < w.obstacles.size(); ++k)
+      CHECK(w.obstacles[k].position == w0.obstacles[k].position);
   }
 }
 

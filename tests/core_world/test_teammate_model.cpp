@@ -158,7 +158,7 @@ TEST_CASE("delta: stale / foreign and invalid events are ignored / future stamps
   bad_conf.ball_confidence = 2.0;
   CHECK_FALSE(is_applicable_event(bad_conf, 6));
   CHECK(m.state.pose.position == Vec2{1.0, 1.0});
-  // An event stamped in the future (clock offset) is applied as "now".
+  // An event stamped far in the future (a broken clock) is applied as "now".
   const TeamEvent future = event_at(6, 9.0, {3.0, 0.0}, 0.0, {3.0, 0.0});
   m = update_teammate_model(m, &future, 6.5, {}, p, &st);
   CHECK(st == TeammateUpdate::event_applied);
@@ -169,6 +169,37 @@ TEST_CASE("delta: stale / foreign and invalid events are ignored / future stamps
   TeammateModelParams bad;
   bad.confidence_half_life = 0.0;
   CHECK_THROWS_AS(update_teammate_model(m, nullptr, 7.0, {}, bad), std::invalid_argument);
+}
+
+TEST_CASE("delta: receivers whose clocks lag or lead the sender hold the same model") {
+  const TeammateModelParams p;
+  TeamEvent e = event_at(6, 5.0, {1.0, 1.0}, 0.3, {3.0, -1.0});
+  e.ball_valid = true;
+  e.ball_position = {0.5, 0.0};
+  e.ball_velocity = {1.0, 0.5};
+  e.ball_confidence = 0.8;
+  // The sender's self as seen (applied at its own now = the stamp), a receiver 20 ms behind and
+  // one 30 ms ahead: the prediction starts at the stamp for all three.
+  const TeammateModel base = make_teammate_model(6);
+  TeammateModel sender = update_teammate_model(base, &e, 5.0, {}, p);
+  TeammateModel behind = update_teammate_model(base, &e, 4.98, {}, p);
+  TeammateModel ahead = update_teammate_model(base, &e, 5.03, {}, p);
+  CHECK(behind.time == 5.0);
+  for (double t : {5.1, 5.9, 7.25}) {
+    sender = update_teammate_model(sender, nullptr, t, {}, p);
+    behind = update_teammate_model(behind, nullptr, t, {}, p);
+    ahead = update_teammate_model(ahead, nullptr, t, {}, p);
+    CHECK(behind.state.pose.position.x == Approx(sender.state.pose.position.x).margin(1e-12));
+    CHECK(behind.state.pose.position.y == Approx(sender.state.pose.position.y).margin(1e-12));
+    CHECK(behind.state.pose.heading == Approx(sender.state.pose.heading).margin(1e-12));
+    CHECK(ahead.state.pose.position.x == Approx(sender.state.pose.position.x).margin(1e-12));
+    CHECK(behind.ball.position.x == Approx(sender.ball.position.x).margin(1e-12));
+    CHECK(ahead.ball.position.y == Approx(sender.ball.position.y).margin(1e-12));
+    CHECK(behind.confidence == Approx(sender.confidence).epsilon(1e-12));
+  }
+  TeammateModelParams bad;
+  bad.max_stamp_lead = -1.0;
+  CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
 }
 
 TEST_CASE("self as seen: delta on own sent events / drift against the local model") {

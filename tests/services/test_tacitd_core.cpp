@@ -75,6 +75,17 @@ TEST_CASE("two daemon cores hear each other's events and report roles") {
   CHECK(r2.link.used() == 60);
   CHECK(r1.core.status(1.0).budget_used == 59);
   CHECK(r1.core.status(1.0).events_sent == 30);
+  // Consistent inputs: robot 1's model of itself is, bit for bit, robot 2's model of robot 1 —
+  // both built from the decoded event (millimetres, 10 ms stamps), not from robot 1's own values.
+  const tacit::TeammateModel& mine = r1.core.agent().self_as_seen();
+  const tacit::TeammateModel& theirs = r2.core.agent().teammates()[0];
+  REQUIRE(theirs.robot == 1);
+  CHECK(mine.last_event == theirs.last_event);
+  CHECK(mine.time == theirs.time);
+  CHECK(mine.state.pose.position == theirs.state.pose.position);
+  CHECK(mine.state.pose.heading == theirs.state.pose.heading);
+  CHECK(mine.state.walk_target == theirs.state.walk_target);
+  CHECK(mine.state.pose_confidence == theirs.state.pose_confidence);
 }
 
 TEST_CASE("garbage and foreign-team and forged packets are counted and not applied") {
@@ -111,4 +122,71 @@ TEST_CASE("garbage and foreign-team and forged packets are counted and not appli
   CHECK(c.decode_rejects.at("unexpected_sender") == 1);
   CHECK(c.events_decoded == 1);
   CHECK(c.heard_from == std::set<int>{2});
+}
+
+namespace {
+
+/// Perception that arrives on some ticks only: a fallen robot's frame, then nothing new.
+struct SparseSource final : tacit::PerceptionSource {
+  std::optional<tacit::PerceptionFrame> next;
+  std::optional<tacit::PerceptionFrame> latest(double now) override {
+    std::optional<tacit::PerceptionFrame> f = std::move(next);
+    next.reset();
+    if (f) f->time = now;
+    return f;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the body state holds between perception frames and the status reports it") {
+  tacit::ManualClock clock;
+  tacit::InprocBus bus;
+  const tacit::DaemonConfig c = robot_config(1);
+  tacit::ShapedLink link(c, tacit::TransportContext{&clock, &bus});
+  SparseSource source;
+  CollectSink sink;
+  tacit::DaemonCore core(tacit::to_agent_config(c), c.effective_seed(), link.channel(), link,
+                         source, sink);
+  Robot mate(robot_config(2), bus, clock);  // so that discovery does not hold robot 1's events
+  auto step = [&](double t) {
+    core.step(t);
+    mate.core.step(t);
+  };
+  auto frame = [&c](bool fallen, bool penalized) {
+    tacit::PerceptionFrame f;
+    f.external_pose = tacit::ExternalPose{c.initial_pose, 1.0};
+    f.fallen = fallen;
+    f.penalized = penalized;
+    return f;
+  };
+  for (int i = 0; i < 5; ++i) {
+    source.next = frame(false, false);
+    step(0.1 * i);
+  }
+  CHECK(core.status(0.4).body == tacit::BodyState::active);
+  CHECK(core.role() != tacit::kNoRole);
+
+  source.next = frame(true, false);
+  step(0.5);
+  // Ticks without a new frame: still fallen (no flicker back to "up"), so no role.
+  for (int i = 6; i < 14; ++i) {
+    step(0.1 * i);
+    CHECK(core.agent().local_model().self.fallen);
+    CHECK(core.status(0.1 * i).body == tacit::BodyState::fallen);
+    CHECK(core.role() == tacit::kNoRole);
+  }
+  source.next = frame(true, true);
+  step(1.4);
+  step(1.5);
+  CHECK(core.status(1.5).body == tacit::BodyState::penalized);
+  CHECK(tacit::to_string(core.status(1.5).body) == "penalized");
+
+  source.next = frame(false, false);  // up and playing again
+  step(1.6);
+  step(1.7);
+  step(1.8);
+  CHECK(core.status(1.8).body == tacit::BodyState::active);
+  CHECK_FALSE(core.agent().local_model().self.fallen);
+  CHECK(core.role() != tacit::kNoRole);
 }

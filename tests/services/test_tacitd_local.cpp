@@ -119,6 +119,7 @@ TEST_CASE("role and status go out on the local topics with the team view and its
   DaemonStatus s;
   s.robot = 2;
   s.role = 1;
+  s.body = BodyState::penalized;
   s.events_sent = 9;
   s.budget_used = 20;
   s.budget_remaining = 1180;
@@ -137,6 +138,8 @@ TEST_CASE("role and status go out on the local topics with the team view and its
   CHECK(roles[0].mode == "event-elvd-and-m");  // cut to 16 characters
   const local::RobotStatus& st = statuses[0];
   CHECK(st.team == 4);
+  CHECK(st.body == 2);
+  CHECK(local::body_name(st.body) == "penalized");
   CHECK(st.packets_sent == 9);
   CHECK(st.team_packets_used == 20);
   CHECK(st.budget_remaining == 1180);

@@ -194,7 +194,13 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
   const TeammateModel& as_seen = self_as_seen_.predict(now, self_hint);
   if (traits_.consistent_inputs) {
     LocalModel shared = as_local_model(as_seen, config_.robot, now);
-    dwm_ = merge_world_model(shared, teammates_, config_.params.merge);
+    // ... and with the weight they give it (its model confidence, which decays with the age of
+    // its last event), not local_model_confidence: otherwise this robot alone would weigh its
+    // ball and obstacles differently and, near a tie, compute another assignment.
+    MergeParams merge = config_.params.merge;
+    merge.local_model_confidence =
+        std::isfinite(as_seen.confidence) ? std::clamp(as_seen.confidence, 0.0, 1.0) : 0.0;
+    dwm_ = merge_world_model(shared, teammates_, merge);
   } else {
     dwm_ = merge_world_model(lm, teammates_, config_.params.merge);
   }

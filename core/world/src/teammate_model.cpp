@@ -25,6 +25,7 @@ void TeammateModelParams::validate() const {
   require_unit(obstacle_drop_below, o, "obstacle_drop_below");
   require_positive(confidence_half_life, o, "confidence_half_life");
   require_positive(inactive_timeout, o, "inactive_timeout");
+  require_non_negative(max_stamp_lead, o, "max_stamp_lead");
 }
 
 TeammateModel make_teammate_model(RobotId robot) {
@@ -148,8 +149,9 @@ void apply_event(TeammateModel& m, const TeamEvent& e, double now, const Teammat
     ob.last_seen = e.stamp;
     m.obstacles.push_back(ob);
   }
-  // Start the prediction at the stamp; an event from the "future" (clock offset) counts as now.
-  m.time = std::min(e.stamp, now);
+  // Start the prediction at the stamp, also slightly ahead of our clock (the stamp is the same
+  // for every receiver, their clocks are not); an event from far in the future counts as now.
+  m.time = e.stamp <= now + p.max_stamp_lead ? e.stamp : now;
 }
 
 }  // namespace

@@ -191,14 +191,18 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
       const std::optional<TeamEvent>& ev = decisions[i]->event_to_send;
       if (!ev) continue;
       bool accepted = false;
+      TeamEvent as_sent = *ev;  // what the teammates decode (the codec's resolution)
       try {
         const std::vector<std::uint8_t> payload = encode_event(*ev);
+        DecodeResult decoded = decode_event(payload);
+        if (!decoded) throw CodecError("own payload does not decode");
+        as_sent = std::move(decoded.event);
         accepted = channels[i]->publish(payload) == TransportStatus::ok;
       } catch (const CodecError&) {
         ++result.encode_failures;
       }
       if (!accepted) ++result.packets_refused;
-      agents[i]->on_event_sent(*ev, accepted, now);
+      agents[i]->on_event_sent(as_sent, accepted, now);
     }
 
     // 5. Record.

@@ -56,6 +56,8 @@ void DaemonCore::receive() {
                    last_now_ - last_event_heard_);
     }
     last_event_heard_ = last_now_;
+    spdlog::debug("t={:.3f} heard robot {}'s event stamped {:.2f}, reasons {:#06x}, role {}",
+                  last_now_, r.event.sender, r.event.stamp, r.event.reasons, r.event.role);
     agent_.on_event(r.event);
   }
 }
@@ -82,14 +84,24 @@ void DaemonCore::send(const TeamEvent& event, double now) {
     agent_.on_event_sent(event, false, now);
     return;
   }
+  // What the teammates will decode: the agent models itself from this, not from `event`.
+  const DecodeResult as_sent = decode_event(payload);
+  if (!as_sent) {  // encode_event guarantees the round trip: a codec bug, not bad input
+    ++counters_.encode_errors;
+    spdlog::error("event not sent, its own payload does not decode: {}", to_string(as_sent.status));
+    agent_.on_event_sent(event, false, now);
+    return;
+  }
   const TransportStatus s = channel_.publish(payload);
   if (s == TransportStatus::ok) {
     ++counters_.events_published;
+    spdlog::debug("t={:.3f} sent an event stamped {:.2f}, reasons {:#06x}, role {}", now,
+                  as_sent.event.stamp, as_sent.event.reasons, as_sent.event.role);
   } else {
     ++counters_.publish_refused[to_string(s)];
     spdlog::debug("event not sent: {}", to_string(s));
   }
-  agent_.on_event_sent(event, s == TransportStatus::ok, now);
+  agent_.on_event_sent(as_sent.event, s == TransportStatus::ok, now);
 }
 
 AgentOutput DaemonCore::step(double now, GameState game_state,
@@ -106,7 +118,17 @@ AgentOutput DaemonCore::step(double now, GameState game_state,
     spdlog::info("t={:.2f} asking the team for its state after a radio silence", now);
   }
   std::optional<PerceptionFrame> frame = source_.latest(now);
-  if (!frame) frame.emplace();
+  if (frame) {
+    fallen_ = frame->fallen;
+    penalized_ = frame->penalized;
+  } else {
+    // No new perception this tick: no observations, but the body is as last reported. (An
+    // empty frame saying "not fallen" would make Ψ flicker between fallen and up whenever the
+    // perception rate and the tick rate beat, and every flicker is a reason to send an event.)
+    frame.emplace();
+    frame->fallen = fallen_;
+    frame->penalized = penalized_;
+  }
   frame->time = now;
   const std::uint64_t used = budget_.used();
   int team_used = static_cast<int>(
@@ -126,6 +148,7 @@ DaemonStatus DaemonCore::status(double now) const {
   s.match_time = now;
   s.robot = agent_.config().robot;
   s.role = role_;
+  s.body = penalized_ ? BodyState::penalized : fallen_ ? BodyState::fallen : BodyState::active;
   s.target = target_;
   s.budget_used = budget_.used();
   s.budget_remaining = budget_.remaining();

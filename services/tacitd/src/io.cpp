@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "tacit/core/roles.hpp"
+#include "tacit/transport/local_types.hpp"
 
 namespace tacit {
 
@@ -16,6 +17,10 @@ std::optional<PerceptionFrame> StaticPoseSource::latest(double now) {
   frame.time = now;
   frame.external_pose = ExternalPose{pose_, confidence_};
   return frame;
+}
+
+std::string_view to_string(BodyState b) {
+  return local::body_name(static_cast<std::uint8_t>(b));
 }
 
 std::string role_name(RoleId role) {
@@ -35,9 +40,9 @@ void LogRoleSink::publish_role(const RoleReport& report) {
 }
 
 void LogRoleSink::publish_status(const DaemonStatus& s) {
-  spdlog::debug("t={:.2f} role {} budget used {} left {} sent {} received {} peers {}",
-                s.match_time, role_name(s.role), s.budget_used, s.budget_remaining, s.events_sent,
-                s.events_received, s.matched_peers);
+  spdlog::debug("t={:.2f} role {} ({}) budget used {} left {} sent {} received {} peers {}",
+                s.match_time, role_name(s.role), to_string(s.body), s.budget_used,
+                s.budget_remaining, s.events_sent, s.events_received, s.matched_peers);
 }
 
 }  // namespace tacit

@@ -151,6 +151,7 @@ local::RobotStatus to_robot_status(const DaemonStatus& s, std::uint16_t team,
   o.stamp_ns = wall_ns();
   o.match_time = s.match_time;
   o.role = static_cast<std::int8_t>(s.role);
+  o.body = static_cast<std::uint8_t>(s.body);
   o.target_x = static_cast<float>(s.target.x);
   o.target_y = static_cast<float>(s.target.y);
   auto u32 = [](std::uint64_t v) {

@@ -8,6 +8,7 @@
 // TransportStatus::payload_too_large.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace tacit::local {
@@ -101,6 +102,7 @@ struct RobotStatus {
   std::int64_t stamp_ns = 0;
   double match_time = 0.0;
   std::int8_t role = -1;
+  std::uint8_t body = 0;  ///< 0 active, 1 fallen, 2 penalized: why a robot may hold no role
   float target_x = 0.0F;
   float target_y = 0.0F;
   std::uint32_t packets_sent = 0;         ///< by this robot
@@ -114,6 +116,20 @@ struct RobotStatus {
   std::vector<CauseCount> rejects;        ///< by cause, <= kMaxCauses, only non-zero ones
   std::string backend;                    ///< transport backend name, <= kMaxNameLength
 };
+
+/// RobotStatus::body by name: "active", "fallen", "penalized", or "unknown" for other values.
+inline std::string_view body_name(std::uint8_t body) {
+  switch (body) {
+    case 0:
+      return "active";
+    case 1:
+      return "fallen";
+    case 2:
+      return "penalized";
+    default:
+      return "unknown";
+  }
+}
 
 /// FNV-1a over (robot, role) pairs in the order given: tools compare digests to see agreement.
 inline std::uint32_t assignment_digest(const std::vector<TeamMemberRole>& team) {

@@ -119,6 +119,10 @@ class TeamAgent {
   void perceive(const PerceptionFrame& frame);
 
   /// Outcome of publishing AgentOutput::event_to_send: accepted = the network took it.
+  /// `event` is the event as the teammates decode it — decode_event() of the payload sent, or
+  /// quantize_event() — not the one tick() returned: this robot's "self as seen" must be built
+  /// from exactly what its teammates hold (the codec rounds positions to millimetres and the stamp
+  /// to 10 ms), or near a tie of the utilities the sender alone computes another assignment.
   void on_event_sent(const TeamEvent& event, bool accepted, double now);
 
   /// The robot may have missed teammates' events (e.g. its radio was silent for seconds): its

@@ -46,6 +46,11 @@ struct TeammateModelParams {
   double obstacle_drop_below = 0.05;
   double confidence_half_life = 10.0;  ///< s, model confidence
   double inactive_timeout = 30.0;      ///< s
+  /// s: an event stamped up to this far ahead of the receiver's clock (the robots' match clocks
+  /// differ by milliseconds) starts its prediction at its stamp, so that every receiver, and the
+  /// sender's self as seen, hold the same model whatever their clock offsets. Further ahead (a
+  /// broken clock) it counts as stamped now, so that it cannot freeze the model as "fresh".
+  double max_stamp_lead = 0.5;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };

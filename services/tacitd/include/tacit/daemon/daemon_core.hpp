@@ -102,6 +102,8 @@ class DaemonCore {
   std::size_t max_payload_;
   SequenceFilter duplicates_;  ///< per-sender duplicate / replay window on the sequence
   RoleId role_ = kNoRole;
+  bool fallen_ = false;     ///< as the last perception frame reported
+  bool penalized_ = false;  ///< as the last perception frame reported
   double last_now_ = 0.0;
   std::uint64_t resumed_sends_ = 0;
   double first_tick_ = -1.0;

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -74,10 +75,18 @@ struct TeammateStatus {
   double age = -1.0;  ///< s since its last decoded event, −1 never heard
 };
 
+/// The robot's body as its last perception frame reported it: a fallen or penalised robot
+/// holds no role, and the status says why.
+enum class BodyState : std::uint8_t { active = 0, fallen = 1, penalized = 2 };
+
+/// "active", "fallen" or "penalized".
+std::string_view to_string(BodyState b);
+
 struct DaemonStatus {
   double match_time = 0.0;
   RobotId robot = 0;
   RoleId role = kNoRole;
+  BodyState body = BodyState::active;
   Vec2 target;
   std::uint64_t budget_used = 0;       ///< team packets as this robot knows it
   std::uint64_t budget_remaining = 0;  ///< of the team budget
