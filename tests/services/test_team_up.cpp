@@ -65,9 +65,20 @@ TEST_CASE("team-up with mixed vendors: Cyclone and Fast DDS daemons agree") {
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
 }
 
+// The run goes on 16 s after the restart so that "the last 10 s" measure the team after the
+// rejoin (asserted on its own: within 3 s), not the rejoin again. The radio delays like the SPL
+// profile and keeps the SPL budget but loses nothing: what is tested is the fault. (With the SPL
+// loss at 1 packet/s, a robot that missed a teammate's event disagrees until that teammate's
+// next one, about 4 s later: the tail then varied from 0.68 to 0.99 with seed and timing. The loss
+// sweep measures that; docs/results.md.)
 TEST_CASE("kill -9 of one daemon: the others go on, the restarted one agrees within 3 s") {
-  const auto j = team_up({"--robots", "4", "--transport", "cyclonedds", "--duration", "22",
-                          "--domain", "64", "--fault", "kill:3@7", "--fault", "restart:3@12"});
+  tacit::test::ScratchDir dir;
+  const std::string profile = (dir.path() / "lossless.yaml").string();
+  std::ofstream(profile) << "budget:\n  enabled: true\n  packets: 1200\nloss:\n  model: none\n"
+                            "delay:\n  constant_ms: 5\n  jitter_ms: 3\n  distribution: normal\n";
+  const auto j =
+      team_up({"--robots", "4", "--transport", "cyclonedds", "--duration", "28", "--domain", "64",
+               "--shaper", profile, "--fault", "kill:3@7", "--fault", "restart:3@12"});
   INFO(j.dump(2));
   CHECK(j["exit_code"] == 0);
   CHECK(j["within_budget"] == true);
@@ -142,7 +153,8 @@ TEST_CASE("tacit status shows every daemon of a running team with its role") {
   for (const auto& r : j["robots"]) {
     CHECK(r["team"] == 1);
     CHECK(r["backend"] == "fastdds");
-    CHECK(r["role"] != "none");
+    // A robot the simulator let fall holds no role for a few seconds, and says so.
+    CHECK((r["role"] != "none" || r["body"] != "active"));
     CHECK(r["budget_remaining"].get<int>() <= 12);
   }
   const tacit::test::RunResult table =

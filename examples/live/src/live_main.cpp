@@ -132,6 +132,12 @@ int main(int argc, char** argv) {
   nlohmann::json outages = nlohmann::json::array();
   std::vector<double> gone_at(n, -1.0);
   double first_agreement = -1.0;
+  // Where the team disagreed: each episode's start, length and every live robot's view at its
+  // start (the first kMaxEpisodes), so that a low agreement can be traced to its cause.
+  constexpr std::size_t kMaxEpisodes = 64;
+  nlohmann::json disagreements = nlohmann::json::array();
+  bool agreed_before = false;
+  double episode_start = -1.0;
   double agree_tail = 0.0, tail_time = 0.0;
   const double tail_from = std::max(0.0, duration * speed - 10.0);
   double last_time = 0.0;
@@ -172,6 +178,23 @@ int main(int argc, char** argv) {
       was_alive[i] = alive;
     }
     if (!reference) all_agree = false;
+    if (!all_agree && agreed_before && disagreements.size() < kMaxEpisodes) {
+      nlohmann::json views;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!board.alive(static_cast<int>(i) + 1, s, role_timeout)) continue;
+        std::string view;
+        for (const auto& [robot, r] : v.decisions[i]->team_roles)
+          view += (view.empty() ? "" : " ") + std::to_string(robot) + ":" + role_key(r);
+        views[std::to_string(i + 1)] = view;
+      }
+      disagreements.push_back({{"at", now}, {"views", views}});
+      episode_start = now;
+    }
+    if (all_agree && !agreed_before && episode_start >= 0 && !disagreements.empty() &&
+        !disagreements.back().contains("lasted_s")) {
+      disagreements.back()["lasted_s"] = now - episode_start;
+    }
+    agreed_before = all_agree;
     for (std::size_t i = 0; i < n; ++i) {
       if (back_at[i] >= 0 && all_agree) {
         rejoins.push_back({{"robot", static_cast<int>(i) + 1},
@@ -240,6 +263,7 @@ int main(int argc, char** argv) {
                          {"goals_against", result.goals_against},
                          {"per_robot", per_robot},
                          {"rejoins", rejoins},
+                         {"disagreements", disagreements},
                          {"outages", outages}};
   if (!out_path.empty()) {
     std::ofstream out(out_path, std::ios::trunc);

@@ -56,6 +56,7 @@ nlohmann::ordered_json status_json(const std::map<int, local::RobotStatus>& late
     robots.push_back({{"team", s.team},
                       {"robot", s.robot},
                       {"role", role_name(s.role)},
+                      {"body", std::string(local::body_name(s.body))},
                       {"target", {s.target_x, s.target_y}},
                       {"match_time", s.match_time},
                       {"packets_sent", s.packets_sent},
@@ -78,7 +79,7 @@ nlohmann::ordered_json status_json(const std::map<int, local::RobotStatus>& late
 std::string status_table(const nlohmann::ordered_json& status) {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-4s %-5s %-10s %-14s %5s %9s %6s %9s %-6s %-10s\n", "team",
+  std::snprintf(line, sizeof line, "%-4s %-5s %-16s %-14s %5s %9s %6s %9s %-6s %-10s\n", "team",
                 "robot", "role", "target", "sent", "team used", "left", "heard age", "agrees",
                 "backend");
   o << line;
@@ -92,9 +93,12 @@ std::string status_table(const nlohmann::ordered_json& status) {
     char target[32];
     std::snprintf(target, sizeof target, "(%.2f, %.2f)", r["target"][0].get<double>(),
                   r["target"][1].get<double>());
-    std::snprintf(line, sizeof line, "%-4d %-5d %-10s %-14s %5u %9u %6u %9s %-6s %-10s\n",
-                  r["team"].get<int>(), r["robot"].get<int>(), r["role"].get<std::string>().c_str(),
-                  target, r["packets_sent"].get<unsigned>(), r["team_packets_used"].get<unsigned>(),
+    // A robot without a role says why when its body is the reason: "none/fallen".
+    std::string role = r["role"].get<std::string>();
+    if (r["body"] != "active") role += "/" + r["body"].get<std::string>();
+    std::snprintf(line, sizeof line, "%-4d %-5d %-16s %-14s %5u %9u %6u %9s %-6s %-10s\n",
+                  r["team"].get<int>(), r["robot"].get<int>(), role.c_str(), target,
+                  r["packets_sent"].get<unsigned>(), r["team_packets_used"].get<unsigned>(),
                   r["budget_remaining"].get<unsigned>(), heard.c_str(),
                   r["agrees"].get<bool>() ? "yes" : "NO", r["backend"].get<std::string>().c_str());
     o << line;

@@ -244,7 +244,7 @@ int run_team_up(const TeamUpOptions& o) {
     c << "team: 1\nrobot: " << r << "\nteam_size: " << o.robots
       << "\ntransport: " << robot_transport(o, r) << "\ndomain: " << o.domain
       << "\ninterface: 127.0.0.1\nshaper_profile: shaper.yaml\nmode: " << o.mode
-      << "\ntick_rate: 30\nlog_level: info\nmatch_duration: " << o.duration
+      << "\ntick_rate: 30\nlog_level: " << o.log_level << "\nmatch_duration: " << o.duration
       << "\nteam_budget: " << budget << "\nperception: dds\nseed: " << (o.seed * 100 + r)
       << "\nstate_file: state-" << r << ".json\n";
   }

@@ -73,6 +73,7 @@ inline local::RobotStatus full_status(std::uint16_t robot, std::uint32_t k) {
   s.stamp_ns = 3'000'000'000'000LL + k;
   s.match_time = 301.5 + k;
   s.role = 2;
+  s.body = static_cast<std::uint8_t>(1 + k % 2);
   s.target_x = 0.75F;
   s.target_y = -0.5F - static_cast<float>(k);
   s.packets_sent = 42 + k;
@@ -140,8 +141,8 @@ inline bool same(const local::RobotStatus& a, const local::RobotStatus& b) {
     if (a.rejects[i].cause != b.rejects[i].cause || a.rejects[i].count != b.rejects[i].count)
       return false;
   return a.robot == b.robot && a.team == b.team && a.stamp_ns == b.stamp_ns &&
-         a.match_time == b.match_time && a.role == b.role && a.target_x == b.target_x &&
-         a.target_y == b.target_y && a.packets_sent == b.packets_sent &&
+         a.match_time == b.match_time && a.role == b.role && a.body == b.body &&
+         a.target_x == b.target_x && a.target_y == b.target_y && a.packets_sent == b.packets_sent &&
          a.team_packets_used == b.team_packets_used && a.budget_remaining == b.budget_remaining &&
          a.assignment_digest == b.assignment_digest && a.packets_rejected == b.packets_rejected &&
          a.perception_rejected == b.perception_rejected && a.events_applied == b.events_applied &&

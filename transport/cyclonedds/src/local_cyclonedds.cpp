@@ -108,6 +108,7 @@ struct StatusWire {
     s.stamp_ns = r.stamp_ns;
     s.match_time = r.match_time;
     s.role = r.role;
+    s.body = r.body;
     s.target_x = r.target_x;
     s.target_y = r.target_y;
     s.packets_sent = r.packets_sent;
@@ -188,6 +189,7 @@ local::RobotStatus from_wire(const tacit_wire_local_RobotStatus& s) {
   r.stamp_ns = s.stamp_ns;
   r.match_time = s.match_time;
   r.role = s.role;
+  r.body = s.body;
   r.target_x = s.target_x;
   r.target_y = s.target_y;
   r.packets_sent = s.packets_sent;

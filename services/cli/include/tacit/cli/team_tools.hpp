@@ -52,6 +52,7 @@ struct TeamUpOptions {
   std::uint64_t seed = 1;
   std::string bin_dir;   ///< where tacitd and tacit-sim-live are; empty: next to this program
   std::string keep_dir;  ///< keep configs, logs and results here; empty: a temp dir, removed
+  std::string log_level = "info";  ///< of every daemon (debug: every event sent and heard)
   bool json = false;
   std::vector<Fault> faults;
 };
