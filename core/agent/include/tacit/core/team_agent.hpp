@@ -56,6 +56,10 @@ struct AgentParams {
   double min_site_confidence = 0.2;
   /// Trace ELVD bisectors (for pictures; the nodes do not depend on it).
   bool trace_bisectors = false;
+  /// Untraced ELVD: complete the seeds' nodes with the parity certificate (ElvdOptions::
+  /// certify_nodes). The seeds alone miss 5-25 % of the nodes on dense scenes; certified, about 1
+  /// in 1000, at 1.1-1.5x the seeds' cost for up to 20 opponents (docs/geometry.md).
+  bool certify_elvd_nodes = true;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
