@@ -11,9 +11,10 @@ function(tacit_add_test name)
   # "-w NoTests": a CTest entry whose name matches no test case fails instead of passing empty.
   # (Test case names must not contain ',' ';' '[' or start with '-': Catch's test-spec syntax.)
   if("multiprocess" IN_LIST T_LABELS)
-    # Whole teams of real-time processes (tacitd, the live simulator) run alone: beside other
-    # tests on a 2-core machine the kill -9 case's last-10-s agreement fell to 0.57-0.77 (alone:
-    # 0.89-0.92), also with a resource lock that only kept two teams apart.
+    # Whole teams of real-time processes (tacitd, the live simulator) run alone, so that their
+    # timing bounds (rejoin within 3 s, daemons stopping within 2 s) do not depend on what else
+    # runs. (The kill -9 case's low agreement once blamed on that was a consistent-input bug,
+    # fixed in 44a68ce: docs/reliability.md, "Faults".)
     catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
       PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)
   elseif(T_LABELS)
