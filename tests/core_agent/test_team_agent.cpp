@@ -151,6 +151,50 @@ TEST_CASE("tacit: agents that heard the same decoded events merge the same DWM b
   }
 }
 
+TEST_CASE("tacit places its role on its fresh private DWM / perfect on the shared one") {
+  // Robot 1 (the goalie) told the team the ball was at b1, then sees it at b2 and sends nothing
+  // more (every send refused). The shared DWM still has b1; in tacit the goalie still walks to
+  // the goalie target of b2, in perfect to that of b1.
+  const Vec2 b1{1.0, 2.0}, b2{1.0, -2.0};
+  std::map<CoordinationMode, Vec2> target;
+  for (CoordinationMode mode : {CoordinationMode::tacit, CoordinationMode::perfect}) {
+    AgentConfig c;
+    c.robot = 1;
+    c.team_size = kTeam;
+    c.mode = mode;
+    c.initial_pose = start_pose(1);
+    TeamAgent agent(c, 7);
+    TestWorld world(b1);
+    AgentOutput out = agent.tick(0.0, world.frame_for(0, 0.0), GameState::playing, 0);
+    REQUIRE(out.event_to_send);
+    agent.on_event_sent(quantize_event(*out.event_to_send), true, 0.0);
+    world.ball = b2;
+    for (int k = 1; k <= 60; ++k) {
+      const double t = k / 30.0;
+      out = agent.tick(t, world.frame_for(0, t), GameState::playing, 0);
+      if (out.event_to_send) agent.on_event_sent(*out.event_to_send, false, t);
+    }
+    INFO("mode " << to_string(mode));
+    CHECK(out.role == 0);                                           // goalie
+    CHECK(distance(agent.world().ball.position, b1) < 0.05);        // the shared ball: old
+    CHECK(distance(agent.local_model().ball.position, b2) < 0.05);  // the private one: fresh
+    const TeamAssignment& a = agent.assignment();
+    const CoordinationParams& cp = c.params.coordination;
+    const Vec2 own_ball = agent.local_model().ball.position;
+    const Vec2 expected =
+        mode == CoordinationMode::tacit
+            ? clamp_to_field(role_target(Role::goalie, own_ball, a.context, cp.field, cp.tasks),
+                             cp.field, cp.tasks.field_margin)
+            : a.tasks[0].target;
+    CHECK(out.target.x == Approx(expected.x).margin(1e-9));
+    CHECK(out.target.y == Approx(expected.y).margin(1e-9));
+    target[mode] = out.target;
+  }
+  // The goalie target turns toward the ball: to the side of b2 in tacit, of b1 in perfect.
+  CHECK(target[CoordinationMode::tacit].y < 0.0);
+  CHECK(target[CoordinationMode::perfect].y > 0.0);
+}
+
 TEST_CASE("the striker is the field player nearest to the ball") {
   auto team = make_team(CoordinationMode::tacit);
   const Vec2 ball{-0.5, 2.0};

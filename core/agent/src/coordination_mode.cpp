@@ -49,6 +49,7 @@ ModeTraits traits_of(CoordinationMode mode) {
     case CoordinationMode::tacit:
       t.generator = PositionGenerator::elvd;
       t.consistent_inputs = true;
+      t.local_targets = true;
       break;
   }
   return t;

@@ -160,6 +160,28 @@ void TeamAgent::update_position_generator(const DistributedWorldModel& dwm) {
   }
 }
 
+Vec2 TeamAgent::local_target(const LocalModel& lm, const AgentAssignment& mine) const {
+  if (mine.task < 0 || static_cast<std::size_t>(mine.task) >= assignment_.tasks.size())
+    return mine.target;
+  const Task& shared = assignment_.tasks[static_cast<std::size_t>(mine.task)];
+  const CoordinationParams& cp = config_.params.coordination;
+  try {
+    const DistributedWorldModel private_dwm =
+        merge_world_model(lm, teammates_, config_.params.merge);
+    const std::vector<Task> tasks = make_tasks(
+        private_dwm, assignment_.context, cp.profiles.of(assignment_.context), cp.field, cp.tasks);
+    for (const Task& t : tasks) {
+      if (t.name != shared.name) continue;
+      // The shared refinement (toward V's nearest node), carried over as an offset.
+      return clamp_to_field(t.target + (mine.target - shared.target), cp.field,
+                            cp.tasks.field_margin);
+    }
+  } catch (const std::invalid_argument&) {
+    // e.g. no finite ball in the private DWM: keep the shared target
+  }
+  return mine.target;
+}
+
 AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState game_state,
                             int team_packets_used) {
   // Ψ
@@ -225,7 +247,7 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
   if (have_assignment_) {
     if (const AgentAssignment* mine = assignment_.find(config_.robot); mine && mine->role) {
       role_ = to_role_id(mine->role);
-      target_ = mine->target;
+      target_ = traits_.local_targets ? local_target(lm, *mine) : mine->target;
     }
     for (const AgentAssignment& a : assignment_.agents)
       out.team_roles.emplace_back(a.robot, to_role_id(a.role));

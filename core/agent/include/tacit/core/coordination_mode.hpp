@@ -23,13 +23,18 @@ enum class PositionGenerator : int { none = 0, point_voronoi = 1, elvd = 2 };
 
 /// What a mode switches on.
 struct ModeTraits {
-  bool fixed_rate = false;          ///< FixedRatePolicy instead of EventPolicy
-  bool every_tick = false;          ///< send every tick, no budget (perfect)
+  bool fixed_rate = false;  ///< FixedRatePolicy instead of EventPolicy
+  bool every_tick = false;  ///< send every tick, no budget (perfect)
   PositionGenerator generator = PositionGenerator::none;
-  Method method = Method::greedy;   ///< Φ
+  Method method = Method::greedy;  ///< Φ
   /// Coordinate on the inputs every teammate has: own state as teammates model it (self-as-seen)
   /// instead of the private LM, and persistence from the roles reported in events.
   bool consistent_inputs = false;
+  /// With consistent inputs: Φ on the shared inputs decides the role (so every robot computes
+  /// the same assignment), but the robot walks to its task's target computed on its private
+  /// DWM (its fresh LM merged with the teammates' models): the shared state is as old as the
+  /// last events, and a defender placed by a seconds-old ball stands in the wrong place.
+  bool local_targets = false;
 };
 
 /// "fixed", "event", "event-vd", "event-elvd", "perfect", "tacit".

@@ -20,8 +20,11 @@
 //    reported), not toward the target this robot computes for it;
 //  - persistence from the roles reported in events.
 // Robots that heard the same events then compute bit-identical DWMs and the same assignment.
-// Its own behaviour (where to walk, the ball it plays) still uses its LM; the event policy keeps
-// the shared model within thresholds of the LM.
+// Its own behaviour (how it walks, the ball it plays) still uses its LM; the event policy keeps
+// the shared model within thresholds of the LM. Where it walks: in mode perfect the target of
+// its task in the shared DWM; in mode tacit (ModeTraits::local_targets) the target of the same
+// task computed on its private DWM (LM merged with the teammate models), moved by the same
+// refinement offset toward V's node — the role is shared, the place is fresh.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -156,6 +159,8 @@ class TeamAgent {
  private:
   TeammatePrediction hint_for(RobotId robot) const;
   void update_position_generator(const DistributedWorldModel& dwm);
+  /// local_targets: the target of `mine`'s task on the private DWM (see the file comment).
+  Vec2 local_target(const LocalModel& lm, const AgentAssignment& mine) const;
   TeamEvent make_event(double now, GameState game_state, std::uint16_t reasons) const;
 
   AgentConfig config_;
