@@ -4,9 +4,14 @@
 // which thread runs which robot does not matter, because step i touches only robot i's state
 // (its perception model, agent, command and head target) and reads the world, which does not
 // change during the step — so results are bit-identical to the sequential loop.
-// Waiting spins briefly and then blocks (std::atomic wait / notify), so an idle pool costs
-// nothing while the world steps. An exception in a step is rethrown by run() (the first one).
+// Waiting spins for up to kSpinMicroseconds and then blocks (std::atomic wait / notify). The
+// spin covers the serial part of a tick (radio, events, record, world step: a few µs), so in a
+// running match no thread sleeps and wakes through the kernel between ticks (a futex wake costs
+// 5–50 µs on a VM, more than a whole non-cognition tick of one robot); an idle pool (after the
+// match, or while the caller does something long) blocks and costs nothing. An exception in a
+// step is rethrown by run() (the first one).
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -40,10 +45,10 @@ class TickPool {
     generation_.fetch_add(1, std::memory_order_acq_rel);
     generation_.notify_all();
     work();
-    int spins = 0;
+    Spinner spin;
     for (int r = remaining_.load(std::memory_order_acquire); r != 0;
          r = remaining_.load(std::memory_order_acquire)) {
-      if (++spins < 2000) continue;
+      if (spin()) continue;
       remaining_.wait(r, std::memory_order_acquire);
     }
     if (error_) {
@@ -54,6 +59,30 @@ class TickPool {
   }
 
  private:
+  static constexpr int kSpinMicroseconds = 200;
+
+  /// spin() is true while the caller should keep spinning: for kSpinMicroseconds from the
+  /// first call. A pause hint between calls; every 64 calls the clock is read and the thread
+  /// yields, so on an oversubscribed machine a spinning thread gives its core to one that has
+  /// work (without the yield, 2 agent threads under a load of 4 ran 3.4x slower than 1).
+  class Spinner {
+   public:
+    bool operator()() {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+      if ((++calls_ & 63u) != 0) return true;
+      std::this_thread::yield();
+      const auto now = std::chrono::steady_clock::now();
+      if (calls_ == 64) start_ = now;
+      return now - start_ < std::chrono::microseconds(kSpinMicroseconds);
+    }
+
+   private:
+    std::uint32_t calls_ = 0;
+    std::chrono::steady_clock::time_point start_;
+  };
+
   void work() {
     for (;;) {
       const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
@@ -70,10 +99,10 @@ class TickPool {
   void loop() {
     std::uint64_t seen = 0;
     for (;;) {
-      int spins = 0;
+      Spinner spin;
       std::uint64_t g = generation_.load(std::memory_order_acquire);
       while (g == seen) {
-        if (++spins < 2000) {
+        if (spin()) {
           g = generation_.load(std::memory_order_acquire);
           continue;
         }
