@@ -1,10 +1,12 @@
 #include "sim_cli.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
 #include <set>
+#include <thread>
 
 #include "tacit/netem/profile.hpp"
 #include "tacit/soccer/parallel.hpp"
@@ -37,9 +39,20 @@ MatchConfig base_config(const CommonOptions& c, const std::string& mode, std::ui
     m.shaper = std::make_shared<const ShaperProfile>(load_shaper_profile(c.shaper_path));
   }
   m.unlimited_budget = mode_has_unlimited_budget(mode);
-  m.agent_threads = c.agent_threads;
+  m.agent_threads = c.agent_threads > 0 ? c.agent_threads : 1;  // 0: set by the command
   m.validate();
   return m;
+}
+
+/// CommonOptions::agent_threads = 0: the cores left to each of the matches running at once.
+void set_agent_threads(std::vector<MatchConfig>& configs, int requested, int jobs) {
+  int threads = requested;
+  if (threads <= 0) {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int running = std::max(1, std::min(jobs, static_cast<int>(configs.size())));
+    threads = std::clamp(cores / running, 1, kMaxPlayers);
+  }
+  for (MatchConfig& c : configs) c.agent_threads = threads;
 }
 
 std::string fmt(double v, int decimals = 2) {
@@ -73,9 +86,10 @@ int run_match_command(const MatchCommandOptions& o) {
     }
     std::filesystem::create_directories(o.out_dir);
     if (!o.trace_dir.empty()) std::filesystem::create_directories(o.trace_dir);
+    set_agent_threads(configs, o.common.agent_threads, o.jobs);
     std::cerr << "tacit-sim: " << configs.size() << " matches (" << o.modes.size() << " modes x "
               << o.matches << "), " << o.common.minutes << " min, budget " << o.common.budget
-              << ", jobs " << o.jobs << "\n";
+              << ", jobs " << o.jobs << ", agent threads " << configs.front().agent_threads << "\n";
     const std::vector<MatchResult> results = run_matches(
         configs, team_agent_factory(), o.jobs,
         [](std::size_t done, std::size_t total, const MatchResult& r) {
@@ -158,6 +172,7 @@ int run_sweep_command(const SweepCommandOptions& o) {
         }
       }
     }
+    set_agent_threads(configs, o.common.agent_threads, o.jobs);
     std::filesystem::create_directories(o.out_dir);
     std::cerr << "tacit-sim sweep: " << configs.size() << " matches (" << levels.size()
               << " loss levels x " << o.modes.size() << " modes x " << o.matches << "), "

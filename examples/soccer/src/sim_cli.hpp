@@ -13,7 +13,9 @@ struct CommonOptions {
   int opponents = 7;
   double tick_hz = 30.0;
   std::string shaper_path;  ///< YAML shaper profile; empty: SPL defaults (clean channel)
-  int agent_threads = 1;    ///< threads per match for the robots' steps (same results)
+  /// Threads per match for the robots' steps (same results). 0: the cores left per running
+  /// match, hardware_concurrency / min(jobs, matches), in 1..7 (one match on 2 cores: 2).
+  int agent_threads = 0;
 };
 
 struct MatchCommandOptions {

@@ -25,8 +25,9 @@ int main(int argc, char** argv) {
     cmd->add_option("--shaper", c.shaper_path, "YAML shaper profile (default: clean SPL channel)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--agent-threads", c.agent_threads,
-                    "threads per match for the robots (results identical; default 1)")
-        ->check(CLI::Range(1, 7));
+                    "threads per match for the robots (results identical); 0 (default): the "
+                    "cores left per running match")
+        ->check(CLI::Range(0, 7));
   };
 
   MatchCommandOptions match;
