@@ -98,6 +98,34 @@ TEST_CASE("f: the outlier ball is rejected (largest consistent group)") {
   std::vector<TeammateModel> none = {teammate(2, {1, 1}, 0.0)};
   none[0].ball = ball({1.0, 1.0}, 0.9);  // model confidence 0: weight 0
   CHECK_FALSE(merge_world_model(lm2, none).ball.valid);
+  CHECK_FALSE(merge_world_ball(lm2, none).valid);
+}
+
+TEST_CASE("f: merge_world_ball is the ball of merge_world_model bit for bit / same refusals") {
+  LocalModel lm = local(4, {-3, 0});
+  lm.ball = ball({1.0, 1.0}, 0.9, {0.3, -0.1}, 0.02);
+  std::vector<TeammateModel> tms = {teammate(2, {-2, 2}, 0.7), teammate(6, {-2, -2}, 0.4),
+                                    teammate(1, {0, 1}, 0.9)};
+  tms[0].ball = ball({1.2, 0.9}, 0.8, {0.1, 0.0}, 0.03);
+  tms[1].ball = ball({4.0, -2.0}, 0.95);
+  tms[2].ball = ball({0.8, 1.1}, 0.6, {0.0, 0.2}, 0.05);
+  tms[2].ball.last_seen = 7.5;
+  for (int order = 0; order < 2; ++order) {
+    if (order == 1) std::swap(tms[0], tms[2]);
+    const BallBelief full = merge_world_model(lm, tms).ball;
+    const BallBelief only = merge_world_ball(lm, tms);
+    REQUIRE(only.valid == full.valid);
+    CHECK(same_bits(only.position, full.position));
+    CHECK(same_bits(only.velocity, full.velocity));
+    CHECK(same_bits(only.confidence, full.confidence));
+    CHECK(same_bits(only.position_variance, full.position_variance));
+    CHECK(same_bits(only.last_seen, full.last_seen));
+  }
+  std::vector<TeammateModel> dup = {teammate(2, {1, 1}, 1.0), teammate(2, {2, 2}, 1.0)};
+  CHECK_THROWS_AS(merge_world_ball(lm, dup), std::invalid_argument);
+  LocalModel no_id = lm;
+  no_id.self.robot = 0;
+  CHECK_THROWS_AS(merge_world_ball(no_id, {}), std::invalid_argument);
 }
 
 TEST_CASE("f: confidence-weighted ball average / exact on a hand case") {

@@ -166,8 +166,10 @@ Vec2 TeamAgent::local_target(const LocalModel& lm, const AgentAssignment& mine) 
   const Task& shared = assignment_.tasks[static_cast<std::size_t>(mine.task)];
   const CoordinationParams& cp = config_.params.coordination;
   try {
-    const DistributedWorldModel private_dwm =
-        merge_world_model(lm, teammates_, config_.params.merge);
+    // The task targets depend on the ball alone (make_tasks): the ball of f on the private
+    // inputs is all of the private DWM that is needed.
+    DistributedWorldModel private_dwm;
+    private_dwm.ball = merge_world_ball(lm, teammates_, config_.params.merge);
     const std::vector<Task> tasks = make_tasks(
         private_dwm, assignment_.context, cp.profiles.of(assignment_.context), cp.field, cp.tasks);
     for (const Task& t : tasks) {

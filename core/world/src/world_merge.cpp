@@ -130,44 +130,74 @@ std::vector<ObstacleBelief> merge_obstacles(std::span<const WeightedObstacle> ob
   return out;
 }
 
-DistributedWorldModel merge_world_model(const LocalModel& lm,
-                                        std::span<const TeammateModel> teammates,
-                                        const MergeParams& params) {
+namespace {
+
+/// The checked contributions of f (the LM and every TLM with its model confidence), in robot-id
+/// order; throws std::invalid_argument as merge_world_model documents.
+std::vector<Contribution> sorted_contributions(const LocalModel& lm,
+                                               std::span<const TeammateModel> teammates,
+                                               const MergeParams& params, const char* who) {
   params.validate();
   const RobotId self = lm.self.robot;
-  if (self < 1) throw std::invalid_argument("merge_world_model: lm.self.robot must be >= 1");
-
-  DistributedWorldModel dwm;
-  dwm.time = lm.time;
+  if (self < 1) throw std::invalid_argument(std::string(who) + ": lm.self.robot must be >= 1");
   std::vector<Contribution> contributions;
+  contributions.reserve(teammates.size() + 1);
   contributions.push_back({self, params.local_model_confidence, &lm.ball, &lm.obstacles});
-  dwm.team.push_back(lm.self);
   for (const TeammateModel& tm : teammates) {
     if (tm.robot < 1) {
-      throw std::invalid_argument("merge_world_model: teammate robot id must be >= 1, got " +
+      throw std::invalid_argument(std::string(who) + ": teammate robot id must be >= 1, got " +
                                   std::to_string(tm.robot));
     }
     if (tm.state.robot != 0 && tm.state.robot != tm.robot) {
-      throw std::invalid_argument("merge_world_model: teammate model " + std::to_string(tm.robot) +
-                                  " holds the state of robot " + std::to_string(tm.state.robot));
+      throw std::invalid_argument(std::string(who) + ": teammate model " +
+                                  std::to_string(tm.robot) + " holds the state of robot " +
+                                  std::to_string(tm.state.robot));
     }
     const double conf = std::isfinite(tm.confidence) ? std::clamp(tm.confidence, 0.0, 1.0) : 0.0;
     contributions.push_back({tm.robot, conf, &tm.ball, &tm.obstacles});
+  }
+  std::stable_sort(contributions.begin(), contributions.end(),
+                   [](const Contribution& a, const Contribution& b) { return a.robot < b.robot; });
+  for (std::size_t i = 1; i < contributions.size(); ++i) {
+    if (contributions[i].robot == contributions[i - 1].robot) {
+      throw std::invalid_argument(std::string(who) + ": robot id " +
+                                  std::to_string(contributions[i].robot) + " appears twice");
+    }
+  }
+  return contributions;
+}
+
+}  // namespace
+
+BallBelief merge_world_ball(const LocalModel& lm, std::span<const TeammateModel> teammates,
+                            const MergeParams& params) {
+  const std::vector<Contribution> contributions =
+      sorted_contributions(lm, teammates, params, "merge_world_ball");
+  std::vector<WeightedBall> balls;
+  balls.reserve(contributions.size());
+  for (const Contribution& c : contributions)
+    balls.push_back({*c.ball, c.ball->confidence * c.weight});
+  return merge_balls(balls, params);
+}
+
+DistributedWorldModel merge_world_model(const LocalModel& lm,
+                                        std::span<const TeammateModel> teammates,
+                                        const MergeParams& params) {
+  const std::vector<Contribution> contributions =
+      sorted_contributions(lm, teammates, params, "merge_world_model");
+  const RobotId self = lm.self.robot;
+
+  DistributedWorldModel dwm;
+  dwm.time = lm.time;
+  dwm.team.push_back(lm.self);
+  for (const TeammateModel& tm : teammates) {
     AgentState s = tm.state;
     s.robot = tm.robot;
     if (tm.last_event == kNever) s.active = false;  // never heard of: not on the team sheet
     dwm.team.push_back(s);
   }
-  std::stable_sort(contributions.begin(), contributions.end(),
-                   [](const Contribution& a, const Contribution& b) { return a.robot < b.robot; });
   std::stable_sort(dwm.team.begin(), dwm.team.end(),
                    [](const AgentState& a, const AgentState& b) { return a.robot < b.robot; });
-  for (std::size_t i = 1; i < contributions.size(); ++i) {
-    if (contributions[i].robot == contributions[i - 1].robot) {
-      throw std::invalid_argument("merge_world_model: robot id " +
-                                  std::to_string(contributions[i].robot) + " appears twice");
-    }
-  }
 
   // Poses that explain obstacles as team members.
   std::vector<Vec2> team_poses;

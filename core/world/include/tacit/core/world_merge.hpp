@@ -52,6 +52,12 @@ DistributedWorldModel merge_world_model(const LocalModel& lm,
                                         std::span<const TeammateModel> teammates,
                                         const MergeParams& params = {});
 
+/// The ball of f alone: merge_world_model(lm, teammates, params).ball, without the team and the
+/// obstacles (for a robot that needs only the merged ball). Same preconditions and exceptions
+/// (the messages name merge_world_ball).
+BallBelief merge_world_ball(const LocalModel& lm, std::span<const TeammateModel> teammates,
+                            const MergeParams& params = {});
+
 /// One weighted ball belief, as merge_world_model() sees it (exposed for tests and tools).
 struct WeightedBall {
   BallBelief ball;
