@@ -109,6 +109,27 @@ TEST_CASE("no role and empty traces") {
   REQUIRE(m.overlap_total_s_per_min == 0.0);  // two robots without a role do not overlap
 }
 
+TEST_CASE("nearest is striker: the fraction of playing time the nearest field player is striker") {
+  RoleTrace t(3);
+  const std::array<RoleId, 9> a = same(G, S, D1);
+  // 2 s: robot 2 nearest and striker; 1 s: robot 3 nearest but defender; 1 s: nobody nearest
+  // (not counted); 5 s not playing (not counted).
+  t.add_tick(2.0, true, std::array<RoleId, 3>{G, S, D1}, ALL, ALL, a, 2);
+  t.add_tick(1.0, true, std::array<RoleId, 3>{G, S, D1}, ALL, ALL, a, 3);
+  t.add_tick(1.0, true, std::array<RoleId, 3>{G, S, D1}, ALL, ALL, a, 0);
+  t.add_tick(5.0, false, std::array<RoleId, 3>{G, D1, S}, ALL, ALL, a, 3);
+  const RoleMetrics m = compute_role_metrics(t);
+  CHECK(m.nearest_seconds == 3.0);
+  CHECK(m.nearest_striker_seconds == 2.0);
+  CHECK(m.nearest_is_striker == Approx(2.0 / 3.0));
+  CHECK(t.nearest_to_ball(1) == 3);
+  CHECK(compute_role_metrics(RoleTrace(2)).nearest_is_striker == 0.0);  // nothing: 0
+  REQUIRE_THROWS_AS(t.add_tick(1.0, true, std::array<RoleId, 3>{G, S, D1}, ALL, ALL, a, 4),
+                    std::invalid_argument);
+  REQUIRE_THROWS_AS(t.add_tick(1.0, true, std::array<RoleId, 3>{G, S, D1}, ALL, ALL, a, -1),
+                    std::invalid_argument);
+}
+
 TEST_CASE("bad trace input is refused") {
   REQUIRE_THROWS_AS(RoleTrace(0), std::invalid_argument);
   REQUIRE_THROWS_AS(RoleTrace(8), std::invalid_argument);

@@ -21,6 +21,7 @@ MatchResult fake_result(double striker, double jolly, std::uint64_t packets, int
   r.roles.overlap_s_per_min[static_cast<std::size_t>(Role::jolly)] = jolly;
   r.roles.overlap_total_s_per_min = striker + jolly;
   r.roles.agreement = agreement;
+  r.roles.nearest_is_striker = agreement / 2.0;
   r.packets_sent = packets;
   r.goals_for = gf;
   r.goals_against = ga;
@@ -66,6 +67,7 @@ TEST_CASE("summaries aggregate the matches of a mode") {
   REQUIRE(s[0].packets_mean == Approx(1150.0));
   REQUIRE(s[0].packets_max == 1200);
   REQUIRE(s[0].agreement == Approx(0.8));
+  REQUIRE(s[0].nearest_is_striker == Approx(0.4));
   REQUIRE(s[0].goals_for == Approx(1.0));
   REQUIRE(s[0].goals_against == Approx(1.0 / 3.0));
   REQUIRE_THROWS_AS(summarize("none", std::vector<MatchResult>{}), std::invalid_argument);
@@ -82,9 +84,9 @@ TEST_CASE("results.json has exactly the documented schema and parses back") {
   REQUIRE(modes.size() == 2);
   for (const char* name : {"event", "event-elvd"}) {
     const nlohmann::json& m = modes.at(name);
-    REQUIRE(m.size() == 7);
+    REQUIRE(m.size() == 8);
     for (const char* key : {"matches", "roles", "overlap_total_s_per_min", "packets_per_team",
-                            "agreement", "goals_for", "goals_against"}) {
+                            "agreement", "nearest_is_striker", "goals_for", "goals_against"}) {
       REQUIRE(m.contains(key));
     }
     REQUIRE(m.at("packets_per_team").size() == 2);

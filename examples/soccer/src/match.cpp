@@ -17,6 +17,9 @@
 namespace tacit::soccer {
 namespace {
 
+/// Player 1 keeps goal (SPL rule; CoordinationParams::goalie_robot, world.cpp's kick-off pose).
+constexpr int kGoalieNumber = 1;
+
 TimeNs to_ns(double seconds) {
   return static_cast<TimeNs>(std::llround(seconds * 1e9));
 }
@@ -206,6 +209,16 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     }
 
     // 5. Record.
+    int nearest = 0;  // the active field player truly nearest to the ball (the goalie excluded)
+    double nearest_d2 = 0.0;
+    for (std::size_t i = 0; i < un; ++i) {
+      const int number = static_cast<int>(i) + 1;
+      const RobotBody& body = world.robot(Side::own, number);
+      if (number == kGoalieNumber || !body.on_field() || body.status == BodyStatus::fallen)
+        continue;
+      const double d2 = (body.pose.position - world.ball().position).squared_norm();
+      if (nearest == 0 || d2 < nearest_d2) nearest = number, nearest_d2 = d2;
+    }
     for (std::size_t i = 0; i < un; ++i) {
       const RobotBody& body = world.robot(Side::own, static_cast<int>(i) + 1);
       const RoleId role = decisions[i]->role;
@@ -221,7 +234,7 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     }
     roles.add_tick(dt, state == GameState::playing, std::span(tick_roles.data(), un),
                    std::span<const bool>(on_field.data(), un),
-                   std::span<const bool>(active.data(), un), assignments);
+                   std::span<const bool>(active.data(), un), assignments, nearest);
     if (trace && tick_index % static_cast<std::size_t>(config.trace_every) == 0) {
       const Vec2 ball = world.ball().position;
       for (std::size_t i = 0; i < un; ++i) {

@@ -23,13 +23,17 @@ void RoleTrace::reserve(std::size_t ticks) {
   on_field_.reserve(ticks * n);
   active_.reserve(ticks * n);
   assignments_.reserve(ticks * n * n);
+  nearest_.reserve(ticks);
 }
 
 void RoleTrace::add_tick(double dt, bool playing, std::span<const RoleId> roles,
                          std::span<const bool> on_field, std::span<const bool> active,
-                         std::span<const RoleId> assignments) {
+                         std::span<const RoleId> assignments, int nearest_to_ball) {
   const std::size_t n = static_cast<std::size_t>(n_);
   if (!std::isfinite(dt) || dt <= 0.0) throw std::invalid_argument("RoleTrace: dt must be > 0");
+  if (nearest_to_ball < 0 || nearest_to_ball > n_) {
+    throw std::invalid_argument("RoleTrace::add_tick: nearest_to_ball must be in 0..team size");
+  }
   if (roles.size() != n || on_field.size() != n || active.size() != n ||
       assignments.size() != n * n) {
     throw std::invalid_argument("RoleTrace::add_tick: spans must have the team size (n, n*n)");
@@ -49,6 +53,12 @@ void RoleTrace::add_tick(double dt, bool playing, std::span<const RoleId> roles,
     active_.push_back(active[i] && on_field[i] ? 1 : 0);
   }
   for (RoleId r : assignments) assignments_.push_back(static_cast<std::int8_t>(r));
+  nearest_.push_back(static_cast<std::int8_t>(nearest_to_ball));
+}
+
+int RoleTrace::nearest_to_ball(std::size_t tick) const {
+  if (tick >= dt_.size()) throw std::out_of_range("RoleTrace: tick out of range");
+  return nearest_[tick];
 }
 
 std::size_t RoleTrace::at(std::size_t tick, int robot) const {
@@ -104,7 +114,12 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
       }
     }
     if (agree) m.agreement_seconds += dt;
+    if (const int near = trace.nearest_to_ball(t); near != 0) {
+      m.nearest_seconds += dt;
+      if (trace.role(t, near) == to_role_id(Role::striker)) m.nearest_striker_seconds += dt;
+    }
   }
+  if (m.nearest_seconds > 0.0) m.nearest_is_striker = m.nearest_striker_seconds / m.nearest_seconds;
   if (m.playing_seconds > 0.0) {
     const double minutes = m.playing_seconds / 60.0;
     for (std::size_t k = 0; k < kRoleCount; ++k) {

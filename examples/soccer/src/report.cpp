@@ -50,17 +50,19 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   }
   for (std::size_t i = 0; i < results.size(); ++i) v[i] = results[i].roles.overlap_total_s_per_min;
   s.overlap_total = mean_ci95(v);
-  double packets = 0.0, agreement = 0.0, gf = 0.0, ga = 0.0;
+  double packets = 0.0, agreement = 0.0, nearest = 0.0, gf = 0.0, ga = 0.0;
   for (const MatchResult& r : results) {
     packets += static_cast<double>(r.packets_sent);
     s.packets_max = std::max(s.packets_max, r.packets_sent);
     agreement += r.roles.agreement;
+    nearest += r.roles.nearest_is_striker;
     gf += r.goals_for;
     ga += r.goals_against;
   }
   const double k = static_cast<double>(results.size());
   s.packets_mean = packets / k;
   s.agreement = agreement / k;
+  s.nearest_is_striker = nearest / k;
   s.goals_for = gf / k;
   s.goals_against = ga / k;
   return s;
@@ -94,6 +96,7 @@ nlohmann::ordered_json results_json(const nlohmann::json& config,
     mode["overlap_total_s_per_min"] = s.overlap_total.mean;
     mode["packets_per_team"] = packets;
     mode["agreement"] = s.agreement;
+    mode["nearest_is_striker"] = s.nearest_is_striker;
     mode["goals_for"] = s.goals_for;
     mode["goals_against"] = s.goals_against;
     m[s.mode] = mode;
@@ -140,6 +143,7 @@ std::string results_markdown(std::span<const ModeSummary> modes, const std::stri
     return fixed(s.packets_mean, 1) + " / " + std::to_string(s.packets_max);
   });
   row("agreement", [](const ModeSummary& s) { return fixed(s.agreement, 3); });
+  row("nearest is striker", [](const ModeSummary& s) { return fixed(s.nearest_is_striker, 3); });
   row("goals for / against (per match)", [](const ModeSummary& s) {
     return fixed(s.goals_for, 2) + " / " + fixed(s.goals_against, 2);
   });

@@ -10,6 +10,11 @@
 // Agreement: fraction of playing time during which every *active* agent (on the field and not
 // fallen) computed the same assignment for the whole team (AgentOutput::team_roles). Fewer than
 // two active agents count as agreement.
+// Nearest is striker: fraction of the playing time with a known nearest field player (the
+// active robot, goalie excluded, truly nearest to the ball; the simulator knows the truth)
+// during which that robot held the striker role itself. It measures whether the team's one
+// striker is the right one, which overlap does not: a team that always agrees on the wrong
+// robot has no overlap and a low value here. 0 when no tick had a nearest player.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -31,10 +36,12 @@ class RoleTrace {
   /// `roles[i]` is robot i+1's own role; `on_field[i]` false while penalised; `active[i]` false
   /// while penalised or fallen; `assignments` holds team_size rows of team_size roles: row i is
   /// what robot i+1 computed for robots 1..n. Every span must have the team size (rows: n*n),
-  /// else std::invalid_argument.
+  /// else std::invalid_argument. `nearest_to_ball` is the robot (1..n) truly nearest to the
+  /// ball among the active field players, 0 if none or unknown (std::invalid_argument outside
+  /// 0..n).
   void add_tick(double dt, bool playing, std::span<const RoleId> roles,
                 std::span<const bool> on_field, std::span<const bool> active,
-                std::span<const RoleId> assignments);
+                std::span<const RoleId> assignments, int nearest_to_ball = 0);
 
   int team_size() const { return n_; }
   std::size_t ticks() const { return dt_.size(); }
@@ -45,6 +52,8 @@ class RoleTrace {
   bool active(std::size_t tick, int robot) const;
   /// What `robot` computed for `of` at `tick` (robots 1..n).
   RoleId assigned(std::size_t tick, int robot, int of) const;
+  /// The nearest field player recorded at `tick` (0: none).
+  int nearest_to_ball(std::size_t tick) const;
   void reserve(std::size_t ticks);
 
  private:
@@ -56,6 +65,7 @@ class RoleTrace {
   std::vector<std::uint8_t> on_field_;
   std::vector<std::uint8_t> active_;
   std::vector<std::int8_t> assignments_;
+  std::vector<std::int8_t> nearest_;
 };
 
 struct RoleMetrics {
@@ -64,7 +74,10 @@ struct RoleMetrics {
   std::array<double, kRoleCount> overlap_s_per_min{};  ///< 0 when nothing was played
   double overlap_total_s_per_min = 0.0;
   double agreement_seconds = 0.0;
-  double agreement = 0.0;  ///< agreement_seconds / playing_seconds; 1 when nothing was played
+  double agreement = 0.0;        ///< agreement_seconds / playing_seconds; 1 when nothing was played
+  double nearest_seconds = 0.0;  ///< playing time with a nearest field player
+  double nearest_striker_seconds = 0.0;  ///< ... during which it held the striker role
+  double nearest_is_striker = 0.0;       ///< their ratio; 0 when nearest_seconds is 0
 };
 
 /// Computes the metrics defined in the file comment. Never fails.

@@ -6,10 +6,12 @@
 //                            "roles": {"<role>": {"overlap_s_per_min": mean, "ci95": half}},
 //                            "overlap_total_s_per_min": x,
 //                            "packets_per_team": {"mean": m, "max": M},
-//                            "agreement": f, "goals_for": g, "goals_against": a}}}
+//                            "agreement": f, "nearest_is_striker": s,
+//                            "goals_for": g, "goals_against": a}}}
 //    role keys are tacit::to_string(Role) (striker, defender1, jolly, defender2, libero,
 //    supporter, goalie); means are over the K matches; goals_for / goals_against are means per
-//    match; agreement is the mean of the per-match agreement fractions.
+//    match; agreement and nearest_is_striker are the means of the per-match fractions
+//    (metrics.hpp).
 //    ci95 is the half-width of the 95 % confidence interval of the mean with Student's t:
 //    t(0.975, K-1) * s / sqrt(K), s the sample standard deviation; 0 for K = 1.
 //  - results.md: one row per role, one column per mode ("mean ± ci95"), then the totals.
@@ -45,8 +47,9 @@ struct ModeSummary {
   double packets_mean = 0.0;
   std::uint64_t packets_max = 0;
   double agreement = 0.0;
-  double goals_for = 0.0;      ///< mean per match
-  double goals_against = 0.0;  ///< mean per match
+  double nearest_is_striker = 0.0;  ///< mean of the per-match fractions (metrics.hpp)
+  double goals_for = 0.0;           ///< mean per match
+  double goals_against = 0.0;       ///< mean per match
 };
 
 /// Aggregates the matches of one mode. Throws std::invalid_argument if `results` is empty.
