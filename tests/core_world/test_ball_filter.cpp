@@ -51,7 +51,7 @@ namespace {
 // Simulates a robot at `observer` seeing a ball that rolls from p0 with v0, 30 Hz, noise like the
 // filter's own model. Returns the filter after `frames` frames.
 BallFilter track_rolling_ball(const Pose2& observer, Vec2 p0, Vec2 v0, int frames, Rng& rng,
-                              Vec2* truth_p, Vec2* truth_v) {
+                              Vec2* truth_p, Vec2* truth_v, int* asymmetric = nullptr) {
   BallFilter f;
   const auto& prm = f.params();
   for (int k = 0; k < frames; ++k) {
@@ -62,6 +62,7 @@ BallFilter track_rolling_ball(const Pose2& observer, Vec2 p0, Vec2 v0, int frame
     const double sigma = prm.measurement_stddev_base + prm.measurement_stddev_per_metre * d;
     const Vec2 noisy_rel{rng.normal(rel.x, sigma), rng.normal(rel.y, sigma)};
     f.update(observer.to_field(noisy_rel), d, t);
+    if (asymmetric && !(f.covariance() == f.covariance().transpose())) ++*asymmetric;
     *truth_p = truth.position;
     *truth_v = truth.velocity;
   }
@@ -74,7 +75,10 @@ TEST_CASE("BallFilter: converges on a noisy rolling ball") {
   Rng rng(123);
   const Pose2 observer{{-2.0, -1.0}, 0.3};
   Vec2 tp, tv;
-  BallFilter f = track_rolling_ball(observer, {0.0, 0.0}, {1.5, 0.5}, 90, rng, &tp, &tv);
+  int asymmetric = 0;  // frames whose covariance is not exactly symmetric
+  BallFilter f =
+      track_rolling_ball(observer, {0.0, 0.0}, {1.5, 0.5}, 90, rng, &tp, &tv, &asymmetric);
+  CHECK(asymmetric == 0);  // P <- (P + P^T) / 2 without Eigen's aliasing
   const BallBelief b = f.belief();
   REQUIRE(b.valid);
   CHECK(distance(b.position, tp) < 0.15);

@@ -33,11 +33,15 @@ TEST_CASE("ObstacleTracker: a moving opponent gets its heading from motion and k
   Vec2 truth{1.0, -1.0};
   double t = 0.0;
   // 4 s walking +y at 0.3 m/s.
+  int asymmetric = 0;  // frames whose track covariance is not exactly symmetric
   for (int k = 0; k < 120; ++k, t += 1.0 / 30) {
     truth = Vec2{1.0, -1.0 + 0.3 * t};
     const std::vector<ObstacleMeasurement> ms = {measure(observer, truth, p, rng)};
     REQUIRE(tracker.update(t, ms, observer, std::nullopt));
+    for (const ObstacleTrack& track : tracker.tracks())
+      asymmetric += track.p == track.p.transpose() ? 0 : 1;
   }
+  CHECK(asymmetric == 0);  // P <- (P + P^T) / 2 without Eigen's aliasing
   REQUIRE(tracker.tracks().size() == 1);
   const ObstacleTrack& tr = tracker.tracks()[0];
   CHECK(std::abs(normalize_angle(tr.heading - kPi / 2)) < 15.0 * kPi / 180);
@@ -165,6 +169,6 @@ TEST_CASE("FieldOfView: the sector turns with the head (centre)") {
   CHECK_FALSE(fov.contains({2.0, 0.0}));   // straight ahead is outside a left-turned sector
   CHECK_FALSE(fov.contains({0.0, 3.5}));   // beyond max range
   CHECK_FALSE(fov.contains({0.0, 0.05}));  // closer than min range
-  fov.centre = 3.0;                         // looking back: wraps around +-pi
+  fov.centre = 3.0;                        // looking back: wraps around +-pi
   CHECK(fov.contains({-2.0, -0.1}));
 }

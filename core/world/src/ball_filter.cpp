@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "param_check.hpp"
+#include "symmetrize.hpp"
 
 namespace tacit {
 
@@ -107,7 +108,7 @@ bool BallFilter::predict(double now) {
   p_ = f * p_ * f.transpose() + q;
   const bool at_rest = m.velocity.x == 0.0 && m.velocity.y == 0.0;
   cap_velocity_stddev(at_rest ? params_.rest_velocity_stddev : params_.max_velocity_stddev);
-  p_ = 0.5 * (p_ + p_.transpose());
+  detail::symmetrize(p_);
   return true;
 }
 
@@ -165,7 +166,7 @@ BallUpdateResult BallFilter::update(Vec2 field_position, double distance, double
   const Eigen::Matrix4d i_kh = Eigen::Matrix4d::Identity() - k * h;
   // Joseph form: numerically keeps P symmetric positive semi-definite.
   p_ = i_kh * p_ * i_kh.transpose() + r * (k * k.transpose());
-  p_ = 0.5 * (p_ + p_.transpose());
+  detail::symmetrize(p_);
   last_seen_ = now;
   outliers_.clear();
   return BallUpdateResult::fused;

@@ -7,6 +7,7 @@
 
 #include "angles.hpp"
 #include "param_check.hpp"
+#include "symmetrize.hpp"
 
 namespace tacit {
 
@@ -47,16 +48,35 @@ ObstacleTracker::ObstacleTracker(const ObstacleTrackerParams& params) : params_(
 
 void ObstacleTracker::predict_track(ObstacleTrack& t, double dt) const {
   if (dt <= 0.0) return;
-  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
-  f(0, 2) = f(1, 3) = dt;
+  // Constant velocity: x' = F x, P' = F P F^T + Q with F = [I dt*I; 0 I] (state x, y, vx, vy).
+  // Written out: the zero and one entries of F add nothing, and each remaining entry is one
+  // multiply and add, so these are the same roundings (bit for bit, without FMA contraction) as
+  // Eigen's full 4x4 products,
+  // at a fraction of the cost (this runs for every track of every robot in every frame).
   const double qa = params_.acceleration_noise;
-  Eigen::Matrix4d q = Eigen::Matrix4d::Zero();
-  q(0, 0) = q(1, 1) = qa * dt * dt * dt / 3.0;
-  q(0, 2) = q(2, 0) = q(1, 3) = q(3, 1) = qa * dt * dt / 2.0;
-  q(2, 2) = q(3, 3) = qa * dt;
-  t.x = f * t.x;
-  t.p = f * t.p * f.transpose() + q;
-  t.p = 0.5 * (t.p + t.p.transpose());
+  const double q_pp = qa * dt * dt * dt / 3.0, q_pv = qa * dt * dt / 2.0, q_vv = qa * dt;
+  t.x(0) = t.x(0) + dt * t.x(2);
+  t.x(1) = t.x(1) + dt * t.x(3);
+  Eigen::Matrix4d& p = t.p;
+  // A = F P: rows 0 and 1 gain dt times rows 2 and 3.
+  for (int c = 0; c < 4; ++c) {
+    p(0, c) = p(0, c) + dt * p(2, c);
+    p(1, c) = p(1, c) + dt * p(3, c);
+  }
+  // A F^T: columns 0 and 1 gain dt times columns 2 and 3.
+  for (int r = 0; r < 4; ++r) {
+    p(r, 0) = p(r, 0) + dt * p(r, 2);
+    p(r, 1) = p(r, 1) + dt * p(r, 3);
+  }
+  p(0, 0) += q_pp;
+  p(1, 1) += q_pp;
+  p(0, 2) += q_pv;
+  p(2, 0) += q_pv;
+  p(1, 3) += q_pv;
+  p(3, 1) += q_pv;
+  p(2, 2) += q_vv;
+  p(3, 3) += q_vv;
+  detail::symmetrize(p);
 }
 
 void ObstacleTracker::update_heading(ObstacleTrack& t, const std::optional<double>& facing) const {
@@ -142,7 +162,7 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
     hm(0, 0) = hm(1, 1) = 1.0;
     const Eigen::Matrix4d i_kh = Eigen::Matrix4d::Identity() - k * hm;
     t.p = i_kh * t.p * i_kh.transpose() + r * (k * k.transpose());
-    t.p = 0.5 * (t.p + t.p.transpose());
+    detail::symmetrize(t.p);
     const double speed = t.velocity().norm();
     if (speed > params_.max_speed) t.x.tail<2>() *= params_.max_speed / speed;
     ++t.hits;
