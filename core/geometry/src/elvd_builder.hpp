@@ -118,6 +118,34 @@ inline double site_dist_grad(const Site& s, Vec2 p, Vec2& grad) {
   return lu + lv - s.sep;
 }
 
+/// The focus vectors of the last site_dist_grad_terms() call: enough to give site_grad() at the
+/// same point without its two square roots.
+struct FocusTerms {
+  Vec2 u, v;  // p - F, p - F'
+  double lu = 0.0, lv = 0.0;
+};
+/// site_dist_grad() that also keeps its focus vectors (same operations, so the same values).
+inline double site_dist_grad_terms(const Site& s, Vec2 p, Vec2& grad, FocusTerms& ft) {
+  ft.u = p - s.a;
+  ft.lu = len(ft.u);
+  const Vec2 gu = ft.lu > 0.0 ? ft.u * (1.0 / ft.lu) : Vec2{};
+  if (s.point) {
+    grad = gu * 2.0;
+    return 2.0 * ft.lu;
+  }
+  ft.v = p - s.b;
+  ft.lv = len(ft.v);
+  grad = gu + (ft.lv > 0.0 ? ft.v * (1.0 / ft.lv) : Vec2{});
+  return ft.lu + ft.lv - s.sep;
+}
+/// site_grad(s, p) from the focus terms at p: unit_or_zero() divides by the same len(), so the
+/// result is bit-identical.
+inline Vec2 site_grad_of_terms(const Site& s, const FocusTerms& ft) {
+  const Vec2 gu = ft.lu > 0.0 ? Vec2{ft.u.x / ft.lu, ft.u.y / ft.lu} : Vec2{};
+  if (s.point) return gu * 2.0;
+  return gu + (ft.lv > 0.0 ? Vec2{ft.v.x / ft.lv, ft.v.y / ft.lv} : Vec2{});
+}
+
 /// The points where both distances vanish, i.e. where the two site segments cross, touch or
 /// overlap: the singular points of their bisector (two branches cross there). Returned as a
 /// segment (both ends equal for a single point), or nullopt. Point sites have none (a point site
@@ -384,7 +412,14 @@ class Builder {
   void make_bnode_end(std::size_t bnode);
   bool correct(Vec2& p, std::size_t a, std::size_t b);
   /// Puts p back on the (a, b) bisector along the unit direction n, moving it at most h.
-  bool correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b);
+  /// With `at`, also gives max(d_a, d_b) and site_grad(a) - site_grad(b) at the result (the
+  /// values the march would otherwise compute again there).
+  struct AcrossResult {
+    double dab = 0.0;
+    Vec2 grad_diff;
+  };
+  bool correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
+                      AcrossResult* at = nullptr);
   ArcResult trace(const End& e);
   std::size_t arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b);
   void mark_arrival(std::size_t node, Pair pair, Vec2 from);
@@ -404,6 +439,8 @@ class Builder {
   };
   /// The sites around a point q of the (a, b) bisector that matter to the march (grid query).
   ArcNeighbours arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap);
+  /// The same with dab = max(d_a, d_b) at q already known.
+  ArcNeighbours arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap, double dab);
   /// Follows the (a, b) arc from one of its ends with a cheap march and adds the node it ends at.
   void probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h = 0.02);
   /// Newton on t from seed, re-solved with an intruder in place of t[2] (up to 3 times); adds the

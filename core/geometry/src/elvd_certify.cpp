@@ -42,9 +42,14 @@ void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
 }
 
 Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap) {
+  const double da = d(a, q);
+  return arc_neighbours(q, a, b, cap, std::max(da, d(b, q)));
+}
+
+Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap,
+                                               double dab) {
   ArcNeighbours r;
   r.g = cap;
-  const double dab = std::max(d(a, q), d(b, q));
   const double keep = dab + cap;
   double best = std::numeric_limits<double>::infinity();
   grid_.for_within(q, keep, [&](std::size_t l) {
@@ -101,10 +106,11 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     // back or jump to another branch (near a focus the bisector bends on the focus' scale).
     Vec2 q = p + t * h;
     Vec2 tn;
-    bool ok = correct_across(q, perp(t), h, a, b);
+    AcrossResult at;  // d and gradients at q from the correction (not evaluated again)
+    bool ok = correct_across(q, perp(t), h, a, b, &at);
     if (ok) {
       const double cl = len(q - p);
-      tn = unit_or_zero(perp(site_grad(s_[a], q) - site_grad(s_[b], q)));
+      tn = unit_or_zero(perp(at.grad_diff));
       if (tn.dot(t) < 0.0) tn = -tn;
       ok = cl > 0.0 && (q - p).dot(t) >= 0.9 * cl && cl <= 2.0 * h && tn.dot(t) >= 0.7;
     }
@@ -117,7 +123,7 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     // The sites nearer than a and b, and the nearest other site m with its gap g, exactly when
     // g < cap (cap >= 8 h, so a capped gap still allows the next step of at most 2 h).
     const double cap = std::max(8.0 * h, 0.1);
-    const ArcNeighbours nb = arc_neighbours(q, a, b, cap);
+    const ArcNeighbours nb = arc_neighbours(q, a, b, cap, at.dab);
     if (nb.intruder != kNone) {
       // A third site came nearer within the step: the arc ends at its node, between p and q.
       settle_node({a, b, nb.intruder}, (p + q) * 0.5);

@@ -24,19 +24,27 @@ bool Builder::correct(Vec2& p, std::size_t a, std::size_t b) {
   return std::abs(site_dist(A, p) - site_dist(B, p)) < 1e-9;
 }
 
-bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b) {
+bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
+                             AcrossResult* at) {
   // 1-D Newton on g(s) = d_a(p + s n) - d_b(p + s n). Unlike correct() it converges fast near a
   // crossing of the two segments too, where grad g vanishes and the bisector is singular.
   const Site& A = s_[a];
   const Site& B = s_[b];
   Vec2 ga, gb;
+  FocusTerms fa, fb;
   double s = 0.0;
   for (int it = 0; it < 10; ++it) {
     evals_ += 2;
     const Vec2 q = p + n * s;
-    const double g = site_dist_grad(A, q, ga) - site_dist_grad(B, q, gb);
+    const double da = site_dist_grad_terms(A, q, ga, fa);
+    const double db = site_dist_grad_terms(B, q, gb, fb);
+    const double g = da - db;
     if (std::abs(g) < 1e-9) {  // a march point, not a result: 1e-9 m of distance is plenty
       p = q;
+      if (at != nullptr) {
+        at->dab = std::max(da, db);
+        at->grad_diff = site_grad_of_terms(A, fa) - site_grad_of_terms(B, fb);
+      }
       return true;
     }
     const double slope = (ga - gb).dot(n);
