@@ -491,6 +491,7 @@ class Builder {
     std::size_t next;
   };
   std::vector<Solution> solutions_;
+  std::unordered_set<std::uint64_t> centroid_tried_;  // triples solved from their centroid
   double seed_margin_ = 2.0;  // seeds farther outside the bounds than this are skipped
   /// Newton iterates farther outside the bounds than twice the seed margin are abandoned: a
   /// node must lie inside the bounds, and the solutions used to seed flips come from seeds

@@ -181,9 +181,14 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
     }
     return solve_triple(t, from, reach + sep);
   };
+  const std::uint64_t key =
+      (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
   std::optional<Vec2> p = solve_near(seed);
   if (!p) {
-    // Second chance from the centroid of the three segment midpoints.
+    // Second chance from the centroid of the three segment midpoints. That solve depends on the
+    // triple alone, so it is done once per triple: a repeat would fail again or end at the
+    // solution it found before, which is then a (triple, solution) seen already (below).
+    if (!centroid_tried_.insert(key).second) return;
     Vec2 c{};
     for (std::size_t i : t) c += (s_[i].a + s_[i].b) * 0.5;
     p = solve_near(c / 3.0);
@@ -192,9 +197,7 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
   // A triple can have several equidistant points (e.g. a site whose region is squeezed between
   // two others has two nodes with them), so it is solved from every seed; a (triple, solution)
   // seen before is not processed again, which also ends flip cycles.
-  const auto [head, fresh] = tried_.try_emplace(
-      (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2],
-      kNone);
+  const auto [head, fresh] = tried_.try_emplace(key, kNone);
   for (std::size_t k = head->second; k != kNone; k = solutions_[k].next) {
     if (len(solutions_[k].p - *p) < 1e-6) return;
   }
