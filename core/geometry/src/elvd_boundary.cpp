@@ -21,6 +21,17 @@ void Builder::scan_boundary() {
     const bool second_in = t.i2 == x || t.i2 == y;
     return (second_in ? t.d3 : t.d2) - t.d1;
   };
+  // Bound of |d/ds d_i| on the stretch q0 -> q1 of a side with direction u: each |P - F| is convex
+  // along the line, so the slope of d_i is monotone on it and its extremes are at the ends. At a
+  // focus the slope jumps and site_grad() gives 0 there: then the general bound 2.
+  auto slope_bound = [&](std::size_t i, Vec2 q0, Vec2 q1, Vec2 u) {
+    const Site& si = s_[i];
+    for (const Vec2 f : {si.a, si.b}) {
+      if (len(q0 - f) < 1e-9 || len(q1 - f) < 1e-9) return 2.0;
+    }
+    const double e0 = site_grad(si, q0).dot(u), e1 = site_grad(si, q1).dot(u);
+    return std::min(2.0, std::max(std::abs(e0), std::abs(e1)));
+  };
   std::vector<Item> stack;
   for (int side = 0; side < 4; ++side) {
     const Vec2 p0 = c[side], p1 = c[(side + 1) % 4];
@@ -41,7 +52,27 @@ void Builder::scan_boundary() {
       if (a == bb) {
         // The nearest site cannot change over a stretch where the two endpoint gaps (second
         // nearest minus nearest) sum to more than 4 x its length (4-Lipschitz differences).
-        if ((it.n0.d2 - it.n0.d1) + (it.n1.d2 - it.n1.d1) > kLipschitz * l * 1.001) continue;
+        const double gaps = (it.n0.d2 - it.n0.d1) + (it.n1.d2 - it.n1.d1);
+        if (gaps > kLipschitz * l * 1.001) continue;
+        // Sharper, with the slopes along the side: a site's distance changes by at most its
+        // largest slope at the two ends (slope_bound), any site's by at most 2 per metre. The
+        // second-nearest sites of the two ends (j) get their own slope; every other site is at
+        // least the third distance away at both ends. Only stretches without a change of nearest
+        // site are dropped earlier; the stretches around a change are split at the same points as
+        // before, so the boundary nodes are the same.
+        const Vec2 q0 = at(it.s0), q1 = at(it.s1);
+        const double la = slope_bound(a, q0, q1, u);
+        const double far = (it.n0.d3 - it.n0.d1) + (it.n1.d3 - it.n1.d1);
+        bool clear = far > (2.0 + la) * l * 1.001;
+        for (const std::size_t j : {it.n0.i2, it.n1.i2}) {
+          if (!clear) break;
+          if (j == kNone) continue;
+          // d_j - d_a at each end: its own gap where j is second or third there, else at least
+          // the third gap.
+          auto gap_at = [&](const Top3& t) { return (j == t.i2 ? t.d2 : t.d3) - t.d1; };
+          clear = gap_at(it.n0) + gap_at(it.n1) > (slope_bound(j, q0, q1, u) + la) * l * 1.001;
+        }
+        if (clear) continue;
         if (l <= opt_.boundary_tolerance) continue;  // a region narrower than the tolerance
       } else if (l <= opt_.boundary_tolerance ||
                  third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001) {
