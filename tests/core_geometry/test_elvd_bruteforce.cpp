@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <vector>
 
 #include "geometry_test_util.hpp"
@@ -204,4 +206,71 @@ TEST_CASE("elvd brute force: a 7 v 7 like scene of obstacles walking and facing"
     auto sites = test::random_sites(seed, 7, field, 0.8, 0.0);
     (void)verify(sites, field, 0.02);
   }
+}
+
+TEST_CASE("elvd brute force: sites along the sides give every change of nearest site there") {
+  // The boundary scan drops a stretch of a side when no other site can become nearest on it; the
+  // test uses the slopes of the distances along the side (docs/geometry.md, ELVD step 3), which
+  // matter most for sites close to the sides. Sites within 0.4 m of a side (inside or outside the
+  // bounds), sampled every 1 mm along all four sides: every change of nearest site has a boundary
+  // node with that pair within 2 mm, and every boundary node is such a change.
+  const Bounds b = test::spl_bounds();
+  const Vec2 corner[4] = {{b.xmin, b.ymin}, {b.xmax, b.ymin}, {b.xmax, b.ymax}, {b.xmin, b.ymax}};
+  std::size_t changes = 0, bnodes = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    CAPTURE(seed);
+    std::mt19937 rng(seed * 104729u + 7);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    auto sites = test::random_sites(seed + 3000, 6 + 3 * seed, b, seed % 2 == 0 ? 1.0 : 2.0,
+                                    seed % 5 == 0 ? 0.3 : 0.0);
+    for (auto& s : sites) {
+      const int side = static_cast<int>(u01(rng) * 4.0) % 4;
+      const double off = (u01(rng) - 0.5) * 0.8;  // signed distance from the side, inward > 0
+      if (side == 0) s.at.y = b.ymin + off;
+      if (side == 1) s.at.x = b.xmax - off;
+      if (side == 2) s.at.y = b.ymax - off;
+      if (side == 3) s.at.x = b.xmin + off;
+    }
+    const Elvd e = elliptical_line_voronoi(sites, b, test::seeds_only_options());
+    const auto foci = test::foci_of(sites);
+    std::vector<char> matched(e.boundary_nodes.size(), 0);
+    constexpr double kStep = 1e-3;
+    for (int side = 0; side < 4; ++side) {
+      const Vec2 p0 = corner[side], p1 = corner[(side + 1) % 4];
+      const int steps = static_cast<int>(std::round(std::hypot(p1.x - p0.x, p1.y - p0.y) / kStep));
+      std::size_t prev = test::nearest_site(p0, foci);
+      for (int k = 1; k <= steps; ++k) {
+        const Vec2 p = p0 + (p1 - p0) * (double(k) / steps);
+        const std::size_t cur = test::nearest_site(p, foci);
+        if (cur == prev) continue;
+        ++changes;
+        bool found = false;
+        for (std::size_t q = 0; q < e.boundary_nodes.size(); ++q) {
+          const auto& bs = e.boundary_node_sites[q];
+          const Vec2 w = e.boundary_nodes[q] - p;
+          if (bs[0] == std::min(prev, cur) && bs[1] == std::max(prev, cur) &&
+              std::sqrt(w.squared_norm()) <= 2 * kStep) {
+            found = true;
+            matched[q] = 1;
+          }
+        }
+        CAPTURE(p.x, p.y, prev, cur);
+        CHECK(found);
+        prev = cur;
+      }
+    }
+    // A boundary node no sample saw would be a region touching the side over less than 1 mm:
+    // allowed in principle, but then its two sites must tie there.
+    for (std::size_t q = 0; q < e.boundary_nodes.size(); ++q) {
+      ++bnodes;
+      if (matched[q]) continue;
+      const Vec2 p = e.boundary_nodes[q];
+      const auto& bs = e.boundary_node_sites[q];
+      CAPTURE(p.x, p.y, bs[0], bs[1]);
+      CHECK(std::abs(confocal_ellipse_distance(p, foci[bs[0]].first, foci[bs[0]].second) -
+                     confocal_ellipse_distance(p, foci[bs[1]].first, foci[bs[1]].second)) < 1e-9);
+    }
+  }
+  INFO("changes " << changes << ", boundary nodes " << bnodes);
+  CHECK(changes > 100);  // not vacuous
 }

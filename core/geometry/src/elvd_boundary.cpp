@@ -32,12 +32,63 @@ void Builder::scan_boundary() {
     const double e0 = site_grad(si, q0).dot(u), e1 = site_grad(si, q1).dot(u);
     return std::min(2.0, std::max(std::abs(e0), std::abs(e1)));
   };
+  // True if d_x - d_y is strictly monotone on the stretch q0 -> q1, so that it has one zero there
+  // when its signs at the ends differ. Each slope is monotone (increasing) along the side, so the
+  // slope of the difference lies in [x'(q0) - y'(q1), x'(q1) - y'(q0)]. Without this test a pair
+  // whose bisector crosses the side three times within one stretch (two segments crossing just
+  // inside the side, both distances near 0 there) gave one boundary node instead of three.
+  auto single_crossing = [&](std::size_t x, std::size_t y, Vec2 q0, Vec2 q1, Vec2 u) {
+    for (const std::size_t i : {x, y}) {
+      for (const Vec2 f : {s_[i].a, s_[i].b}) {
+        if (len(q0 - f) < 1e-9 || len(q1 - f) < 1e-9) return false;  // slope jumps at a focus
+      }
+    }
+    const double x0 = site_grad(s_[x], q0).dot(u), x1 = site_grad(s_[x], q1).dot(u);
+    const double y0 = site_grad(s_[y], q0).dot(u), y1 = site_grad(s_[y], q1).dot(u);
+    return x0 - y1 > 1e-9 || x1 - y0 < -1e-9;
+  };
+  // The zero of d_x - d_y between s0 and s1 of the current side (negative at s0, positive at s1),
+  // by regula falsi (Illinois), to ~1e-12 m.
+  Vec2 side_p0, side_u;
+  auto crossing = [&](std::size_t x, std::size_t y, double s0, double s1) {
+    auto at = [&](double s) { return side_p0 + side_u * s; };
+    double lo = s0, hi = s1;
+    double flo = d(x, at(lo)) - d(y, at(lo)), fhi = d(x, at(hi)) - d(y, at(hi));
+    // An end that is an exact zero (a piece split there, by symmetry for instance) is the answer.
+    if (flo == 0.0) return lo;
+    if (fhi == 0.0) return hi;
+    int side_kept = 0;
+    for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) {
+      double t = (flo < 0.0 && fhi > 0.0) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
+      if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
+      const Vec2 q = at(t);
+      const double ft = d(x, q) - d(y, q);
+      if (ft == 0.0) {
+        lo = hi = t;
+        break;
+      }
+      if (ft < 0.0) {
+        lo = t;
+        flo = ft;
+        if (side_kept == -1) fhi *= 0.5;
+        side_kept = -1;
+      } else {
+        hi = t;
+        fhi = ft;
+        if (side_kept == 1) flo *= 0.5;
+        side_kept = 1;
+      }
+    }
+    return 0.5 * (lo + hi);
+  };
   std::vector<Item> stack;
   for (int side = 0; side < 4; ++side) {
     const Vec2 p0 = c[side], p1 = c[(side + 1) % 4];
     const double length = len(p1 - p0);
     const Vec2 u = (p1 - p0) / length;
     auto at = [&](double s) { return p0 + u * s; };
+    side_p0 = p0;
+    side_u = u;
     stack.clear();
     stack.push_back({0.0, length, nearest3(p0), nearest3(p1)});
     while (!stack.empty()) {
@@ -74,37 +125,45 @@ void Builder::scan_boundary() {
         }
         if (clear) continue;
         if (l <= opt_.boundary_tolerance) continue;  // a region narrower than the tolerance
-      } else if (l <= opt_.boundary_tolerance ||
-                 third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001) {
-        // Only a and bb can be nearest on this stretch: their crossing, by regula falsi
-        // (Illinois) on d_a - d_bb, negative at s0 and positive at s1.
-        double lo = it.s0, hi = it.s1;
-        double flo = d(a, at(lo)) - d(bb, at(lo)), fhi = d(a, at(hi)) - d(bb, at(hi));
-        int side_kept = 0;
-        for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) {
-          double x =
-              (flo < 0.0 && fhi > 0.0) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
-          if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-          const Vec2 q = at(x);
-          const double fx = d(a, q) - d(bb, q);
-          if (fx == 0.0) {
-            lo = hi = x;
-            break;
-          }
-          if (fx < 0.0) {
-            lo = x;
-            flo = fx;
-            if (side_kept == -1) fhi *= 0.5;
-            side_kept = -1;
-          } else {
-            hi = x;
-            fhi = fx;
-            if (side_kept == 1) flo *= 0.5;
-            side_kept = 1;
-          }
+      } else {
+        // Only a and bb can be nearest on this stretch when no third site can compete.
+        const bool only_two =
+            third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001;
+        if (l <= opt_.boundary_tolerance ||
+            (only_two && single_crossing(a, bb, at(it.s0), at(it.s1), u))) {
+          // ... and they cross once: their crossing.
+          bnodes_.push_back({at(crossing(a, bb, it.s0, it.s1)), ordered(a, bb), inward[side]});
+          continue;
         }
-        bnodes_.push_back({at(0.5 * (lo + hi)), ordered(a, bb), inward[side]});
-        continue;
+        if (only_two) {
+          // d_a - d_bb may change sign three or more times here: split the stretch with these
+          // two distances alone (no third site can enter) until each piece is monotone or
+          // shorter than the tolerance, and solve every piece whose ends differ, left to right.
+          struct Piece {
+            double s0, s1;
+            bool bb0, bb1;  // bb nearer than a at the ends
+          };
+          std::vector<Piece> pieces{{it.s0, it.s1, false, true}};
+          while (!pieces.empty() && budget_left()) {
+            const Piece pc = pieces.back();
+            pieces.pop_back();
+            const bool monotone = pc.s1 - pc.s0 <= opt_.boundary_tolerance ||
+                                  single_crossing(a, bb, at(pc.s0), at(pc.s1), u);
+            if (monotone) {
+              if (pc.bb0 != pc.bb1) {
+                const double x =
+                    pc.bb0 ? crossing(bb, a, pc.s0, pc.s1) : crossing(a, bb, pc.s0, pc.s1);
+                bnodes_.push_back({at(x), ordered(a, bb), inward[side]});
+              }
+              continue;
+            }
+            const double m = 0.5 * (pc.s0 + pc.s1);
+            const bool bbm = d(a, at(m)) > d(bb, at(m));
+            pieces.push_back({m, pc.s1, bbm, pc.bb1});  // popped second: left to right
+            pieces.push_back({pc.s0, m, pc.bb0, bbm});
+          }
+          continue;
+        }
       }
       const double mid = 0.5 * (it.s0 + it.s1);
       const Top3 nm = nearest3(at(mid));
