@@ -47,9 +47,36 @@ void Builder::scan_boundary() {
     const double y0 = site_grad(s_[y], q0).dot(u), y1 = site_grad(s_[y], q1).dot(u);
     return x0 - y1 > 1e-9 || x1 - y0 < -1e-9;
   };
+  // True if d_x - d_y keeps its sign (strictly) on [s0, s1] of the current side. Its slope lies in
+  // [lo, hi] = [x'(s0) - y'(s1), x'(s1) - y'(s0)] (single_crossing()), so with f0, f1 its values at
+  // the ends, f >= max(f0 + lo t, f1 - hi (l - t)) at s0 + t; that bound is convex in t, so its
+  // minimum is at an end or where the two lines meet (and the same for -f). Cheaper than splitting
+  // a piece with the same nearest site at both ends down to the tolerance where the pair's
+  // bisector runs close to the side.
+  Vec2 side_p0, side_u;
+  auto no_zero = [&](std::size_t x, std::size_t y, double s0, double s1) {
+    auto at = [&](double s) { return side_p0 + side_u * s; };
+    const Vec2 q0 = at(s0), q1 = at(s1);
+    for (const std::size_t i : {x, y}) {
+      for (const Vec2 f : {s_[i].a, s_[i].b}) {
+        if (len(q0 - f) < 1e-9 || len(q1 - f) < 1e-9) return false;  // slope jumps at a focus
+      }
+    }
+    const double lo = site_grad(s_[x], q0).dot(side_u) - site_grad(s_[y], q1).dot(side_u);
+    const double hi = site_grad(s_[x], q1).dot(side_u) - site_grad(s_[y], q0).dot(side_u);
+    const double f0 = d(x, q0) - d(y, q0), f1 = d(x, q1) - d(y, q1), l = s1 - s0;
+    auto positive = [&](double g0, double g1, double mlo, double mhi) {
+      double m = std::min(std::max(g0, g1 - mhi * l), std::max(g0 + mlo * l, g1));
+      if (mhi > mlo) {
+        const double t = (g1 - mhi * l - g0) / (mlo - mhi);
+        if (t > 0.0 && t < l) m = std::min(m, g0 + mlo * t);
+      }
+      return m > 1e-12;
+    };
+    return f0 > 0.0 ? positive(f0, f1, lo, hi) : positive(-f0, -f1, -hi, -lo);
+  };
   // The zero of d_x - d_y between s0 and s1 of the current side (negative at s0, positive at s1),
   // by regula falsi (Illinois), to ~1e-12 m.
-  Vec2 side_p0, side_u;
   auto crossing = [&](std::size_t x, std::size_t y, double s0, double s1) {
     auto at = [&](double s) { return side_p0 + side_u * s; };
     double lo = s0, hi = s1;
@@ -147,6 +174,10 @@ void Builder::scan_boundary() {
           while (!pieces.empty() && budget_left()) {
             const Piece pc = pieces.back();
             pieces.pop_back();
+            if (pc.bb0 == pc.bb1 && pc.s1 - pc.s0 > opt_.boundary_tolerance &&
+                no_zero(a, bb, pc.s0, pc.s1)) {
+              continue;  // the same site nearer all along: no crossing here
+            }
             const bool monotone = pc.s1 - pc.s0 <= opt_.boundary_tolerance ||
                                   single_crossing(a, bb, at(pc.s0), at(pc.s1), u);
             if (monotone) {
