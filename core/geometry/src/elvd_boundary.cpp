@@ -21,50 +21,51 @@ void Builder::scan_boundary() {
     const bool second_in = t.i2 == x || t.i2 == y;
     return (second_in ? t.d3 : t.d2) - t.d1;
   };
-  // Bound of |d/ds d_i| on the stretch q0 -> q1 of a side with direction u: each |P - F| is convex
-  // along the line, so the slope of d_i is monotone on it and its extremes are at the ends. At a
-  // focus the slope jumps and site_grad() gives 0 there: then the general bound 2.
-  auto slope_bound = [&](std::size_t i, Vec2 q0, Vec2 q1, Vec2 u) {
-    const Site& si = s_[i];
-    for (const Vec2 f : {si.a, si.b}) {
-      if (len(q0 - f) < 1e-9 || len(q1 - f) < 1e-9) return 2.0;
-    }
-    const double e0 = site_grad(si, q0).dot(u), e1 = site_grad(si, q1).dot(u);
-    return std::min(2.0, std::max(std::abs(e0), std::abs(e1)));
+  // A point of a side seen by a pair (x, y) of sites: f = d_x - d_y, the slopes of d_x and d_y
+  // along the side, and whether it is at a focus of either (where a slope jumps).
+  struct PairPoint {
+    double s = 0.0, f = 0.0, xs = 0.0, ys = 0.0;
+    bool bb = false;  // y nearer than x
+    bool focus = false;
   };
-  // True if d_x - d_y is strictly monotone on the stretch q0 -> q1, so that it has one zero there
-  // when its signs at the ends differ. Each slope is monotone (increasing) along the side, so the
-  // slope of the difference lies in [x'(q0) - y'(q1), x'(q1) - y'(q0)]. Without this test a pair
-  // whose bisector crosses the side three times within one stretch (two segments crossing just
-  // inside the side, both distances near 0 there) gave one boundary node instead of three.
-  auto single_crossing = [&](std::size_t x, std::size_t y, Vec2 q0, Vec2 q1, Vec2 u) {
-    for (const std::size_t i : {x, y}) {
-      for (const Vec2 f : {s_[i].a, s_[i].b}) {
-        if (len(q0 - f) < 1e-9 || len(q1 - f) < 1e-9) return false;  // slope jumps at a focus
-      }
-    }
-    const double x0 = site_grad(s_[x], q0).dot(u), x1 = site_grad(s_[x], q1).dot(u);
-    const double y0 = site_grad(s_[y], q0).dot(u), y1 = site_grad(s_[y], q1).dot(u);
-    return x0 - y1 > 1e-9 || x1 - y0 < -1e-9;
-  };
-  // True if d_x - d_y keeps its sign (strictly) on [s0, s1] of the current side. Its slope lies in
-  // [lo, hi] = [x'(s0) - y'(s1), x'(s1) - y'(s0)] (single_crossing()), so with f0, f1 its values at
-  // the ends, f >= max(f0 + lo t, f1 - hi (l - t)) at s0 + t; that bound is convex in t, so its
-  // minimum is at an end or where the two lines meet (and the same for -f). Cheaper than splitting
-  // a piece with the same nearest site at both ends down to the tolerance where the pair's
-  // bisector runs close to the side.
   Vec2 side_p0, side_u;
-  auto no_zero = [&](std::size_t x, std::size_t y, double s0, double s1) {
-    auto at = [&](double s) { return side_p0 + side_u * s; };
-    const Vec2 q0 = at(s0), q1 = at(s1);
-    for (const std::size_t i : {x, y}) {
-      for (const Vec2 f : {s_[i].a, s_[i].b}) {
-        if (len(q0 - f) < 1e-9 || len(q1 - f) < 1e-9) return false;  // slope jumps at a focus
-      }
-    }
-    const double lo = site_grad(s_[x], q0).dot(side_u) - site_grad(s_[y], q1).dot(side_u);
-    const double hi = site_grad(s_[x], q1).dot(side_u) - site_grad(s_[y], q0).dot(side_u);
-    const double f0 = d(x, q0) - d(y, q0), f1 = d(x, q1) - d(y, q1), l = s1 - s0;
+  auto pair_point = [&](std::size_t x, std::size_t y, double s) {
+    PairPoint e;
+    e.s = s;
+    const Vec2 q = side_p0 + side_u * s;
+    auto slope = [&](const Site& si) {
+      // d/ds |P - F| = (P - F) . u / |P - F|
+      auto term = [&](Vec2 f) {
+        const Vec2 w = q - f;
+        const double r = len(w);
+        if (r < 1e-9) e.focus = true;
+        return r > 0.0 ? w.dot(side_u) / r : 0.0;
+      };
+      return si.point ? 2.0 * term(si.a) : term(si.a) + term(si.b);
+    };
+    e.xs = slope(s_[x]);
+    e.ys = slope(s_[y]);
+    e.f = d(x, q) - d(y, q);
+    e.bb = e.f > 0.0;
+    return e;
+  };
+  // True if d_x - d_y is strictly monotone between the points e0 and e1, so that it has one zero
+  // there when its signs at the ends differ. Each |P - F| is convex along the side, so each slope
+  // is monotone (increasing) there and the slope of the difference lies in
+  // [x'(e0) - y'(e1), x'(e1) - y'(e0)]. Without this test a pair whose bisector crosses the side
+  // three times within one stretch (two segments crossing just inside the side, both distances
+  // near 0 there) gave one boundary node instead of three.
+  auto single_crossing = [](const PairPoint& e0, const PairPoint& e1) {
+    return !e0.focus && !e1.focus && (e0.xs - e1.ys > 1e-9 || e1.xs - e0.ys < -1e-9);
+  };
+  // True if d_x - d_y keeps its sign (strictly) between e0 and e1. With its slope in [lo, hi] as
+  // above, f >= max(f0 + lo t, f1 - hi (l - t)) at s0 + t; that bound is convex in t, so its
+  // minimum is at an end or where the two lines meet (and the same for -f). Cheaper than splitting
+  // a piece with the same nearer site at both ends down to the tolerance where the pair's
+  // bisector runs close to the side.
+  auto no_zero = [](const PairPoint& e0, const PairPoint& e1) {
+    if (e0.focus || e1.focus) return false;
+    const double lo = e0.xs - e1.ys, hi = e1.xs - e0.ys, l = e1.s - e0.s;
     auto positive = [&](double g0, double g1, double mlo, double mhi) {
       double m = std::min(std::max(g0, g1 - mhi * l), std::max(g0 + mlo * l, g1));
       if (mhi > mlo) {
@@ -73,7 +74,7 @@ void Builder::scan_boundary() {
       }
       return m > 1e-12;
     };
-    return f0 > 0.0 ? positive(f0, f1, lo, hi) : positive(-f0, -f1, -hi, -lo);
+    return e0.f > 0.0 ? positive(e0.f, e1.f, lo, hi) : positive(-e0.f, -e1.f, -hi, -lo);
   };
   // The zero of d_x - d_y between s0 and s1 of the current side (negative at s0, positive at s1),
   // by regula falsi (Illinois), to ~1e-12 m.
@@ -130,34 +131,20 @@ void Builder::scan_boundary() {
       if (a == bb) {
         // The nearest site cannot change over a stretch where the two endpoint gaps (second
         // nearest minus nearest) sum to more than 4 x its length (4-Lipschitz differences).
-        const double gaps = (it.n0.d2 - it.n0.d1) + (it.n1.d2 - it.n1.d1);
-        if (gaps > kLipschitz * l * 1.001) continue;
-        // Sharper, with the slopes along the side: a site's distance changes by at most its
-        // largest slope at the two ends (slope_bound), any site's by at most 2 per metre. The
-        // second-nearest sites of the two ends (j) get their own slope; every other site is at
-        // least the third distance away at both ends. Only stretches without a change of nearest
-        // site are dropped earlier; the stretches around a change are split at the same points as
-        // before, so the boundary nodes are the same.
-        const Vec2 q0 = at(it.s0), q1 = at(it.s1);
-        const double la = slope_bound(a, q0, q1, u);
-        const double far = (it.n0.d3 - it.n0.d1) + (it.n1.d3 - it.n1.d1);
-        bool clear = far > (2.0 + la) * l * 1.001;
-        for (const std::size_t j : {it.n0.i2, it.n1.i2}) {
-          if (!clear) break;
-          if (j == kNone) continue;
-          // d_j - d_a at each end: its own gap where j is second or third there, else at least
-          // the third gap.
-          auto gap_at = [&](const Top3& t) { return (j == t.i2 ? t.d2 : t.d3) - t.d1; };
-          clear = gap_at(it.n0) + gap_at(it.n1) > (slope_bound(j, q0, q1, u) + la) * l * 1.001;
-        }
-        if (clear) continue;
+        if ((it.n0.d2 - it.n0.d1) + (it.n1.d2 - it.n1.d1) > kLipschitz * l * 1.001) continue;
         if (l <= opt_.boundary_tolerance) continue;  // a region narrower than the tolerance
       } else {
         // Only a and bb can be nearest on this stretch when no third site can compete.
         const bool only_two =
             third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001;
-        if (l <= opt_.boundary_tolerance ||
-            (only_two && single_crossing(a, bb, at(it.s0), at(it.s1), u))) {
+        PairPoint e0, e1;
+        if (only_two && l > opt_.boundary_tolerance) {
+          e0 = pair_point(a, bb, it.s0);
+          e1 = pair_point(a, bb, it.s1);
+          e0.bb = false;  // the ends' nearest sites decide (a tie there goes to the lower index)
+          e1.bb = true;
+        }
+        if (l <= opt_.boundary_tolerance || (only_two && single_crossing(e0, e1))) {
           // ... and they cross once: their crossing.
           bnodes_.push_back({at(crossing(a, bb, it.s0, it.s1)), ordered(a, bb), inward[side]});
           continue;
@@ -166,32 +153,24 @@ void Builder::scan_boundary() {
           // d_a - d_bb may change sign three or more times here: split the stretch with these
           // two distances alone (no third site can enter) until each piece is monotone or
           // shorter than the tolerance, and solve every piece whose ends differ, left to right.
-          struct Piece {
-            double s0, s1;
-            bool bb0, bb1;  // bb nearer than a at the ends
-          };
-          std::vector<Piece> pieces{{it.s0, it.s1, false, true}};
+          std::vector<std::pair<PairPoint, PairPoint>> pieces{{e0, e1}};
           while (!pieces.empty() && budget_left()) {
-            const Piece pc = pieces.back();
+            const auto [p0, p1] = pieces.back();
             pieces.pop_back();
-            if (pc.bb0 == pc.bb1 && pc.s1 - pc.s0 > opt_.boundary_tolerance &&
-                no_zero(a, bb, pc.s0, pc.s1)) {
+            const bool short_piece = p1.s - p0.s <= opt_.boundary_tolerance;
+            if (p0.bb == p1.bb && !short_piece && no_zero(p0, p1)) {
               continue;  // the same site nearer all along: no crossing here
             }
-            const bool monotone = pc.s1 - pc.s0 <= opt_.boundary_tolerance ||
-                                  single_crossing(a, bb, at(pc.s0), at(pc.s1), u);
-            if (monotone) {
-              if (pc.bb0 != pc.bb1) {
-                const double x =
-                    pc.bb0 ? crossing(bb, a, pc.s0, pc.s1) : crossing(a, bb, pc.s0, pc.s1);
+            if (short_piece || single_crossing(p0, p1)) {
+              if (p0.bb != p1.bb) {
+                const double x = p0.bb ? crossing(bb, a, p0.s, p1.s) : crossing(a, bb, p0.s, p1.s);
                 bnodes_.push_back({at(x), ordered(a, bb), inward[side]});
               }
               continue;
             }
-            const double m = 0.5 * (pc.s0 + pc.s1);
-            const bool bbm = d(a, at(m)) > d(bb, at(m));
-            pieces.push_back({m, pc.s1, bbm, pc.bb1});  // popped second: left to right
-            pieces.push_back({pc.s0, m, pc.bb0, bbm});
+            const PairPoint pm = pair_point(a, bb, 0.5 * (p0.s + p1.s));
+            pieces.emplace_back(pm, p1);  // popped second: left to right
+            pieces.emplace_back(p0, pm);
           }
           continue;
         }
