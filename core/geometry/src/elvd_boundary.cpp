@@ -21,12 +21,102 @@ void Builder::scan_boundary() {
     const bool second_in = t.i2 == x || t.i2 == y;
     return (second_in ? t.d3 : t.d2) - t.d1;
   };
+  // A point of a side seen by a pair (x, y) of sites: f = d_x - d_y, the slopes of d_x and d_y
+  // along the side, and whether it is at a focus of either (where a slope jumps).
+  struct PairPoint {
+    double s = 0.0, f = 0.0, xs = 0.0, ys = 0.0;
+    bool bb = false;  // y nearer than x
+    bool focus = false;
+  };
+  Vec2 side_p0, side_u;
+  auto pair_point = [&](std::size_t x, std::size_t y, double s) {
+    PairPoint e;
+    e.s = s;
+    const Vec2 q = side_p0 + side_u * s;
+    auto slope = [&](const Site& si) {
+      // d/ds |P - F| = (P - F) . u / |P - F|
+      auto term = [&](Vec2 f) {
+        const Vec2 w = q - f;
+        const double r = len(w);
+        if (r < 1e-9) e.focus = true;
+        return r > 0.0 ? w.dot(side_u) / r : 0.0;
+      };
+      return si.point ? 2.0 * term(si.a) : term(si.a) + term(si.b);
+    };
+    e.xs = slope(s_[x]);
+    e.ys = slope(s_[y]);
+    e.f = d(x, q) - d(y, q);
+    e.bb = e.f > 0.0;
+    return e;
+  };
+  // True if d_x - d_y is strictly monotone between the points e0 and e1, so that it has one zero
+  // there when its signs at the ends differ. Each |P - F| is convex along the side, so each slope
+  // is monotone (increasing) there and the slope of the difference lies in
+  // [x'(e0) - y'(e1), x'(e1) - y'(e0)]. Without this test a pair whose bisector crosses the side
+  // three times within one stretch (two segments crossing just inside the side, both distances
+  // near 0 there) gave one boundary node instead of three.
+  auto single_crossing = [](const PairPoint& e0, const PairPoint& e1) {
+    return !e0.focus && !e1.focus && (e0.xs - e1.ys > 1e-9 || e1.xs - e0.ys < -1e-9);
+  };
+  // True if d_x - d_y keeps its sign (strictly) between e0 and e1. With its slope in [lo, hi] as
+  // above, f >= max(f0 + lo t, f1 - hi (l - t)) at s0 + t; that bound is convex in t, so its
+  // minimum is at an end or where the two lines meet (and the same for -f). Cheaper than splitting
+  // a piece with the same nearer site at both ends down to the tolerance where the pair's
+  // bisector runs close to the side.
+  auto no_zero = [](const PairPoint& e0, const PairPoint& e1) {
+    if (e0.focus || e1.focus) return false;
+    const double lo = e0.xs - e1.ys, hi = e1.xs - e0.ys, l = e1.s - e0.s;
+    auto positive = [&](double g0, double g1, double mlo, double mhi) {
+      double m = std::min(std::max(g0, g1 - mhi * l), std::max(g0 + mlo * l, g1));
+      if (mhi > mlo) {
+        const double t = (g1 - mhi * l - g0) / (mlo - mhi);
+        if (t > 0.0 && t < l) m = std::min(m, g0 + mlo * t);
+      }
+      return m > 1e-12;
+    };
+    return e0.f > 0.0 ? positive(e0.f, e1.f, lo, hi) : positive(-e0.f, -e1.f, -hi, -lo);
+  };
+  // The zero of d_x - d_y between s0 and s1 of the current side (negative at s0, positive at s1),
+  // by regula falsi (Illinois), to ~1e-12 m.
+  auto crossing = [&](std::size_t x, std::size_t y, double s0, double s1) {
+    auto at = [&](double s) { return side_p0 + side_u * s; };
+    double lo = s0, hi = s1;
+    double flo = d(x, at(lo)) - d(y, at(lo)), fhi = d(x, at(hi)) - d(y, at(hi));
+    // An end that is an exact zero (a piece split there, by symmetry for instance) is the answer.
+    if (flo == 0.0) return lo;
+    if (fhi == 0.0) return hi;
+    int side_kept = 0;
+    for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) {
+      double t = (flo < 0.0 && fhi > 0.0) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
+      if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
+      const Vec2 q = at(t);
+      const double ft = d(x, q) - d(y, q);
+      if (ft == 0.0) {
+        lo = hi = t;
+        break;
+      }
+      if (ft < 0.0) {
+        lo = t;
+        flo = ft;
+        if (side_kept == -1) fhi *= 0.5;
+        side_kept = -1;
+      } else {
+        hi = t;
+        fhi = ft;
+        if (side_kept == 1) flo *= 0.5;
+        side_kept = 1;
+      }
+    }
+    return 0.5 * (lo + hi);
+  };
   std::vector<Item> stack;
   for (int side = 0; side < 4; ++side) {
     const Vec2 p0 = c[side], p1 = c[(side + 1) % 4];
     const double length = len(p1 - p0);
     const Vec2 u = (p1 - p0) / length;
     auto at = [&](double s) { return p0 + u * s; };
+    side_p0 = p0;
+    side_u = u;
     stack.clear();
     stack.push_back({0.0, length, nearest3(p0), nearest3(p1)});
     while (!stack.empty()) {
@@ -43,37 +133,47 @@ void Builder::scan_boundary() {
         // nearest minus nearest) sum to more than 4 x its length (4-Lipschitz differences).
         if ((it.n0.d2 - it.n0.d1) + (it.n1.d2 - it.n1.d1) > kLipschitz * l * 1.001) continue;
         if (l <= opt_.boundary_tolerance) continue;  // a region narrower than the tolerance
-      } else if (l <= opt_.boundary_tolerance ||
-                 third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001) {
-        // Only a and bb can be nearest on this stretch: their crossing, by regula falsi
-        // (Illinois) on d_a - d_bb, negative at s0 and positive at s1.
-        double lo = it.s0, hi = it.s1;
-        double flo = d(a, at(lo)) - d(bb, at(lo)), fhi = d(a, at(hi)) - d(bb, at(hi));
-        int side_kept = 0;
-        for (int k = 0; k < 100 && hi - lo > 1e-12; ++k) {
-          double x =
-              (flo < 0.0 && fhi > 0.0) ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
-          if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-          const Vec2 q = at(x);
-          const double fx = d(a, q) - d(bb, q);
-          if (fx == 0.0) {
-            lo = hi = x;
-            break;
-          }
-          if (fx < 0.0) {
-            lo = x;
-            flo = fx;
-            if (side_kept == -1) fhi *= 0.5;
-            side_kept = -1;
-          } else {
-            hi = x;
-            fhi = fx;
-            if (side_kept == 1) flo *= 0.5;
-            side_kept = 1;
-          }
+      } else {
+        // Only a and bb can be nearest on this stretch when no third site can compete.
+        const bool only_two =
+            third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001;
+        PairPoint e0, e1;
+        if (only_two && l > opt_.boundary_tolerance) {
+          e0 = pair_point(a, bb, it.s0);
+          e1 = pair_point(a, bb, it.s1);
+          e0.bb = false;  // the ends' nearest sites decide (a tie there goes to the lower index)
+          e1.bb = true;
         }
-        bnodes_.push_back({at(0.5 * (lo + hi)), ordered(a, bb), inward[side]});
-        continue;
+        if (l <= opt_.boundary_tolerance || (only_two && single_crossing(e0, e1))) {
+          // ... and they cross once: their crossing.
+          bnodes_.push_back({at(crossing(a, bb, it.s0, it.s1)), ordered(a, bb), inward[side]});
+          continue;
+        }
+        if (only_two) {
+          // d_a - d_bb may change sign three or more times here: split the stretch with these
+          // two distances alone (no third site can enter) until each piece is monotone or
+          // shorter than the tolerance, and solve every piece whose ends differ, left to right.
+          std::vector<std::pair<PairPoint, PairPoint>> pieces{{e0, e1}};
+          while (!pieces.empty() && budget_left()) {
+            const auto [p0, p1] = pieces.back();
+            pieces.pop_back();
+            const bool short_piece = p1.s - p0.s <= opt_.boundary_tolerance;
+            if (p0.bb == p1.bb && !short_piece && no_zero(p0, p1)) {
+              continue;  // the same site nearer all along: no crossing here
+            }
+            if (short_piece || single_crossing(p0, p1)) {
+              if (p0.bb != p1.bb) {
+                const double x = p0.bb ? crossing(bb, a, p0.s, p1.s) : crossing(a, bb, p0.s, p1.s);
+                bnodes_.push_back({at(x), ordered(a, bb), inward[side]});
+              }
+              continue;
+            }
+            const PairPoint pm = pair_point(a, bb, 0.5 * (p0.s + p1.s));
+            pieces.emplace_back(pm, p1);  // popped second: left to right
+            pieces.emplace_back(p0, pm);
+          }
+          continue;
+        }
       }
       const double mid = 0.5 * (it.s0 + it.s1);
       const Top3 nm = nearest3(at(mid));
