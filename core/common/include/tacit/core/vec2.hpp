@@ -21,7 +21,10 @@ struct Vec2 {
   constexpr Vec2& operator*=(double s) { x *= s; y *= s; return *this; }
   constexpr bool operator==(const Vec2&) const = default;
 
-  double norm() const { return std::hypot(x, y); }
+  /// sqrt(x² + y²), not std::hypot: hypot guards against overflow of x² beyond 1e154, which no
+  /// field-scale vector reaches (and a huge one becomes +inf, which every range check refuses),
+  /// and it cost 5–6 % of a simulated match (docs/performance.md, round 3).
+  double norm() const { return std::sqrt(x * x + y * y); }
   constexpr double squared_norm() const { return x * x + y * y; }
   constexpr double dot(Vec2 o) const { return x * o.x + y * o.y; }
   constexpr double cross(Vec2 o) const { return x * o.y - y * o.x; }
