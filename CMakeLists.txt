@@ -15,6 +15,17 @@ option(TACIT_WITH_CYCLONEDDS "Build the Cyclone DDS transport backend" ON)
 option(TACIT_WITH_FASTDDS "Build the Fast DDS transport backend" ON)
 option(TACIT_BUILD_TESTS "Build the test suite" ON)
 option(TACIT_WERROR "Treat warnings as errors" OFF)
+# GNU gold (in binutils, so installed wherever g++ is) links an executable of ours in 25 % (-O2)
+# to 75 % (ASan, -g1) of the CPU time of the default ld.bfd; a build links about 100 of them
+# (docs/reliability.md, "CI time"). Off, or a compiler that refuses it: the default linker.
+option(TACIT_LINK_GOLD "Link with GNU gold (-fuse-ld=gold) when the compiler accepts it" ON)
+if(TACIT_LINK_GOLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=gold TACIT_HAVE_GOLD)
+  if(TACIT_HAVE_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
 # TACIT_BUILD_FUZZERS (clang, libFuzzer + ASan/UBSan on every target): cmake/fuzz.cmake.
 include(cmake/fuzz.cmake)
 
