@@ -15,9 +15,9 @@
 namespace tacit::cli {
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) {
-  g_interrupted = true;
+std::atomic<bool> g_status_interrupted{false};
+extern "C" void on_status_interrupt(int) {
+  g_status_interrupted = true;
 }
 
 std::string role_name(int id) {
@@ -128,13 +128,13 @@ int run_status(const StatusOptions& options) {
     std::cerr << "tacit status: " << e.what() << "\n";
     return 1;
   }
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
+  std::signal(SIGINT, on_status_interrupt);
+  std::signal(SIGTERM, on_status_interrupt);
   std::map<int, local::RobotStatus> latest;
   std::vector<local::RobotStatus> inbox;
   auto collect = [&](double seconds) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (!g_interrupted && std::chrono::steady_clock::now() < until) {
+    while (!g_status_interrupted && std::chrono::steady_clock::now() < until) {
       channel->wait(std::chrono::milliseconds(100));
       inbox.clear();
       channel->take(inbox);
@@ -155,7 +155,8 @@ int run_status(const StatusOptions& options) {
       std::cout << status_table(j) << std::flush;
     }
     ++shown;
-    if (options.once || g_interrupted || (options.count > 0 && shown >= options.count)) break;
+    if (options.once || g_status_interrupted || (options.count > 0 && shown >= options.count))
+      break;
     collect(1.0);
   }
   channel->close();
