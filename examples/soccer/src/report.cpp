@@ -147,22 +147,6 @@ std::string results_markdown(std::span<const ModeSummary> modes, const std::stri
   return md;
 }
 
-namespace {
-
-/// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `target` ticks up to `max`.
-double nice_step(double max, int target) {
-  const double raw = max / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  const double nice = f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0;
-  return nice * mag;
-}
-
-constexpr std::array<const char*, 8> kPalette = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759",
-                                                 "#76b7b2", "#edc948", "#b07aa1", "#9c755f"};
-
-}  // namespace
-
 std::string overlap_svg(std::span<const ModeSummary> modes, const std::string& title) {
   if (modes.empty()) throw std::invalid_argument("overlap_svg: no modes");
   const double width = 960, height = 540;
@@ -173,7 +157,7 @@ std::string overlap_svg(std::span<const ModeSummary> modes, const std::string& t
     for (const MeanCi& c : s.overlap) ymax = std::max(ymax, c.mean + c.ci95);
   }
   if (!(ymax > 0.0)) ymax = 1.0;
-  const double step = nice_step(ymax, 5);
+  const double step = nice_tick_step(ymax, 5);
   const double top_value = std::ceil(ymax / step - 1e-9) * step;
   auto y_of = [&](double v) { return top + ph - ph * std::clamp(v / top_value, 0.0, 1.0); };
 
@@ -205,7 +189,7 @@ std::string overlap_svg(std::span<const ModeSummary> modes, const std::string& t
       const double x = gx + group * 0.1 + bar * static_cast<double>(m);
       const double y = y_of(c.mean);
       svg.rect(x, y, bar * 0.92, top + ph - y,
-               "fill=\"" + std::string(kPalette[m % kPalette.size()]) + "\"");
+               "fill=\"" + std::string(kSeriesPalette[m % kSeriesPalette.size()]) + "\"");
       if (c.ci95 > 0.0) {
         const double bx = x + bar * 0.46;
         const double y0 = y_of(c.mean - c.ci95), y1 = y_of(c.mean + c.ci95);
@@ -220,7 +204,8 @@ std::string overlap_svg(std::span<const ModeSummary> modes, const std::string& t
   double lx = left;
   const double ly = height - 30;
   for (std::size_t m = 0; m < modes.size(); ++m) {
-    svg.rect(lx, ly - 12, 14, 14, "fill=\"" + std::string(kPalette[m % kPalette.size()]) + "\"");
+    svg.rect(lx, ly - 12, 14, 14,
+             "fill=\"" + std::string(kSeriesPalette[m % kSeriesPalette.size()]) + "\"");
     const std::string label = modes[m].mode + " (K=" + std::to_string(modes[m].matches) + ")";
     svg.text(lx + 20, ly, label, 13, "start");
     lx += 20 + 8.0 * static_cast<double>(label.size()) + 24;

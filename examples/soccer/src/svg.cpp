@@ -46,6 +46,14 @@ std::string svg_number(double value, int decimals) {
   return s;
 }
 
+double nice_tick_step(double max, int target) {
+  const double raw = max / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  const double nice = f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0;
+  return nice * mag;
+}
+
 namespace {
 std::string n(double v) {
   return svg_number(v);

@@ -212,17 +212,6 @@ nlohmann::ordered_json sweep_json(const nlohmann::json& config, std::span<const 
 
 namespace {
 
-constexpr std::array<const char*, 8> kPalette = {"#4e79a7", "#f28e2b", "#59a14f", "#e15759",
-                                                 "#76b7b2", "#edc948", "#b07aa1", "#9c755f"};
-
-double nice_step(double max, int target) {
-  const double raw = max / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  const double nice = f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0;
-  return nice * mag;
-}
-
 /// One line panel at (x0, y0) of size w x h: x = loss %, y = value(point, mode).
 template <typename Value>
 void panel(SvgWriter& svg, std::span<const SweepPoint> points, double x0, double y0, double w,
@@ -241,7 +230,7 @@ void panel(SvgWriter& svg, std::span<const SweepPoint> points, double x0, double
   }
   if (!(xmax > 0.0)) xmax = 1.0;
   if (!(ymax > 0.0)) ymax = 1.0;
-  const double ystep = nice_step(ymax, 5);
+  const double ystep = nice_tick_step(ymax, 5);
   const double ytop = fixed_top > 0.0 ? fixed_top : std::ceil(ymax / ystep - 1e-9) * ystep;
   const double xtop = xmax <= 100.0 ? 100.0 : xmax;
   auto X = [&](double v) { return px + pw * v / xtop; };
@@ -262,7 +251,7 @@ void panel(SvgWriter& svg, std::span<const SweepPoint> points, double x0, double
            "transform=\"rotate(-90 " + svg_number(lx) + " " + svg_number(ly) + ")\"");
   const std::size_t modes = points.front().cells.size();
   for (std::size_t m = 0; m < modes; ++m) {
-    const std::string colour = kPalette[m % kPalette.size()];
+    const std::string colour = kSeriesPalette[m % kSeriesPalette.size()];
     std::vector<SvgWriter::Point> line;
     for (const SweepPoint& p : points) {
       const MeanCi v = value(p, m);
@@ -299,7 +288,7 @@ std::string sweep_svg(std::span<const SweepPoint> points, const std::string& tit
   double lx = 80;
   const double ly = height - 25;
   for (std::size_t m = 0; m < sorted.front().cells.size(); ++m) {
-    const std::string colour = kPalette[m % kPalette.size()];
+    const std::string colour = kSeriesPalette[m % kSeriesPalette.size()];
     svg.rect(lx, ly - 12, 14, 14, "fill=\"" + colour + "\"");
     const SweepCell& c = sorted.front().cells[m];
     const std::string label = c.summary.mode + " (K=" + std::to_string(c.summary.matches) + ")";

@@ -2,6 +2,7 @@
 // A minimal SVG 1.1 writer (no library needed for the two pictures tacit draws). Coordinates are
 // SVG user units; callers map their own coordinates. Text is XML-escaped; numbers are written
 // with up to 3 decimals in the "C" locale so output is identical on every machine.
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,6 +14,14 @@ std::string xml_escape(std::string_view text);
 
 /// A number with at most `decimals` decimals, trailing zeros removed ("1.5", "-2", "0.125").
 std::string svg_number(double value, int decimals = 3);
+
+/// A "nice" axis tick step (1, 2 or 5 times a power of ten) giving about `target` ticks up to
+/// `max` (the charts of report.cpp and sweep.cpp).
+double nice_tick_step(double max, int target);
+
+/// The colours of the charts' series, one per mode, in order.
+inline constexpr std::array<const char*, 8> kSeriesPalette = {
+    "#4e79a7", "#f28e2b", "#59a14f", "#e15759", "#76b7b2", "#edc948", "#b07aa1", "#9c755f"};
 
 class SvgWriter {
  public:
