@@ -11,7 +11,8 @@
 # (asan/tsan/fuzz: presets in CMakePresets.json; commands and results in docs/reliability.md)
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release, built with -O2 — GCC 12's
 # -O3 raises false -Wrestrict warnings in libstdc++; RelWithDebInfo adds debug info at a higher
-# compile time), JOBS (default: nproc), CI=true turns on -Werror.
+# compile time), JOBS (default: nproc), CI=true turns on -Werror and a unity build of every tree
+# (build/, the sanitizer and fuzz trees: CMAKE_UNITY_BUILD, below).
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -52,14 +53,22 @@ install_missing() {
   $cmd
 }
 
+# CI builds each tree once from scratch: a unity build there compiles the sources of a target in
+# batches of 8 per TU, so the heavy headers (Fast DDS, Boost.Geometry, spdlog, ...) are parsed
+# once per batch instead of once per file (docs/reliability.md, "CI time"). Developers keep one
+# TU per file: an edit recompiles one file, not its batch.
+unity=OFF
+[ "${CI:-}" = "true" ] && unity=ON
+
 configure_and_build() {
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
   if [ ! -f "$build_dir/build.ninja" ]; then
     cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
-      -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DTACIT_WERROR=$werror
+      -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DTACIT_WERROR=$werror -DCMAKE_UNITY_BUILD=$unity
   else
-    cmake "$build_dir" -DTACIT_WERROR=$werror -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+    cmake "$build_dir" -DTACIT_WERROR=$werror -DCMAKE_BUILD_TYPE="$build_type" \
+      -DCMAKE_UNITY_BUILD=$unity >/dev/null
   fi
   cmake --build "$build_dir" -j "$jobs"
 }
@@ -70,7 +79,7 @@ sanitizer_suite() {
   local preset=$1
   install_missing
   cd "$here"
-  cmake --preset "$preset" >/dev/null
+  cmake --preset "$preset" -DCMAKE_UNITY_BUILD=$unity >/dev/null
   cmake --build "$here/build-$preset" -j "$jobs"
   exec ctest --preset "$preset" -j "$jobs"
 }
@@ -84,7 +93,7 @@ fuzz_all() {
   local seconds=${1:-30}
   install_missing "${fuzz_packages[@]}"
   cd "$here"
-  cmake --preset fuzz >/dev/null
+  cmake --preset fuzz -DCMAKE_UNITY_BUILD=$unity >/dev/null
   cmake --build "$here/build-fuzz" -j "$jobs" --target tacit_fuzzers
   local out=$here/build-fuzz/fuzz
   mkdir -p "$out/artifacts"
