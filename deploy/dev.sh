@@ -4,7 +4,8 @@
 #   bash deploy/dev.sh setup   install missing Debian packages, configure and build into build/
 #   bash deploy/dev.sh demo    setup, then the main job (see README "Quick start")
 #   bash deploy/dev.sh test    setup, then the whole test suite (ctest)
-#   bash deploy/dev.sh asan    the whole test suite under ASan+UBSan (gcc) in build-asan/
+#   bash deploy/dev.sh asan    the test suite under ASan+UBSan (gcc) in build-asan/ (all but the
+#                              whole-team real-time tests, label team: see sanitizer_suite)
 #   bash deploy/dev.sh tsan    the whole test suite under TSan (gcc) in build-tsan/
 #   bash deploy/dev.sh fuzz [SECONDS]  the libFuzzer targets (clang) in build-fuzz/, each for
 #                              SECONDS (default 30) over its corpus; a finding fails the command
@@ -81,7 +82,14 @@ sanitizer_suite() {
   cd "$here"
   cmake --preset "$preset" -DCMAKE_UNITY_BUILD=$unity >/dev/null
   cmake --build "$here/build-$preset" -j "$jobs"
-  exec ctest --preset "$preset" -j "$jobs"
+  # Under ASan the whole-team real-time tests (label `team`: tacit team-up, 4-5 daemons and the
+  # live simulator with rejoin bounds of seconds) are left out: they run in the plain suite
+  # (`test`), and their timing bounds are for -O2 daemons, not 2-3x slower instrumented ones
+  # (one failed at load 6 in CI, docs/reliability.md "CI time"). tacitd itself still runs under
+  # ASan as child processes (test_tacitd_process, _netns, DDS Security). TSan runs everything.
+  local exclude=()
+  [ "$preset" = asan ] && exclude=(-LE team)
+  exec ctest --preset "$preset" -j "$jobs" "${exclude[@]}"
 }
 
 # Builds the fuzz targets and runs each for $1 seconds (default 30) over its seed corpus in the

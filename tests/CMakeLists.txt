@@ -10,7 +10,10 @@ function(tacit_add_test name)
   target_link_libraries(${name} PRIVATE tacit_catch_main ${T_LIBS} tacit_warnings)
   # "-w NoTests": a CTest entry whose name matches no test case fails instead of passing empty.
   # (Test case names must not contain ',' ';' '[' or start with '-': Catch's test-spec syntax.)
-  if("multiprocess" IN_LIST T_LABELS)
+  # Label `team`: a multiprocess test of a whole team (tacit team-up); left out of the ASan suite
+  # (deploy/dev.sh sanitizer_suite). One label per test: catch_discover_tests passes it on as
+  # one property value.
+  if("multiprocess" IN_LIST T_LABELS OR "team" IN_LIST T_LABELS)
     # Whole teams of real-time processes (tacitd, the live simulator) run alone, so that their
     # timing bounds (rejoin within 3 s, daemons stopping within 2 s) do not depend on what else
     # runs. (The kill -9 case's low agreement once blamed on that was a consistent-input bug,

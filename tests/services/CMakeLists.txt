@@ -8,7 +8,7 @@ endforeach()
 # tacit team-up: real tacitd processes and tacit-sim-live over DDS (both vendors, mixed, faults).
 if(TARGET tacitd AND TARGET tacit-sim-live AND TACIT_WITH_CYCLONEDDS AND TACIT_WITH_FASTDDS)
   tacit_add_test(test_team_up SOURCES test_team_up.cpp LIBS nlohmann_json::nlohmann_json
-                 LABELS multiprocess)
+                 LABELS team)
   target_compile_definitions(test_team_up PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
   add_dependencies(test_team_up tacit tacitd tacit-sim-live)
 endif()
