@@ -61,7 +61,7 @@ void add_transport_commands(CLI::App& app, int& exit_code) {
   });
 
   auto pong_transport = std::make_shared<std::string>("cyclonedds");
-  auto pong_domain = std::make_shared<std::uint32_t>(201);
+  auto pong_domain = std::make_shared<std::uint32_t>(99);
   auto pong_topics = std::make_shared<std::vector<std::string>>();
   CLI::App* pong = app.add_subcommand("transport-pong", "");
   pong->group("");  // hidden: spawned by `transport`

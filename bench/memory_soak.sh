@@ -15,7 +15,7 @@ team: 1
 robot: 1
 team_size: 3
 transport: cyclonedds
-domain: 150
+domain: 98
 mode: tacit
 perception: dds
 log_level: warn
@@ -23,7 +23,7 @@ CFG
 "$build/bin/tacitd" --config "$dir/robot.yaml" --stats-file "$dir/stats.json" 2> "$dir/tacitd.log" &
 pid=$!
 sleep 11  # the first statistics file
-"$build/bin/tacit-perception-flood" --robot 1 --hz "$hz" --duration "$seconds" --domain 150 \
+"$build/bin/tacit-perception-flood" --robot 1 --hz "$hz" --duration "$seconds" --domain 98 \
   --bad 0.1 > "$dir/flood.out" &
 flood=$!
 rss() {

@@ -22,7 +22,7 @@ struct TransportBenchOptions {
   std::uint32_t blocks = 10;             ///< paths alternate in this many blocks
   std::uint32_t window = 32;             ///< samples in flight in the throughput phase
   std::size_t size = 128;                ///< payload bytes
-  std::uint32_t domain = 201;            ///< DDS domain id
+  std::uint32_t domain = 99;             ///< DDS domain id
   std::uint64_t seed = 1;                ///< shaper seed
   std::uint32_t timeout_ms = 1000;       ///< a round trip slower than this counts as lost
 };

@@ -7,6 +7,7 @@ add_library(tacit_daemon STATIC
   src/agent_config.cpp
   src/config.cpp
   src/daemon_core.cpp
+  src/domain_ports.cpp
   src/io.cpp
   src/local_io.cpp
   src/logging.cpp

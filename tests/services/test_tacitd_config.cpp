@@ -10,6 +10,7 @@
 
 #include "tacit/daemon/agent_config.hpp"
 #include "tacit/daemon/config.hpp"
+#include "tacit/daemon/domain_ports.hpp"
 
 using tacit::ConfigError;
 using tacit::DaemonConfig;
@@ -329,5 +330,38 @@ TEST_CASE("the example configs in deploy/config are valid") {
     REQUIRE(at != std::string::npos);
     text.replace(at, installed.size(), std::string(TACIT_SOURCE_DIR) + "/deploy/shaper/");
     CHECK_NOTHROW(parse_daemon_config(text, name));
+  }
+}
+
+TEST_CASE("a domain whose RTPS ports lie in the ephemeral port range is recognised") {
+  using tacit::PortRange;
+  const PortRange d0 = tacit::rtps_domain_ports(0);
+  CHECK(d0.first == 7400);
+  CHECK(d0.last == 7649);
+  const PortRange d100 = tacit::rtps_domain_ports(100);
+  CHECK(d100.first == 32400);
+  CHECK(d100.last == 32649);
+  const PortRange d232 = tacit::rtps_domain_ports(232);
+  CHECK(d232.first == 65400);
+  CHECK(d232.last == 65649);
+
+  const auto linux_default = tacit::parse_port_range("32768\t60999\n");
+  REQUIRE(linux_default);
+  CHECK(linux_default->first == 32768);
+  CHECK(linux_default->last == 60999);
+  CHECK_FALSE(tacit::overlaps(d100, *linux_default));
+  CHECK(tacit::overlaps(tacit::rtps_domain_ports(101), *linux_default));  // 32650..32899
+  CHECK(tacit::overlaps(tacit::rtps_domain_ports(214), *linux_default));  // 60900..61149
+  CHECK_FALSE(tacit::overlaps(tacit::rtps_domain_ports(215), *linux_default));
+  CHECK_FALSE(tacit::overlaps(d0, *linux_default));
+
+  const auto narrow = tacit::parse_port_range("7500 7500");
+  REQUIRE(narrow);
+  CHECK(tacit::overlaps(d0, *narrow));
+
+  for (const char* bad :
+       {"", "32768", "32768\t", "a b", "60999 32768", "1 70000", "1 2 3", "-1 5", "1\n2"}) {
+    INFO(bad);
+    CHECK_FALSE(tacit::parse_port_range(bad));
   }
 }

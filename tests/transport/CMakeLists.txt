@@ -14,8 +14,8 @@ if(TARGET tacit_netem)
 endif()
 
 # The DDS backends: real participants, real RTPS on loopback, peers in separate processes.
-# Every test case uses its own DDS domain id (see the domain_id() helpers), so `ctest -j` runs
-# them in parallel without cross-talk.
+# Every test case uses its own DDS domain id, at most 100 (see domain_id() in
+# support/dds_test_util.hpp), so `ctest -j` runs them in parallel without cross-talk.
 set(_tacit_dds_backends "")
 if(TACIT_WITH_CYCLONEDDS)
   list(APPEND _tacit_dds_backends cyclonedds)

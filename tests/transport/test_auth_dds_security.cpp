@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uint32_t kBase = 220;  // domains 220..225
+constexpr std::uint32_t kBase = 50;  // domains 50..55
 
 /// Makes two CAs ("team", "rogue"), each with its certificates and signed documents:
 /// team: alice, bob; rogue: bob (a foreign participant claiming to be bob).

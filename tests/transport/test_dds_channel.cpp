@@ -18,7 +18,7 @@ using tacit::test::dds_config;
 
 namespace {
 
-constexpr std::uint32_t kBase = 100;
+constexpr std::uint32_t kBase = 10;  // domains 10..27
 std::uint32_t domain(std::uint32_t n) {
   return tacit::test::domain_id(kBase, n);
 }

@@ -21,7 +21,7 @@ using tacit::test::PeerArgs;
 
 namespace {
 
-constexpr std::uint32_t kBase = 130;
+constexpr std::uint32_t kBase = 30;  // domains 30..41
 std::uint32_t domain(std::uint32_t n) {
   return tacit::test::domain_id(kBase, n);
 }
@@ -238,7 +238,8 @@ TEST_CASE("mixed best-effort: cyclonedds here / fastdds echo peer / at least 90%
 #endif
 
 #if defined(TACIT_HAVE_CYCLONEDDS) && defined(TACIT_HAVE_FASTDDS)
-TEST_CASE("the vendors' environment configuration (CYCLONEDDS_URI / Fast DDS profiles) is ignored") {
+TEST_CASE(
+    "the vendors' environment configuration (CYCLONEDDS_URI / Fast DDS profiles) is ignored") {
   // Both point at an interface that does not exist; this process and the peer (which inherits
   // the environment) would not find each other if either vendor used them.
   const auto dir = std::filesystem::temp_directory_path();

@@ -22,7 +22,7 @@ using tacit::test::PeerArgs;
 
 namespace {
 
-constexpr std::uint32_t kBase = 170;
+constexpr std::uint32_t kBase = 44;  // domains 44..46
 std::uint32_t domain(std::uint32_t n) {
   return tacit::test::domain_id(kBase, n);
 }

@@ -23,7 +23,7 @@ using tacit::test::same;
 
 namespace {
 
-constexpr std::uint32_t kBase = 200;
+constexpr std::uint32_t kBase = 70;  // domains 70..83
 std::uint32_t domain(std::uint32_t n) {
   return tacit::test::domain_id(kBase, n);
 }

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tacit/daemon/agent_config.hpp"
+#include "tacit/daemon/domain_ports.hpp"
 #include "tacit/daemon/local_io.hpp"
 #include "tacit/daemon/logging.hpp"
 #include "tacit/daemon/memory_usage.hpp"
@@ -245,6 +246,15 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
       config.team, config.robot, config.team_size, config.transport, config.domain,
       config.interface_address, to_string(config.mode), config.tick_rate, shaper_path,
       dds_perception ? "from topic tacit_local_perception" : "static (initial_pose)");
+  if (const auto ephemeral = read_ephemeral_port_range()) {
+    const PortRange ports = rtps_domain_ports(config.domain);
+    if (overlaps(ports, *ephemeral))
+      spdlog::warn(
+          "domain {} uses UDP ports {}..{}, inside this host's ephemeral range {}..{}: another "
+          "program's socket can take one and receive this team's discovery traffic; a domain of "
+          "at most 100 avoids that",
+          config.domain, ports.first, ports.last, ephemeral->first, ephemeral->last);
+  }
   notifier.ready();
   if (notifier.watchdog_period())
     spdlog::info("watchdog: ping every {} ms", notifier.watchdog_period()->count() / 1000);

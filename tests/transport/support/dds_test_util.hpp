@@ -3,6 +3,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -12,9 +13,22 @@
 namespace tacit::test {
 
 /// Domain ids of the DDS tests: every test case takes its own (base + n) so that CTest can run
-/// them in parallel. Bases: channel tests 100, process tests 130, scale tests 170, local-topic
-/// tests 200 (test_local_dds.cpp, 200..213).
+/// them in parallel. Bases: channel tests 10 (10..27), process tests 30 (30..41), scale tests 44
+/// (44..46), DDS Security tests 50 (50..55), local-topic tests 70 (70..83). The daemon tests use
+/// 61..67 (test_team_up) and 90..96 (test_tacitd_process).
+///
+/// Every id is at most kMaxTestDomain: the RTPS well-known ports of domain d start at
+/// 7400 + 250·d, and above d = 100 they fall into Linux's ephemeral range (32768..60999). There a
+/// participant of another test can hold such a port as its own ephemeral socket and then receives
+/// this domain's discovery traffic; DDSI does not carry the domain id, so the participants match
+/// across domains. That is the likely cause of a CI failure in which test_dds_scale matched 16
+/// peers where 11 were expected, while a second scale test ran at the same time one domain higher.
+inline constexpr std::uint32_t kMaxTestDomain = 100;
+
 inline std::uint32_t domain_id(std::uint32_t base, std::uint32_t n) {
+  if (base + n > kMaxTestDomain)
+    throw std::logic_error("test domain id " + std::to_string(base + n) +
+                           " is above 100: its ports are in the ephemeral range");
   return base + n;
 }
 
