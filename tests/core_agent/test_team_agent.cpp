@@ -195,6 +195,41 @@ TEST_CASE("tacit places its role on its fresh private DWM / perfect on the share
   CHECK(target[CoordinationMode::perfect].y > 0.0);
 }
 
+TEST_CASE("tacit keeps the shared place when its private DWM has no ball") {
+  // Robot 3 told the team the ball was at b1, then loses it (no ball in its frames) and every
+  // later send is refused. With a small max_valid_variance its own ball filter gives the ball
+  // up within seconds, while the model the team holds of it (δ on the sent event) keeps it for
+  // longer. Without a private ball, tacit walks to the shared place of its role.
+  const Vec2 b1{1.0, 2.0};
+  AgentConfig c;
+  c.robot = 3;
+  c.team_size = kTeam;
+  c.mode = CoordinationMode::tacit;
+  c.initial_pose = start_pose(3);
+  c.params.local.ball.max_valid_variance = 0.09;
+  TeamAgent agent(c, 7);
+  TestWorld world(b1);
+  AgentOutput out = agent.tick(0.0, world.frame_for(2, 0.0), GameState::playing, 0);
+  REQUIRE(out.event_to_send);
+  agent.on_event_sent(quantize_event(*out.event_to_send), true, 0.0);
+  int checked = 0;
+  for (int k = 1; k <= 30 * 10; ++k) {
+    const double t = k / 30.0;
+    PerceptionFrame f = world.frame_for(2, t);
+    if (k > 3) f.balls.clear();
+    out = agent.tick(t, f, GameState::playing, 0);
+    if (out.event_to_send) agent.on_event_sent(*out.event_to_send, false, t);
+    if (agent.local_model().ball.valid || !agent.world().ball.valid) continue;
+    const AgentAssignment* mine = agent.assignment().find(3);
+    REQUIRE(mine);
+    REQUIRE(mine->role);
+    CHECK(out.target == mine->target);
+    ++checked;
+  }
+  // The private ball is given up after about 2 s; the shared one lasts the whole 10 s.
+  CHECK(checked > 30 * 6);
+}
+
 TEST_CASE("the striker is the field player nearest to the ball") {
   auto team = make_team(CoordinationMode::tacit);
   const Vec2 ball{-0.5, 2.0};

@@ -170,6 +170,9 @@ Vec2 TeamAgent::local_target(const LocalModel& lm, const AgentAssignment& mine) 
     // inputs is all of the private DWM that is needed.
     DistributedWorldModel private_dwm;
     private_dwm.ball = merge_world_ball(lm, teammates_, config_.params.merge);
+    // No ball in the private inputs (lost, and no teammate sees it): its position means
+    // nothing, so keep the place the shared decision computed.
+    if (!private_dwm.ball.valid) return mine.target;
     const std::vector<Task> tasks = make_tasks(
         private_dwm, assignment_.context, cp.profiles.of(assignment_.context), cp.field, cp.tasks);
     for (const Task& t : tasks) {
