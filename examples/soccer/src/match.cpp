@@ -214,17 +214,14 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     for (std::size_t i = 0; i < un; ++i) {
       const int number = static_cast<int>(i) + 1;
       const RobotBody& body = world.robot(Side::own, number);
-      if (number == kGoalieNumber || !body.on_field() || body.status == BodyStatus::fallen)
-        continue;
-      const double d2 = (body.pose.position - world.ball().position).squared_norm();
-      if (nearest == 0 || d2 < nearest_d2) nearest = number, nearest_d2 = d2;
-    }
-    for (std::size_t i = 0; i < un; ++i) {
-      const RobotBody& body = world.robot(Side::own, static_cast<int>(i) + 1);
       const RoleId role = decisions[i]->role;
       tick_roles[i] = role_from_id(role) ? role : kNoRole;
       on_field[i] = body.on_field();
       active[i] = body.on_field() && body.status != BodyStatus::fallen;
+      if (active[i] && number != kGoalieNumber) {
+        const double d2 = (body.pose.position - world.ball().position).squared_norm();
+        if (nearest == 0 || d2 < nearest_d2) nearest = number, nearest_d2 = d2;
+      }
       for (std::size_t j = 0; j < un; ++j) assignments[i * un + j] = kNoRole;
       for (const auto& [robot, r] : decisions[i]->team_roles) {
         if (robot >= 1 && robot <= n && role_from_id(r)) {

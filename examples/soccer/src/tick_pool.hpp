@@ -61,8 +61,9 @@ class TickPool {
  private:
   static constexpr int kSpinMicroseconds = 200;
 
-  /// spin() is true while the caller should keep spinning: for kSpinMicroseconds from the
-  /// first call. A pause hint between calls; every 64 calls the clock is read and the thread
+  /// spin() is true while the caller should keep spinning: for kSpinMicroseconds from the 64th
+  /// call, the first time the clock is read (63 pause hints before it: a few microseconds at
+  /// most). A pause hint between calls; every 64 calls the clock is read and the thread
   /// yields, so on an oversubscribed machine a spinning thread gives its core to one that has
   /// work (without the yield, 2 agent threads under a load of 4 ran 3.4x slower than 1).
   class Spinner {
