@@ -1,4 +1,13 @@
 # One Catch2 executable per test file; every TEST_CASE becomes its own CTest entry.
+
+# Extra compile options for everything built under tests/ (test sources, Catch's main, the peer
+# processes), after the build type's own: the asan preset sets -Og. The libraries and tools under
+# test keep the tree's optimisation level. (Under ASan+UBSan a test TU costs 1.6x the compile
+# time at -O1 that it costs at -Og; docs/reliability.md, "CI time".)
+set(TACIT_TEST_COMPILE_OPTIONS "" CACHE STRING
+    "Extra compile options for the sources under tests/ (e.g. -Og)")
+add_compile_options(${TACIT_TEST_COMPILE_OPTIONS})
+
 add_library(tacit_catch_main STATIC catch_main.cpp)
 target_link_libraries(tacit_catch_main PUBLIC Catch2::Catch2)
 
