@@ -61,15 +61,18 @@ install_missing() {
 unity=OFF
 [ "${CI:-}" = "true" ] && unity=ON
 
+# The test sources (not the code under test, which stays at -O2) are compiled at -Og: about 0.7x
+# of their -O2 compile time (docs/reliability.md, "CI time").
 configure_and_build() {
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
   if [ ! -f "$build_dir/build.ninja" ]; then
     cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
-      -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DTACIT_WERROR=$werror -DCMAKE_UNITY_BUILD=$unity
+      -DCMAKE_CXX_FLAGS_RELEASE="-O2 -DNDEBUG" -DTACIT_WERROR=$werror -DCMAKE_UNITY_BUILD=$unity \
+      -DTACIT_TEST_COMPILE_OPTIONS=-Og
   else
     cmake "$build_dir" -DTACIT_WERROR=$werror -DCMAKE_BUILD_TYPE="$build_type" \
-      -DCMAKE_UNITY_BUILD=$unity >/dev/null
+      -DCMAKE_UNITY_BUILD=$unity -DTACIT_TEST_COMPILE_OPTIONS=-Og >/dev/null
   fi
   cmake --build "$build_dir" -j "$jobs"
 }

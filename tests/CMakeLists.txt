@@ -1,9 +1,10 @@
 # One Catch2 executable per test file; every TEST_CASE becomes its own CTest entry.
 
 # Extra compile options for everything built under tests/ (test sources, Catch's main, the peer
-# processes), after the build type's own: the asan preset sets -Og. The libraries and tools under
-# test keep the tree's optimisation level. (Under ASan+UBSan a test TU costs 1.6x the compile
-# time at -O1 that it costs at -Og; docs/reliability.md, "CI time".)
+# processes), after the build type's own: deploy/dev.sh and the asan preset set -Og. The
+# libraries and tools under test keep the tree's optimisation level. (A test TU at -Og compiles
+# in about 0.6x the time of -O1 under ASan+UBSan and 0.5-0.8x of -O2; docs/reliability.md,
+# "CI time".)
 set(TACIT_TEST_COMPILE_OPTIONS "" CACHE STRING
     "Extra compile options for the sources under tests/ (e.g. -Og)")
 add_compile_options(${TACIT_TEST_COMPILE_OPTIONS})
