@@ -1,10 +1,16 @@
 // The lockstep match runner with trivial agents, and with the real TeamAgent.
+#include <array>
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "../../examples/soccer/src/tick_pool.hpp"  // internal: the agents' thread pool
 #include "fixed_role_agent.hpp"
 #include "tacit/core/roles.hpp"
 #include "tacit/soccer/parallel.hpp"
@@ -277,6 +283,31 @@ TEST_CASE("cognition runs every cognition_every-th tick for every robot - percei
   c.sim.tick_hz = 25.0;
   c.sim.cognition_hz = 10.0;
   REQUIRE(c.sim.cognition_every() == 3);  // round(2.5) away from zero
+}
+
+TEST_CASE("the tick pool runs every index exactly once per run and rethrows a step's error") {
+  for (int workers : {1, 2, 3}) {
+    INFO("workers " << workers);
+    std::vector<std::atomic<int>> count(10);
+    std::atomic<bool> fail{false};
+    const std::function<void(std::size_t)> step = [&](std::size_t i) {
+      count[i].fetch_add(1, std::memory_order_relaxed);
+      if (fail && i == 3) throw std::runtime_error("step 3 failed");
+    };
+    tacit::soccer::detail::TickPool pool(workers, step);
+    for (int run = 0; run < 300; ++run) {
+      const std::size_t n = std::array<std::size_t, 4>{0, 1, 7, 10}[run % 4];
+      for (auto& c : count) c.store(0);
+      pool.run(n);
+      for (std::size_t i = 0; i < count.size(); ++i) REQUIRE(count[i].load() == (i < n ? 1 : 0));
+    }
+    fail = true;
+    REQUIRE_THROWS_WITH(pool.run(7), "step 3 failed");
+    fail = false;
+    for (auto& c : count) c.store(0);
+    pool.run(7);  // usable after an error
+    for (std::size_t i = 0; i < 7; ++i) REQUIRE(count[i].load() == 1);
+  }
 }
 
 TEST_CASE("the agents of a match in 2 or 3 threads give bit-identical results") {

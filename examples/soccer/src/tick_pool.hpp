@@ -1,9 +1,16 @@
 #pragma once
 // Internal to run_match: runs one per-robot step of a tick on the calling thread plus `workers`
-// extra threads, and returns when every index is done. The indices are handed out dynamically;
-// which thread runs which robot does not matter, because step i touches only robot i's state
-// (its perception model, agent, command and head target) and reads the world, which does not
-// change during the step — so results are bit-identical to the sequential loop.
+// extra threads, and returns when every index is done. With T threads (the caller is thread 0),
+// thread t owns the indices t, t + T, t + 2T, ...: it runs its own, then those of any thread
+// that has not started on this run yet (asleep, or its core taken by another process); a
+// thread's indices are claimed together with one atomic swap. So a robot runs on the same thread
+// tick after tick, and its agent's memory stays in that core's cache and that thread's malloc
+// arena. (Handing the indices out one by one from a shared counter moved the robots between the
+// threads from tick to tick and cost about 10 % of a 2-thread match; docs/performance.md,
+// "Round 4".) Which thread runs which robot does not matter for the result, because step i
+// touches only robot i's state (its perception model, agent, command and head target) and reads
+// the world, which does not change during the step — so results are bit-identical to the
+// sequential loop.
 // Waiting spins for up to kSpinMicroseconds and then blocks (std::atomic wait / notify). The
 // spin covers the serial part of a tick (radio, events, record, world step: a few µs), so in a
 // running match no thread sleeps and wakes through the kernel between ticks (a futex wake costs
@@ -27,7 +34,11 @@ class TickPool {
   /// `step` is called as step(i) for i in [0, n) by run(); it must stay valid while the pool
   /// lives.
   TickPool(int workers, const std::function<void(std::size_t)>& step) : step_(step) {
-    for (int w = 0; w < workers; ++w) threads_.emplace_back([this] { loop(); });
+    stride_ = static_cast<std::size_t>(workers) + 1;
+    slots_ = std::vector<Slot>(stride_);
+    threads_.reserve(static_cast<std::size_t>(workers));
+    for (int w = 0; w < workers; ++w)
+      threads_.emplace_back([this, w] { loop(static_cast<std::size_t>(w) + 1); });
   }
   TickPool(const TickPool&) = delete;
   TickPool& operator=(const TickPool&) = delete;
@@ -40,11 +51,10 @@ class TickPool {
 
   void run(std::size_t n) {
     n_ = n;
-    next_.store(0, std::memory_order_relaxed);
     remaining_.store(static_cast<int>(threads_.size()), std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_acq_rel);
+    const std::uint64_t g = generation_.fetch_add(1, std::memory_order_acq_rel) + 1;
     generation_.notify_all();
-    work();
+    work(0, g);
     Spinner spin;
     for (int r = remaining_.load(std::memory_order_acquire); r != 0;
          r = remaining_.load(std::memory_order_acquire)) {
@@ -84,20 +94,28 @@ class TickPool {
     std::chrono::steady_clock::time_point start_;
   };
 
-  void work() {
-    for (;;) {
-      const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
-      if (i >= n_) return;
-      try {
-        step_(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex_);
-        if (!error_) error_ = std::current_exception();
+  /// Thread t's share of run number g: its own indices, then those of any thread that has not
+  /// started on run g yet (asleep, or its core taken by another process). A thread's indices
+  /// are claimed together, by whoever first swaps g into its slot.
+  void work(std::size_t t, std::uint64_t g) {
+    for (std::size_t k = 0; k < stride_; ++k) {
+      const std::size_t u = (t + k) % stride_;
+      std::atomic<std::uint64_t>& slot = slots_[u].run;
+      if (slot.load(std::memory_order_relaxed) == g ||
+          slot.exchange(g, std::memory_order_acq_rel) == g)
+        continue;
+      for (std::size_t i = u; i < n_; i += stride_) {
+        try {
+          step_(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(error_mutex_);
+          if (!error_) error_ = std::current_exception();
+        }
       }
     }
   }
 
-  void loop() {
+  void loop(std::size_t t) {
     std::uint64_t seen = 0;
     for (;;) {
       Spinner spin;
@@ -112,15 +130,20 @@ class TickPool {
       }
       seen = g;
       if (stop_.load(std::memory_order_acquire)) return;
-      work();
+      work(t, g);
       if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) remaining_.notify_one();
     }
   }
 
   const std::function<void(std::size_t)>& step_;
+  std::size_t stride_ = 1;  ///< threads in all: the workers and the caller
   std::vector<std::thread> threads_;
   std::atomic<std::uint64_t> generation_{0};
-  std::atomic<std::size_t> next_{0};
+  /// Per thread: the last run whose indices of that thread were claimed (own cache line).
+  struct alignas(64) Slot {
+    std::atomic<std::uint64_t> run{0};
+  };
+  std::vector<Slot> slots_;
   std::atomic<int> remaining_{0};
   std::atomic<bool> stop_{false};
   std::size_t n_ = 0;
