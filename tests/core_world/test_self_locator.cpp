@@ -4,6 +4,7 @@
 #include <set>
 #include <vector>
 
+#include "../../core/world/src/fast_trig.hpp"  // internal: the particles' direction update
 #include "tacit/core/field_landmarks.hpp"
 #include "tacit/core/self_locator.hpp"
 
@@ -160,4 +161,29 @@ TEST_CASE("SelfLocator: tracks a walking robot with landmarks / deterministic pe
   Rng rng(1);
   CHECK_THROWS_AS(SelfLocator(bad, field, Pose2{}, rng), std::invalid_argument);
   CHECK_THROWS_AS(SelfLocator({}, field, Pose2{{NAN, 0}, 0}, rng), std::invalid_argument);
+}
+
+TEST_CASE("rotate_by_small_angle turns a unit direction like cos/sin and keeps it a unit vector") {
+  // Taylor pair for |t| <= 0.25 (truncation < 1e-11), std::sin/std::cos beyond.
+  for (double h : {-3.0, -1.2, 0.0, 0.4, 2.9}) {
+    for (double t : {-2.0, -0.3, -0.25, -0.1, -1e-3, 0.0, 1e-6, 0.05, 0.2, 0.25, 0.26, 1.5}) {
+      double c = std::cos(h), s = std::sin(h);
+      tacit::detail::rotate_by_small_angle(c, s, t);
+      INFO("h " << h << " t " << t);
+      CHECK(std::abs(c - std::cos(h + t)) < 2e-11);
+      CHECK(std::abs(s - std::sin(h + t)) < 2e-11);
+    }
+  }
+  // A direction carried across many frames (like a particle's) stays a unit vector and follows
+  // the summed angle.
+  tacit::Rng rng(5);
+  double c = 1.0, s = 0.0, h = 0.0;
+  for (int k = 0; k < 100000; ++k) {
+    const double t = rng.uniform(-0.25, 0.25);
+    tacit::detail::rotate_by_small_angle(c, s, t);
+    h += t;
+  }
+  CHECK(std::abs(std::hypot(c, s) - 1.0) < 1e-12);
+  CHECK(std::abs(c - std::cos(h)) < 1e-7);
+  CHECK(std::abs(s - std::sin(h)) < 1e-7);
 }

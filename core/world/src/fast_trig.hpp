@@ -33,9 +33,14 @@ inline double fast_atan2(double y, double x) {
 inline void rotate_by_small_angle(double& c, double& s, double t) {
   double ct, st;
   if (std::abs(t) <= 0.25) {
+    // Multiplications by the reciprocals, not divisions: a division is on the critical path of
+    // each Horner step, and this runs for every particle on every frame (the divisions were
+    // most of SelfLocator::predict's time; docs/performance.md, "Round 4").
+    constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
+    constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
     const double t2 = t * t;
-    st = t * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)));
-    ct = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+    st = t * (1.0 - t2 * k6 * (1.0 - t2 * k20 * (1.0 - t2 * k42)));
+    ct = 1.0 - t2 * 0.5 * (1.0 - t2 * k12 * (1.0 - t2 * k30 * (1.0 - t2 * k56)));
   } else {
     st = std::sin(t);
     ct = std::cos(t);
