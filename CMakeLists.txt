@@ -33,6 +33,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# Math functions do not set errno (nothing here reads it after them): std::sqrt compiles to the
+# bare instruction without a call-on-negative branch. Results are bit-identical (IEEE sqrt is
+# exact either way); one 20-min tacit-sim match 0.98x the CPU (docs/performance.md, "Round 4").
+add_compile_options(-fno-math-errno)
+
 # Warnings for our own targets only (generated vendor code is compiled without them).
 add_library(tacit_warnings INTERFACE)
 target_compile_options(tacit_warnings INTERFACE
