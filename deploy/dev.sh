@@ -61,7 +61,7 @@ install_missing() {
 unity=OFF
 [ "${CI:-}" = "true" ] && unity=ON
 
-# The test sources (not the code under test, which stays at -O2) are compiled at -Og: about 0.7x
+# The test sources (not the code under test, which stays at -O2) are compiled at -Og: 0.5-0.8x
 # of their -O2 compile time (docs/reliability.md, "CI time").
 configure_and_build() {
   local werror=OFF
