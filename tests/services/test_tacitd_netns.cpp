@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "../support/spawned_process.hpp"
 
 namespace {
 
@@ -93,50 +93,20 @@ class Network {
   std::vector<std::string> made_;
 };
 
-/// tacitd inside a namespace (`ip netns exec` execs it: same pid). Killed on destruction.
+/// tacitd inside a namespace (`ip netns exec` execs it: same pid), stdout and stderr in `log`.
+/// Killed on destruction.
 class HostDaemon {
  public:
   HostDaemon(const std::string& ns, const std::string& config, const std::string& stats,
-             const std::string& log) {
-    std::vector<std::string> args = {ip_binary(), "netns", "exec",         ns,   TACIT_TACITD,
-                                     "--config",  config,  "--stats-file", stats};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    const int rc = posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) pid_ = -1;
-  }
-  ~HostDaemon() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  HostDaemon(const HostDaemon&) = delete;
-  HostDaemon& operator=(const HostDaemon&) = delete;
-  bool started() const { return pid_ > 0; }
-  void terminate() const { ::kill(pid_, SIGTERM); }
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    return std::nullopt;
-  }
+             const std::string& log)
+      : process_({ip_binary(), "netns", "exec", ns, TACIT_TACITD, "--config", config,
+                  "--stats-file", stats},
+                 {log, "", {}, {}}) {}
+  void terminate() const { process_.signal(SIGTERM); }
+  std::optional<int> wait(std::chrono::milliseconds timeout) { return process_.wait(timeout); }
 
  private:
-  pid_t pid_ = -1;
+  tacit::test::SpawnedProcess process_;
 };
 
 std::string slurp(const fs::path& p) {
@@ -171,7 +141,6 @@ TEST_CASE("daemons in separate network namespaces discover each other and agree 
     daemons.push_back(std::make_unique<HostDaemon>(
         net.ns(h), cfg.string(), (dir / ("stats-" + std::to_string(h) + ".json")).string(),
         (dir / ("robot-" + std::to_string(h) + ".log")).string()));
-    REQUIRE(daemons.back()->started());
   }
   // 8 s of running together, counted from the slowest start: a Fast DDS daemon under TSan takes
   // seconds to come up, and a daemon that starts late hears only what is sent after it started.

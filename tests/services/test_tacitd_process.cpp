@@ -25,7 +25,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "../support/spawned_process.hpp"
 
 namespace {
 
@@ -62,55 +62,10 @@ class Daemon {
  public:
   Daemon(const std::vector<std::string>& args, const std::string& log_prefix,
          const std::map<std::string, std::string>& env = {})
-      : out_(log_prefix + ".out"), err_(log_prefix + ".err") {
-    std::vector<std::string> argv_s = {TACIT_TACITD};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<std::string> env_s;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string kv = *e;
-      const std::string key = kv.substr(0, kv.find('='));
-      if (key == "NOTIFY_SOCKET" || key == "WATCHDOG_USEC" || key == "WATCHDOG_PID") continue;
-      if (env.count(key) == 0) env_s.push_back(kv);
-    }
-    for (const auto& [k, v] : env) env_s.push_back(k + "=" + v);
-    std::vector<char*> envp;
-    for (auto& e : env_s) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    const int rc = posix_spawn(&pid_, TACIT_TACITD, &fa, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) throw std::runtime_error("posix_spawn failed");
-  }
-  ~Daemon() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  void signal(int sig) const { ::kill(pid_, sig); }
+      : out_(log_prefix + ".out"), err_(log_prefix + ".err"), process_(argv(args), options(env)) {}
+  void signal(int sig) const { process_.signal(sig); }
   /// Exit code within `timeout`, or std::nullopt (still running, or killed by a signal: -signo).
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (true) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        pid_ = -1;
-        if (WIFEXITED(status)) return WEXITSTATUS(status);
-        return -WTERMSIG(status);
-      }
-      if (std::chrono::steady_clock::now() >= end) return std::nullopt;
-      std::this_thread::sleep_for(10ms);
-    }
-  }
+  std::optional<int> wait(std::chrono::milliseconds timeout) { return process_.wait(timeout); }
   std::string out() const { return slurp(out_); }
   std::string err() const { return slurp(err_); }
   /// Waits up to `timeout` until stderr contains `needle`.
@@ -124,8 +79,18 @@ class Daemon {
   }
 
  private:
+  static std::vector<std::string> argv(const std::vector<std::string>& args) {
+    std::vector<std::string> a = {TACIT_TACITD};
+    a.insert(a.end(), args.begin(), args.end());
+    return a;
+  }
+  tacit::test::SpawnedProcess::Options options(const std::map<std::string, std::string>& env) {
+    // Not the test runner's own systemd context: each test sets the one it wants.
+    return {out_, err_, env, {"NOTIFY_SOCKET", "WATCHDOG_USEC", "WATCHDOG_PID"}};
+  }
+
   std::string out_, err_;
-  pid_t pid_ = -1;
+  tacit::test::SpawnedProcess process_;
 };
 
 std::string config_text(int robot, const std::string& transport, int domain,
