@@ -137,7 +137,6 @@ int main(int argc, char** argv) {
   constexpr std::size_t kMaxEpisodes = 64;
   nlohmann::json disagreements = nlohmann::json::array();
   bool agreed_before = false;
-  double episode_start = -1.0;
   double agree_tail = 0.0, tail_time = 0.0;
   const double tail_from = std::max(0.0, duration * speed - 10.0);
   double last_time = 0.0;
@@ -188,11 +187,11 @@ int main(int argc, char** argv) {
         views[std::to_string(i + 1)] = view;
       }
       disagreements.push_back({{"at", now}, {"views", views}});
-      episode_start = now;
     }
-    if (all_agree && !agreed_before && episode_start >= 0 && !disagreements.empty() &&
+    // The last recorded episode ends (later ones past kMaxEpisodes are not recorded).
+    if (all_agree && !agreed_before && !disagreements.empty() &&
         !disagreements.back().contains("lasted_s")) {
-      disagreements.back()["lasted_s"] = now - episode_start;
+      disagreements.back()["lasted_s"] = now - disagreements.back()["at"].get<double>();
     }
     agreed_before = all_agree;
     for (std::size_t i = 0; i < n; ++i) {
