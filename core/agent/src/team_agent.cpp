@@ -182,7 +182,7 @@ Vec2 TeamAgent::local_target(const LocalModel& lm, const AgentAssignment& mine) 
                             cp.tasks.field_margin);
     }
   } catch (const std::invalid_argument&) {
-    // e.g. no finite ball in the private DWM: keep the shared target
+    // f or the task targets refused the private inputs: keep the shared target
   }
   return mine.target;
 }

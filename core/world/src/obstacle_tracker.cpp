@@ -51,8 +51,8 @@ void ObstacleTracker::predict_track(ObstacleTrack& t, double dt) const {
   // Constant velocity: x' = F x, P' = F P F^T + Q with F = [I dt*I; 0 I] (state x, y, vx, vy).
   // Written out: the zero and one entries of F add nothing, and each remaining entry is one
   // multiply and add, so these are the same roundings (bit for bit, without FMA contraction) as
-  // Eigen's full 4x4 products,
-  // at a fraction of the cost (this runs for every track of every robot in every frame).
+  // Eigen's full 4x4 products, at a fraction of the cost (this runs for every track of every
+  // robot in every frame).
   const double qa = params_.acceleration_noise;
   const double q_pp = qa * dt * dt * dt / 3.0, q_pv = qa * dt * dt / 2.0, q_vv = qa * dt;
   t.x(0) = t.x(0) + dt * t.x(2);
