@@ -42,26 +42,33 @@ void require_clean_team(const nlohmann::json& j) {
 
 }  // namespace
 
+// The three vendor cases run on deploy/shaper/clean.yaml (the SPL budget and size, no loss):
+// under the SPL profile's bursty loss a robot that missed the last events before the budget ran
+// out disagrees to the end, so agreement_last_10s was chance (one CI run: 0.0 for the mixed
+// case). What loss does to agreement is measured by the loss sweep (docs/results.md).
 TEST_CASE("team-up over Cyclone DDS: the team agrees within budget and exits 0") {
-  const auto j =
-      team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "12", "--domain", "61"});
+  const auto j = team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "12",
+                          "--domain", "61", "--shaper", "clean"});
   require_clean_team(j);
+  INFO(j.dump(2));  // the disagreement episodes, if the tail fails
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
 }
 
 TEST_CASE("team-up over Fast DDS: the team agrees within budget and exits 0") {
-  const auto j =
-      team_up({"--robots", "3", "--transport", "fastdds", "--duration", "12", "--domain", "62"});
+  const auto j = team_up({"--robots", "3", "--transport", "fastdds", "--duration", "12", "--domain",
+                          "62", "--shaper", "clean"});
   require_clean_team(j);
+  INFO(j.dump(2));  // the disagreement episodes, if the tail fails
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
 }
 
 TEST_CASE("team-up with mixed vendors: Cyclone and Fast DDS daemons agree") {
-  const auto j =
-      team_up({"--robots", "4", "--transport", "mixed", "--duration", "14", "--domain", "63"});
+  const auto j = team_up({"--robots", "4", "--transport", "mixed", "--duration", "14", "--domain",
+                          "63", "--shaper", "clean"});
   require_clean_team(j);
   CHECK(j["daemons"][0]["transport"] == "cyclonedds");
   CHECK(j["daemons"][1]["transport"] == "fastdds");
+  INFO(j.dump(2));  // the disagreement episodes, if the tail fails
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
 }
 
