@@ -190,3 +190,111 @@ TEST_CASE("the body state holds between perception frames and the status reports
   CHECK_FALSE(core.agent().local_model().self.fallen);
   CHECK(core.role() != tacit::kNoRole);
 }
+
+namespace {
+
+/// A channel whose reader has not matched one teammate's writer yet: everything that teammate
+/// sends before `until_ns` is lost here, while matched_peers() already counts every peer — the
+/// asymmetric discovery seen between Fast DDS and Cyclone DDS (daemon_core.hpp,
+/// kUnheardTeammateSeconds).
+class LateMatchChannel final : public tacit::Channel {
+ public:
+  LateMatchChannel(tacit::Channel& inner, const tacit::Clock& clock, std::uint16_t deaf_to,
+                   tacit::TimeNs until_ns)
+      : inner_(inner), clock_(clock), deaf_to_(deaf_to), until_ns_(until_ns) {}
+  tacit::TransportStatus publish(std::span<const std::uint8_t> payload) override {
+    return inner_.publish(payload);
+  }
+  tacit::TransportStatus publish_packet(const tacit::TeamPacket& packet) override {
+    return inner_.publish_packet(packet);
+  }
+  std::size_t take(std::vector<tacit::ReceivedPacket>& out, std::size_t max) override {
+    std::vector<tacit::ReceivedPacket> got;
+    inner_.take(got, max);
+    std::size_t n = 0;
+    for (tacit::ReceivedPacket& p : got) {
+      if (p.packet.sender == deaf_to_ && clock_.now_ns() < until_ns_) {
+        ++lost;
+        continue;
+      }
+      out.push_back(std::move(p));
+      ++n;
+    }
+    return n;
+  }
+  bool wait(std::chrono::nanoseconds timeout) override { return inner_.wait(timeout); }
+  int matched_peers() const override { return inner_.matched_peers(); }
+  void close() override { inner_.close(); }
+  tacit::ChannelCounters counters() const override { return inner_.counters(); }
+  std::string backend_name() const override { return "late-match(" + inner_.backend_name() + ")"; }
+  int lost = 0;
+
+ private:
+  tacit::Channel& inner_;
+  const tacit::Clock& clock_;
+  std::uint16_t deaf_to_;
+  tacit::TimeNs until_ns_;
+};
+
+tacit::DaemonConfig tacit_mode_config(int robot, int team_size) {
+  return tacit::parse_daemon_config("team: 5\nrobot: " + std::to_string(robot) +
+                                        "\nteam_size: " + std::to_string(team_size) +
+                                        "\ntransport: cyclonedds\nmode: tacit\n"
+                                        "initial_pose: {x: " +
+                                        std::to_string(-1.0 * robot) + ", y: 0.5}\n",
+                                    "robot.yaml");
+}
+
+}  // namespace
+
+TEST_CASE("a matched teammate never heard from: the daemon asks the team once and hears it") {
+  tacit::ManualClock clock;
+  tacit::InprocBus bus;
+  // Robot 1's reader misses everything robot 3 sends in the first second.
+  const tacit::DaemonConfig c1 = tacit_mode_config(1, 3);
+  tacit::ShapedLink link1(c1, tacit::TransportContext{&clock, &bus});
+  LateMatchChannel late(link1.channel(), clock, 3, 1'000'000'000);
+  tacit::StaticPoseSource source1(c1.initial_pose);
+  CollectSink sink1;
+  tacit::DaemonCore r1(tacit::to_agent_config(c1), c1.effective_seed(), late, link1, source1,
+                       sink1);
+  Robot r2(tacit_mode_config(2, 3), bus, clock);
+  Robot r3(tacit_mode_config(3, 3), bus, clock);
+  double heard_3_at = -1.0;
+  for (int i = 0; i < 6 * 30; ++i) {
+    const double t = i / 30.0;
+    r1.step(t);
+    r2.core.step(t);
+    r3.core.step(t);
+    if (heard_3_at < 0 && r1.counters().heard_from.count(3) != 0) heard_3_at = t;
+    clock.advance(33'333'333);
+  }
+  INFO("robot 3's packets lost at robot 1: " << late.lost);
+  REQUIRE(late.lost > 0);  // robot 3 did send in the first second
+  CHECK(r1.counters().unheard_hellos == 1);
+  CHECK(r1.counters().silence_hellos == 0);
+  // Everyone is matched from the first tick: robot 1 asks at 2 s (robot 1: no stagger) and robot
+  // 3's answer arrives on a later tick.
+  CHECK(heard_3_at > 2.0);
+  CHECK(heard_3_at < 2.5);
+  CHECK(r1.counters().heard_from == std::set<int>{2, 3});
+  // The others heard everyone: they never ask.
+  CHECK(r2.core.counters().unheard_hellos == 0);
+  CHECK(r3.core.counters().unheard_hellos == 0);
+}
+
+TEST_CASE("a teammate that is not matched is not asked for: no hello for a missing robot") {
+  tacit::ManualClock clock;
+  tacit::InprocBus bus;
+  Robot r1(tacit_mode_config(1, 3), bus, clock);
+  Robot r2(tacit_mode_config(2, 3), bus, clock);  // robot 3 never starts
+  for (int i = 0; i < 6 * 30; ++i) {
+    const double t = i / 30.0;
+    r1.core.step(t);
+    r2.core.step(t);
+    clock.advance(33'333'333);
+  }
+  CHECK(r1.core.counters().heard_from == std::set<int>{2});
+  CHECK(r1.core.counters().unheard_hellos == 0);
+  CHECK(r2.core.counters().unheard_hellos == 0);
+}

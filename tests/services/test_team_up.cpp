@@ -45,7 +45,10 @@ void require_clean_team(const nlohmann::json& j) {
 // The three vendor cases run on deploy/shaper/clean.yaml (the SPL budget and size, no loss):
 // under the SPL profile's bursty loss a robot that missed the last events before the budget ran
 // out disagrees to the end, so agreement_last_10s was chance (one CI run: 0.0 for the mixed
-// case). What loss does to agreement is measured by the loss sweep (docs/results.md).
+// case). What loss does to agreement is measured by the loss sweep (docs/results.md). The mixed
+// case also failed on the clean shaper, about once in 13 runs, with agreement 0: a Fast DDS robot
+// sent its early events before a Cyclone robot's reader had matched its writer, then had nothing
+// new to say (docs/tacitd.md "A teammate matched but never heard", DaemonCore's unheard hello).
 TEST_CASE("team-up over Cyclone DDS: the team agrees within budget and exits 0") {
   const auto j = team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "12",
                           "--domain", "61", "--shaper", "clean"});

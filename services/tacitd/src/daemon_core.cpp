@@ -49,6 +49,7 @@ void DaemonCore::receive() {
     counters_.last_heard[r.event.sender] = last_now_;
     if (r.event.reasons & kReasonHello) {
       silence_hello_due_ = -1.0;  // someone asked already: its answers reach us too
+      hello_for_unheard_ = false;
     } else if (last_event_heard_ >= 0 && last_now_ - last_event_heard_ >= silence_seconds_ &&
                last_now_ - last_silence_hello_ >= kSilenceHelloInterval && silence_hello_due_ < 0) {
       silence_hello_due_ = last_now_ + kSilenceHelloStagger * (agent_.config().robot - 1);
@@ -60,6 +61,37 @@ void DaemonCore::receive() {
                   last_now_, r.event.sender, r.event.stamp, r.event.reasons, r.event.role);
     agent_.on_event(r.event);
   }
+}
+
+std::string DaemonCore::unheard_teammates() const {
+  std::string unheard;
+  for (int r = 1; r <= agent_.config().team_size; ++r) {
+    if (r == agent_.config().robot || counters_.heard_from.count(r) != 0) continue;
+    unheard += (unheard.empty() ? "" : ", ") + std::to_string(r);
+  }
+  return unheard;
+}
+
+void DaemonCore::check_unheard_teammates(double now) {
+  const int expected = agent_.config().team_size - 1;
+  const int matched = channel_.matched_peers();
+  if (matched < 0 || matched < expected || expected < 1) {
+    all_matched_since_ = -1.0;  // unknown (inproc), or someone is missing: nobody to ask
+    return;
+  }
+  if (all_matched_since_ < 0) all_matched_since_ = now;
+  if (now - all_matched_since_ < kUnheardTeammateSeconds || silence_hello_due_ >= 0 ||
+      now - last_silence_hello_ < kSilenceHelloInterval ||
+      counters_.unheard_hellos >= static_cast<std::uint64_t>(kMaxUnheardHellos) ||
+      !agent_.answers_hellos()) {
+    return;
+  }
+  const std::string unheard = unheard_teammates();
+  if (unheard.empty()) return;
+  silence_hello_due_ = now + kSilenceHelloStagger * (agent_.config().robot - 1);
+  hello_for_unheard_ = true;
+  spdlog::info("t={:.2f} all {} teammates matched for {:.1f} s, never heard from robot(s) {}", now,
+               expected, now - all_matched_since_, unheard);
 }
 
 void DaemonCore::send(const TeamEvent& event, double now) {
@@ -110,12 +142,24 @@ AgentOutput DaemonCore::step(double now, GameState game_state,
   last_now_ = now;
   if (first_tick_ < 0) first_tick_ = now;
   receive();
+  check_unheard_teammates(now);
+  if (hello_for_unheard_ && unheard_teammates().empty()) {
+    silence_hello_due_ = -1.0;  // heard from everyone meanwhile: nothing to ask
+    hello_for_unheard_ = false;
+  }
   if (silence_hello_due_ >= 0 && now >= silence_hello_due_) {
     agent_.request_team_state();
     last_silence_hello_ = now;
     silence_hello_due_ = -1.0;
-    ++counters_.silence_hellos;
-    spdlog::info("t={:.2f} asking the team for its state after a radio silence", now);
+    if (hello_for_unheard_) {
+      ++counters_.unheard_hellos;
+      spdlog::info("t={:.2f} asking the team for its state: a matched teammate was never heard",
+                   now);
+    } else {
+      ++counters_.silence_hellos;
+      spdlog::info("t={:.2f} asking the team for its state after a radio silence", now);
+    }
+    hello_for_unheard_ = false;
   }
   std::optional<PerceptionFrame> frame = source_.latest(now);
   if (frame) {

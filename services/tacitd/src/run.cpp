@@ -120,6 +120,7 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   j["sends_held_for_discovery"] = c.sends_held_for_discovery;
   j["sends_in_match"] = core.own_sends_in_match();
   j["silence_hellos"] = c.silence_hellos;
+  j["unheard_hellos"] = c.unheard_hellos;
   nlohmann::json team = nlohmann::json::array();
   for (const auto& [robot, role] : status.team_roles)
     team.push_back({{"robot", robot}, {"role", role_name(role)}});

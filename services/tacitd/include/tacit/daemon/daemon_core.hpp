@@ -35,6 +35,7 @@ struct DaemonCounters {
   std::map<int, double> last_heard;            ///< robot id → match time of its last event
   std::uint64_t sends_held_for_discovery = 0;  ///< events kept back until the team was matched
   std::uint64_t silence_hellos = 0;            ///< team-state requests after a radio silence
+  std::uint64_t unheard_hellos = 0;     ///< team-state requests for a matched, never-heard teammate
   std::uint64_t packets_duplicate = 0;  ///< rejected by the sequence window (duplicate/replay)
   std::uint64_t sender_restarts = 0;    ///< a sender's sequence started again (accepted)
 };
@@ -54,6 +55,17 @@ inline constexpr double kSilenceMinSeconds = 3.0;
 inline constexpr double kSilenceIntervals = 8.0;
 inline constexpr double kSilenceHelloInterval = 30.0;
 inline constexpr double kSilenceHelloStagger = 0.3;
+
+/// Discovery is not symmetric: a teammate's writer can match our reader (it counts us, passes
+/// its discovery hold and sends) before our reader has matched its writer, and what it sends
+/// meanwhile never reaches us — across vendors that lasts up to about a second. An event-based
+/// teammate may then stay silent for the rest of the match (nothing new to say), and we plan
+/// with a team that lacks it. So: once every teammate has been matched for this long, a teammate
+/// never heard from makes the daemon ask the team for its state (the same hello, stagger and
+/// suppression as after a radio silence), at most kMaxUnheardHellos times per run and at most
+/// once per kSilenceHelloInterval.
+inline constexpr double kUnheardTeammateSeconds = 2.0;
+inline constexpr int kMaxUnheardHellos = 3;
 
 class DaemonCore {
  public:
@@ -90,6 +102,10 @@ class DaemonCore {
  private:
   void receive();
   void send(const TeamEvent& event, double now);
+  /// Schedules a hello when a matched teammate has never been heard (kUnheardTeammateSeconds).
+  void check_unheard_teammates(double now);
+  /// The teammates (robot numbers, comma-separated) never heard from; empty if none.
+  std::string unheard_teammates() const;
 
   TeamAgent agent_;
   Channel& channel_;
@@ -111,6 +127,8 @@ class DaemonCore {
   double last_silence_hello_ = -1e9;
   double silence_seconds_ = kSilenceMinSeconds;
   double silence_hello_due_ = -1.0;  ///< when to ask, or < 0
+  bool hello_for_unheard_ = false;   ///< the hello due is for a never-heard teammate
+  double all_matched_since_ = -1.0;  ///< since when matched_peers() >= team_size − 1, or < 0
   bool team_matched_ = false;
   Vec2 target_;
   std::vector<std::pair<RobotId, RoleId>> team_roles_;
