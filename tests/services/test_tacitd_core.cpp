@@ -298,3 +298,24 @@ TEST_CASE("a teammate that is not matched is not asked for: no hello for a missi
   CHECK(r1.core.counters().unheard_hellos == 0);
   CHECK(r2.core.counters().unheard_hellos == 0);
 }
+
+TEST_CASE(
+    "the discovery settle holds the first events until the team has been matched long enough") {
+  tacit::ManualClock clock;
+  tacit::InprocBus bus;
+  Robot r1(robot_config(1), bus, clock);  // mode perfect: wants to send on every tick
+  Robot r2(robot_config(2), bus, clock);
+  r1.core.set_discovery_settle(1.5);
+  for (int i = 0; i < 60; ++i) {
+    const double t = i / 30.0;
+    r1.core.step(t);
+    r2.core.step(t);
+    clock.advance(33'333'333);
+  }
+  // Matched from the first tick (t = 0), so ticks 0..44 (t < 1.5 s) are held, 45..59 sent.
+  CHECK(r1.core.counters().sends_held_for_discovery == 45);
+  CHECK(r1.core.counters().events_published == 15);
+  // Robot 2 (no settle, the DaemonCore default) sent on every tick.
+  CHECK(r2.core.counters().sends_held_for_discovery == 0);
+  CHECK(r2.core.counters().events_published == 60);
+}

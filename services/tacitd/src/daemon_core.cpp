@@ -72,16 +72,25 @@ std::string DaemonCore::unheard_teammates() const {
   return unheard;
 }
 
-void DaemonCore::check_unheard_teammates(double now) {
+void DaemonCore::track_discovery(double now) {
   const int expected = agent_.config().team_size - 1;
   const int matched = channel_.matched_peers();
-  if (matched < 0 || matched < expected || expected < 1) {
-    all_matched_since_ = -1.0;  // unknown (inproc), or someone is missing: nobody to ask
-    return;
+  matched_unknown_ = matched < 0;
+  if (matched < 0 || matched < expected) {
+    all_matched_since_ = -1.0;  // unknown, or someone is missing
+  } else if (all_matched_since_ < 0) {
+    all_matched_since_ = now;
   }
-  if (all_matched_since_ < 0) all_matched_since_ = now;
-  if (now - all_matched_since_ < kUnheardTeammateSeconds || silence_hello_due_ >= 0 ||
-      now - last_silence_hello_ < kSilenceHelloInterval ||
+}
+
+void DaemonCore::check_unheard_teammates(double now) {
+  // Unknown matches, or someone is missing (nobody to ask: a robot that is not there cannot
+  // answer), or a team of one.
+  if (all_matched_since_ < 0 || agent_.config().team_size < 2) return;
+  const int expected = agent_.config().team_size - 1;
+  // After the settle time every teammate may still be holding its first event for its own.
+  if (now - all_matched_since_ < discovery_settle_ + kUnheardTeammateSeconds ||
+      silence_hello_due_ >= 0 || now - last_silence_hello_ < kSilenceHelloInterval ||
       counters_.unheard_hellos >= static_cast<std::uint64_t>(kMaxUnheardHellos) ||
       !agent_.answers_hellos()) {
     return;
@@ -96,11 +105,10 @@ void DaemonCore::check_unheard_teammates(double now) {
 
 void DaemonCore::send(const TeamEvent& event, double now) {
   if (!team_matched_) {
-    const int expected = agent_.config().team_size - 1;
-    const int matched = channel_.matched_peers();
-    // -1: the backend cannot tell (inproc): nothing to wait for.
-    team_matched_ =
-        matched < 0 || matched >= expected || now - first_tick_ >= kDiscoveryGraceSeconds;
+    // Unknown matches (the backend cannot tell): nothing to wait for.
+    team_matched_ = matched_unknown_ ||
+                    (all_matched_since_ >= 0 && now - all_matched_since_ >= discovery_settle_) ||
+                    now - first_tick_ >= kDiscoveryGraceSeconds;
     if (!team_matched_) {
       ++counters_.sends_held_for_discovery;
       agent_.on_event_sent(event, false, now);  // the agent keeps the reasons and retries
@@ -142,6 +150,7 @@ AgentOutput DaemonCore::step(double now, GameState game_state,
   last_now_ = now;
   if (first_tick_ < 0) first_tick_ = now;
   receive();
+  track_discovery(now);
   check_unheard_teammates(now);
   if (hello_for_unheard_ && unheard_teammates().empty()) {
     silence_hello_due_ = -1.0;  // heard from everyone meanwhile: nothing to ask

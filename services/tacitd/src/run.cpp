@@ -221,6 +221,7 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
     core =
         std::make_unique<DaemonCore>(to_agent_config(config), config.effective_seed(),
                                      link->channel(), *link, *source, *sink, link->max_payload());
+    core->set_discovery_settle(kDiscoverySettleSeconds);  // DDS: matches are not symmetric
   } catch (const std::exception& e) {
     spdlog::error("cannot start the agent: {}", e.what());
     return kExitRuntimeError;

@@ -45,6 +45,14 @@ struct DaemonCounters {
 /// team_size − 1 or this many seconds after the first tick, whichever comes first.
 inline constexpr double kDiscoveryGraceSeconds = 3.0;
 
+/// ... and, in the daemon executable (DaemonCore::set_discovery_settle), until every teammate has
+/// been matched for this long: our matches say that we can hear each teammate and that its
+/// reader is known to our writer, not that its reader has matched our writer yet. Across vendors
+/// that came about a second later (Fast DDS matched all within 70 ms, a Cyclone robot matched
+/// its writer only after ~1 s), and what was sent meanwhile was lost. DaemonCore's default is 0
+/// (the inproc bus of the tests matches both ways at once).
+inline constexpr double kDiscoverySettleSeconds = 1.5;
+
 /// Radio silence: no teammate event for max(kSilenceMinSeconds, kSilenceIntervals × the team's
 /// mean interval between packets, match_duration / team_budget) — 8 s at the SPL rate — means the
 /// radio was probably out (a blackout, a stopped process). On the next event heard the daemon
@@ -60,7 +68,8 @@ inline constexpr double kSilenceHelloStagger = 0.3;
 /// its discovery hold and sends) before our reader has matched its writer, and what it sends
 /// meanwhile never reaches us — across vendors that lasts up to about a second. An event-based
 /// teammate may then stay silent for the rest of the match (nothing new to say), and we plan
-/// with a team that lacks it. So: once every teammate has been matched for this long, a teammate
+/// with a team that lacks it. So: once every teammate has been matched for the discovery settle
+/// time plus this long (each may hold its first event for the settle time too), a teammate
 /// never heard from makes the daemon ask the team for its state (the same hello, stagger and
 /// suppression as after a radio silence), at most kMaxUnheardHellos times per run and at most
 /// once per kSilenceHelloInterval.
@@ -92,6 +101,10 @@ class DaemonCore {
   /// Team packets this robot sent in the match: resumed + published by this process.
   std::uint64_t own_sends_in_match() const { return resumed_sends_ + counters_.events_published; }
 
+  /// Hold the first events until every teammate has been matched for `seconds` (see
+  /// kDiscoverySettleSeconds; the discovery grace still ends the hold). Negative counts as 0.
+  void set_discovery_settle(double seconds) { discovery_settle_ = std::max(0.0, seconds); }
+
   /// Status for sd_notify / the status sink.
   DaemonStatus status(double now) const;
 
@@ -104,6 +117,8 @@ class DaemonCore {
   void send(const TeamEvent& event, double now);
   /// Schedules a hello when a matched teammate has never been heard (kUnheardTeammateSeconds).
   void check_unheard_teammates(double now);
+  /// Updates all_matched_since_ from the channel's matched_peers().
+  void track_discovery(double now);
   /// The teammates (robot numbers, comma-separated) never heard from; empty if none.
   std::string unheard_teammates() const;
 
@@ -129,6 +144,8 @@ class DaemonCore {
   double silence_hello_due_ = -1.0;  ///< when to ask, or < 0
   bool hello_for_unheard_ = false;   ///< the hello due is for a never-heard teammate
   double all_matched_since_ = -1.0;  ///< since when matched_peers() >= team_size − 1, or < 0
+  double discovery_settle_ = 0.0;    ///< s, see set_discovery_settle
+  bool matched_unknown_ = false;     ///< matched_peers() < 0: the backend cannot tell
   bool team_matched_ = false;
   Vec2 target_;
   std::vector<std::pair<RobotId, RoleId>> team_roles_;
