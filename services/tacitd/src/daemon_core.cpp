@@ -48,11 +48,11 @@ void DaemonCore::receive() {
     counters_.heard_from.insert(r.event.sender);
     counters_.last_heard[r.event.sender] = last_now_;
     if (r.event.reasons & kReasonHello) {
-      silence_hello_due_ = -1.0;  // someone asked already: its answers reach us too
+      hello_due_ = -1.0;  // someone asked already: its answers reach us too
       hello_for_unheard_ = false;
     } else if (last_event_heard_ >= 0 && last_now_ - last_event_heard_ >= silence_seconds_ &&
-               last_now_ - last_silence_hello_ >= kSilenceHelloInterval && silence_hello_due_ < 0) {
-      silence_hello_due_ = last_now_ + kSilenceHelloStagger * (agent_.config().robot - 1);
+               last_now_ - last_hello_asked_ >= kSilenceHelloInterval && hello_due_ < 0) {
+      hello_due_ = last_now_ + kSilenceHelloStagger * (agent_.config().robot - 1);
       spdlog::info("t={:.2f} first event after {:.1f} s of radio silence", last_now_,
                    last_now_ - last_event_heard_);
     }
@@ -89,15 +89,15 @@ void DaemonCore::check_unheard_teammates(double now) {
   if (all_matched_since_ < 0 || agent_.config().team_size < 2) return;
   const int expected = agent_.config().team_size - 1;
   // After the settle time every teammate may still be holding its first event for its own.
-  if (now - all_matched_since_ < discovery_settle_ + kUnheardTeammateSeconds ||
-      silence_hello_due_ >= 0 || now - last_silence_hello_ < kSilenceHelloInterval ||
+  if (now - all_matched_since_ < discovery_settle_ + kUnheardTeammateSeconds || hello_due_ >= 0 ||
+      now - last_hello_asked_ < kSilenceHelloInterval ||
       counters_.unheard_hellos >= static_cast<std::uint64_t>(kMaxUnheardHellos) ||
-      !agent_.answers_hellos()) {
+      !agent_.exchanges_hellos()) {
     return;
   }
   const std::string unheard = unheard_teammates();
   if (unheard.empty()) return;
-  silence_hello_due_ = now + kSilenceHelloStagger * (agent_.config().robot - 1);
+  hello_due_ = now + kSilenceHelloStagger * (agent_.config().robot - 1);
   hello_for_unheard_ = true;
   spdlog::info("t={:.2f} all {} teammates matched for {:.1f} s, never heard from robot(s) {}", now,
                expected, now - all_matched_since_, unheard);
@@ -153,13 +153,13 @@ AgentOutput DaemonCore::step(double now, GameState game_state,
   track_discovery(now);
   check_unheard_teammates(now);
   if (hello_for_unheard_ && unheard_teammates().empty()) {
-    silence_hello_due_ = -1.0;  // heard from everyone meanwhile: nothing to ask
+    hello_due_ = -1.0;  // heard from everyone meanwhile: nothing to ask
     hello_for_unheard_ = false;
   }
-  if (silence_hello_due_ >= 0 && now >= silence_hello_due_) {
+  if (hello_due_ >= 0 && now >= hello_due_) {
     agent_.request_team_state();
-    last_silence_hello_ = now;
-    silence_hello_due_ = -1.0;
+    last_hello_asked_ = now;
+    hello_due_ = -1.0;
     if (hello_for_unheard_) {
       ++counters_.unheard_hellos;
       spdlog::info("t={:.2f} asking the team for its state: a matched teammate was never heard",

@@ -136,10 +136,10 @@ class TeamAgent {
   /// next event carries kReasonHello and every teammate that has not sent since answers with its
   /// state. No effect in the fixed-rate and every-tick modes.
   void request_team_state() {
-    if (answers_hellos()) event_policy_.raise(kReasonHello);
+    if (exchanges_hellos()) event_policy_.raise(kReasonHello);
   }
   /// Whether this mode exchanges hellos (event-based modes): request_team_state() has an effect.
-  bool answers_hellos() const { return !traits_.every_tick && !traits_.fixed_rate; }
+  bool exchanges_hellos() const { return !traits_.every_tick && !traits_.fixed_rate; }
 
   /// After a restart mid-match: the packets this robot had already sent (BudgetManager::resume).
   void resume_own_sends(int own_sent) { budget_.resume(own_sent); }

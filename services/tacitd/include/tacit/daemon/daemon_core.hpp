@@ -139,9 +139,9 @@ class DaemonCore {
   std::uint64_t resumed_sends_ = 0;
   double first_tick_ = -1.0;
   double last_event_heard_ = -1.0;
-  double last_silence_hello_ = -1e9;
+  double last_hello_asked_ = -1e9;  ///< when this daemon last asked (silence or unheard)
   double silence_seconds_ = kSilenceMinSeconds;
-  double silence_hello_due_ = -1.0;  ///< when to ask, or < 0
+  double hello_due_ = -1.0;          ///< when to ask the team for its state, or < 0
   bool hello_for_unheard_ = false;   ///< the hello due is for a never-heard teammate
   double all_matched_since_ = -1.0;  ///< since when matched_peers() >= team_size − 1, or < 0
   double discovery_settle_ = 0.0;    ///< s, see set_discovery_settle
