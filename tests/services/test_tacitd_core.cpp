@@ -2,6 +2,8 @@
 // through their shaped links; bad packets on the topic are counted, never applied.
 #include <catch2/catch.hpp>
 
+#include <functional>
+#include <initializer_list>
 #include <memory>
 
 #include "tacit/daemon/agent_config.hpp"
@@ -40,6 +42,18 @@ struct Robot {
         core(tacit::to_agent_config(c), c.effective_seed(), link.channel(), link, source, sink) {}
 };
 
+/// Steps the cores in order at 30 Hz, `ticks` ticks from t = 0, advancing the manual clock after
+/// each tick; `after(t)` (optional) runs after each tick.
+void step_team(tacit::ManualClock& clock, std::initializer_list<tacit::DaemonCore*> cores,
+               int ticks, const std::function<void(double)>& after = {}) {
+  for (int i = 0; i < ticks; ++i) {
+    const double t = i / 30.0;
+    for (tacit::DaemonCore* c : cores) c->step(t);
+    if (after) after(t);
+    clock.advance(33'333'333);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("two daemon cores hear each other's events and report roles") {
@@ -47,12 +61,7 @@ TEST_CASE("two daemon cores hear each other's events and report roles") {
   tacit::InprocBus bus;
   Robot r1(robot_config(1), bus, clock);
   Robot r2(robot_config(2), bus, clock);
-  for (int i = 0; i < 30; ++i) {
-    const double t = i / 30.0;
-    r1.core.step(t);
-    r2.core.step(t);
-    clock.advance(33'333'333);
-  }
+  step_team(clock, {&r1.core, &r2.core}, 30);
   // perfect mode sends every tick; the inproc bus delivers synchronously and the built-in SPL
   // profile neither loses nor delays. A core takes its inbox before it sends: r2 (stepping second)
   // hears r1's event of the same round, r1 hears r2's of the round before, so r1 misses the last.
@@ -261,14 +270,9 @@ TEST_CASE("a matched teammate never heard from: the daemon asks the team once an
   Robot r2(tacit_mode_config(2, 3), bus, clock);
   Robot r3(tacit_mode_config(3, 3), bus, clock);
   double heard_3_at = -1.0;
-  for (int i = 0; i < 6 * 30; ++i) {
-    const double t = i / 30.0;
-    r1.step(t);
-    r2.core.step(t);
-    r3.core.step(t);
+  step_team(clock, {&r1, &r2.core, &r3.core}, 6 * 30, [&](double t) {
     if (heard_3_at < 0 && r1.counters().heard_from.count(3) != 0) heard_3_at = t;
-    clock.advance(33'333'333);
-  }
+  });
   INFO("robot 3's packets lost at robot 1: " << late.lost);
   REQUIRE(late.lost > 0);  // robot 3 did send in the first second
   CHECK(r1.counters().unheard_hellos == 1);
@@ -288,12 +292,7 @@ TEST_CASE("a teammate that is not matched is not asked for: no hello for a missi
   tacit::InprocBus bus;
   Robot r1(tacit_mode_config(1, 3), bus, clock);
   Robot r2(tacit_mode_config(2, 3), bus, clock);  // robot 3 never starts
-  for (int i = 0; i < 6 * 30; ++i) {
-    const double t = i / 30.0;
-    r1.core.step(t);
-    r2.core.step(t);
-    clock.advance(33'333'333);
-  }
+  step_team(clock, {&r1.core, &r2.core}, 6 * 30);
   CHECK(r1.core.counters().heard_from == std::set<int>{2});
   CHECK(r1.core.counters().unheard_hellos == 0);
   CHECK(r2.core.counters().unheard_hellos == 0);
@@ -306,12 +305,7 @@ TEST_CASE(
   Robot r1(robot_config(1), bus, clock);  // mode perfect: wants to send on every tick
   Robot r2(robot_config(2), bus, clock);
   r1.core.set_discovery_settle(1.5);
-  for (int i = 0; i < 60; ++i) {
-    const double t = i / 30.0;
-    r1.core.step(t);
-    r2.core.step(t);
-    clock.advance(33'333'333);
-  }
+  step_team(clock, {&r1.core, &r2.core}, 60);
   // Matched from the first tick (t = 0), so ticks 0..44 (t < 1.5 s) are held, 45..59 sent.
   CHECK(r1.core.counters().sends_held_for_discovery == 45);
   CHECK(r1.core.counters().events_published == 15);
