@@ -69,6 +69,7 @@ TEST_CASE("team-up with mixed vendors: Cyclone and Fast DDS daemons agree") {
   const auto j = team_up({"--robots", "4", "--transport", "mixed", "--duration", "14", "--domain",
                           "63", "--shaper", "clean"});
   require_clean_team(j);
+  CHECK(j["disagreements"].is_array());
   CHECK(j["daemons"][0]["transport"] == "cyclonedds");
   CHECK(j["daemons"][1]["transport"] == "fastdds");
   INFO(j.dump(2));  // the disagreement episodes, if the tail fails

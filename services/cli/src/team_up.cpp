@@ -387,6 +387,7 @@ int run_team_up(const TeamUpOptions& o) {
     out["first_agreement_at"] = summary["first_agreement_at"];
     out["rejoins"] = summary["rejoins"];
     out["outages"] = summary["outages"];
+    out["disagreements"] = summary.value("disagreements", nlohmann::json::array());
     out["goals_for"] = summary["goals_for"];
     out["goals_against"] = summary["goals_against"];
   }
