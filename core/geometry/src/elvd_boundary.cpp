@@ -2,10 +2,59 @@
 #include "elvd_builder.hpp"
 
 namespace tacit::elvd_detail {
+namespace {
+
+/// The distance of site x at a sample if the sample's three nearest include x, else +inf.
+double distance_in(const Top3& t, std::size_t x) {
+  if (t.i1 == x) return t.d1;
+  if (t.i2 == x) return t.d2;
+  if (t.i3 == x) return t.d3;
+  return std::numeric_limits<double>::infinity();
+}
+
+/// An owner of a stretch of length l: a site that may be nearest there, with its distances (or
+/// upper bounds of them) at the two ends. Its distance is convex along the side (a sum of
+/// |P - F|), so it stays below the chord of these values; an end where it is not among the
+/// three nearest gets the bound from the other end (2-Lipschitz along the side).
+struct OwnerChord {
+  double v0, v1;
+  OwnerChord(double at0, double at1, double l)
+      : v0(std::min(at0, at1 + 2.0 * l)), v1(std::min(at1, at0 + 2.0 * l)) {}
+  double at(double t, double l) const { return v0 + (v1 - v0) * (t / l); }
+};
+
+/// True if no site but the owners p and q (p == q for one) can be nearest anywhere on a stretch
+/// of length l > 0 of a side. others0 and others1 are the smallest distances of the other sites
+/// at the two ends; each other site is 2-Lipschitz along the side, so it stays above
+/// max(others0 - 2t, others1 - 2(l - t)), and each owner stays below its chord. The difference
+/// of the two bounds is convex and piecewise linear in t, so its minimum is at an end or at one
+/// of its two kinks (where the two lower lines meet, where the two chords meet). This implies the
+/// plain Lipschitz test (endpoint gaps summing to more than 4 l) and is up to twice as sharp
+/// where the owner's distance is flat.
+bool others_stay_out(double others0, double others1, const OwnerChord& p, const OwnerChord& q,
+                     double l) {
+  auto margin = [&](double t) {
+    const double lower = std::max(others0 - 2.0 * t, others1 - 2.0 * (l - t));
+    return lower - std::min(p.at(t, l), q.at(t, l));
+  };
+  // Slack for rounding, as the Lipschitz test's factor 1.001 on 4 l.
+  const double need = 0.002 * l + 1e-12;
+  if (!(margin(0.0) > need && margin(l) > need)) return false;
+  const double t_lower = 0.25 * (others0 - others1 + 2.0 * l);
+  if (t_lower > 0.0 && t_lower < l && !(margin(t_lower) > need)) return false;
+  const double slope_gap = (p.v1 - p.v0) - (q.v1 - q.v0);
+  if (slope_gap != 0.0) {
+    const double t_chords = (q.v0 - p.v0) * l / slope_gap;
+    if (t_chords > 0.0 && t_chords < l && !(margin(t_chords) > need)) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 // ------------------------------------------------------------------------------------------------
-// Boundary: walk the four sides; the nearest site cannot change over a stretch where the two
-// endpoint gaps (second-nearest minus nearest) sum to more than 4 x its length.
+// Boundary: walk the four sides, splitting each until no site but the nearest one (or, between
+// two nearest sites, no third one) can be nearest on a stretch (others_stay_out).
 
 void Builder::scan_boundary() {
   const Vec2 c[4] = {
@@ -15,11 +64,10 @@ void Builder::scan_boundary() {
     double s0, s1;
     Top3 n0, n1;
   };
-  // Gap from the nearer of {x, y} to the nearest other site, at a sample whose nearest site is x
-  // or y.
-  auto third_gap = [](const Top3& t, std::size_t x, std::size_t y) {
+  // The nearest distance of a site other than x and y, at a sample whose nearest site is x or y.
+  auto third = [](const Top3& t, std::size_t x, std::size_t y) {
     const bool second_in = t.i2 == x || t.i2 == y;
-    return (second_in ? t.d3 : t.d2) - t.d1;
+    return second_in ? t.d3 : t.d2;
   };
   // A point of a side seen by a pair (x, y) of sites: f = d_x - d_y, the slopes of d_x and d_y
   // along the side, and whether it is at a focus of either (where a slope jumps).
@@ -129,14 +177,16 @@ void Builder::scan_boundary() {
       const double l = it.s1 - it.s0;
       const std::size_t a = it.n0.i1, bb = it.n1.i1;
       if (a == bb) {
-        // The nearest site cannot change over a stretch where the two endpoint gaps (second
-        // nearest minus nearest) sum to more than 4 x its length (4-Lipschitz differences).
-        if ((it.n0.d2 - it.n0.d1) + (it.n1.d2 - it.n1.d1) > kLipschitz * l * 1.001) continue;
+        // The nearest site cannot change where no other site can come below its chord.
+        const OwnerChord owner(it.n0.d1, it.n1.d1, l);
+        if (l > 0.0 && others_stay_out(it.n0.d2, it.n1.d2, owner, owner, l)) continue;
         if (l <= opt_.boundary_tolerance) continue;  // a region narrower than the tolerance
       } else {
         // Only a and bb can be nearest on this stretch when no third site can compete.
         const bool only_two =
-            third_gap(it.n0, a, bb) + third_gap(it.n1, a, bb) > kLipschitz * l * 1.001;
+            l > 0.0 && others_stay_out(third(it.n0, a, bb), third(it.n1, a, bb),
+                                       OwnerChord(it.n0.d1, distance_in(it.n1, a), l),
+                                       OwnerChord(distance_in(it.n0, bb), it.n1.d1, l), l);
         PairPoint e0, e1;
         if (only_two && l > opt_.boundary_tolerance) {
           e0 = pair_point(a, bb, it.s0);
