@@ -23,7 +23,8 @@ using tacit::test::seeds_only_options;
 namespace {
 
 // Measured (13 December 2026, commit of this test): on test_elvd_seeds' scenes the certified mode
-// misses 2 of the 6108 traced nodes (the seeds alone 806) and finds 5 true nodes the traced
+// misses 2 of the 6108 traced nodes (the seeds alone 806; 811 after the Newton limits of
+// 14 December) and finds 5 true nodes the traced
 // diagram misses; on the 300 stress scenes below it misses 40 of 29037 (in 22 scenes) and finds 9
 // the traced diagram misses. Every miss seen is one of two nodes of the same triple, both missing
 // (docs/geometry.md).

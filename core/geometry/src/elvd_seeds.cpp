@@ -9,6 +9,17 @@ namespace tacit::elvd_detail {
 // ------------------------------------------------------------------------------------------------
 // Nodes: Newton on d_a = d_b = d_c.
 
+namespace {
+// Newton's limits. A solve that converges does so within 16 iterations on the 40 bench scenes
+// and its backtracking rarely halves the step more than twice; the solves that fail (no
+// equidistant point near the seed: the three bisectors nearly meet, the iterates creep along a
+// valley of the residual) used to run 60 iterations or halve down to 1e-4, 60 % of all residual
+// evaluations at 100 sites. With these limits the certified nodes of the bench scenes and of
+// test_elvd_certified are the same (docs/performance.md, "Round 6").
+constexpr int kNewtonIterations = 24;
+constexpr double kNewtonMinStep = 1.0 / 256.0;  // at most 8 halvings of a Newton step
+}  // namespace
+
 std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius) {
   const Site& A = s_[t[0]];
   const Site& B = s_[t[1]];
@@ -22,7 +33,7 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double rad
   };
   double r1, r2;
   residual(p, r1, r2);
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < kNewtonIterations; ++it) {
     const double norm = std::max(std::abs(r1), std::abs(r2));
     if (norm < kSolveTol) {
       if (len(p - seed) > radius) return std::nullopt;
@@ -40,12 +51,12 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double rad
     double q1, q2;
     Vec2 q = p + step;
     residual(q, q1, q2);
-    while (std::max(std::abs(q1), std::abs(q2)) >= norm && lambda > 1e-4) {
+    while (std::max(std::abs(q1), std::abs(q2)) >= norm && lambda > kNewtonMinStep) {
       lambda *= 0.5;
       q = p + step * lambda;
       residual(q, q1, q2);
     }
-    if (lambda <= 1e-4) return std::nullopt;
+    if (lambda <= kNewtonMinStep) return std::nullopt;
     p = q;
     r1 = q1;
     r2 = q2;
