@@ -30,11 +30,15 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
   std::sort(order.begin(), order.end(),
             [&](std::size_t x, std::size_t y) { return less_xy(nodes_[x].p, nodes_[y].p); });
   std::vector<std::size_t> rank(nodes_.size());
+  out.nodes.reserve(nodes_.size());
+  out.node_sites.reserve(nodes_.size());
+  out.node_distance.reserve(nodes_.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
     const Node& n = nodes_[order[i]];
     rank[order[i]] = i;
     out.nodes.push_back(n.p);
     std::vector<std::size_t> ids;
+    ids.reserve(n.tie.size());
     for (std::size_t l : n.tie) ids.push_back(s_[l].input);
     std::sort(ids.begin(), ids.end());
     out.node_sites.push_back(std::move(ids));
@@ -45,6 +49,8 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
   for (std::size_t i = 0; i < border.size(); ++i) border[i] = i;
   std::sort(border.begin(), border.end(),
             [&](std::size_t x, std::size_t y) { return less_xy(bnodes_[x].p, bnodes_[y].p); });
+  out.boundary_nodes.reserve(border.size());
+  out.boundary_node_sites.reserve(border.size());
   for (std::size_t i : border) {
     out.boundary_nodes.push_back(bnodes_[i].p);
     out.boundary_node_sites.push_back(

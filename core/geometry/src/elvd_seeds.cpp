@@ -130,6 +130,7 @@ std::size_t Builder::add_node_after_intruder(Vec2 p, double dist) {
   Node n;
   n.p = p;
   n.d = dist;
+  n.tie.reserve(close_.size());  // one allocation (most nodes have three sites)
   for (const CloseSite& c : close_) {
     if (c.d <= dist + kTieList) n.tie.push_back(c.l);
   }
