@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 #include <sstream>
+#include <string>
+#include <string_view>
 
 #include "fixed_point.hpp"
 
@@ -53,19 +55,21 @@ class Writer {
   std::vector<std::uint8_t> bytes_;
 };
 
-[[noreturn]] void refuse(const std::string& field, const std::string& why) {
-  throw CodecError("encode_event: " + field + " " + why);
+[[noreturn]] void refuse(std::string_view field, const std::string& why) {
+  throw CodecError("encode_event: " + std::string(field) + " " + why);
 }
 
-void require_not_nan(double v, const std::string& field) {
+// The field names are string views: a message is built only when a check fails (every event
+// encoded is checked, so building the names up front cost an allocation per obstacle field).
+void require_not_nan(double v, std::string_view field) {
   if (std::isnan(v)) refuse(field, "is NaN");
 }
-void require_finite(double v, const std::string& field) {
+void require_finite(double v, std::string_view field) {
   if (!std::isfinite(v)) refuse(field, "must be finite (headings are wrapped, not saturated)");
 }
-void require_not_nan(Vec2 v, const std::string& field) {
-  require_not_nan(v.x, field + ".x");
-  require_not_nan(v.y, field + ".y");
+void require_not_nan(Vec2 v, std::string_view field) {
+  if (std::isnan(v.x)) refuse(std::string(field) + ".x", "is NaN");
+  if (std::isnan(v.y)) refuse(std::string(field) + ".y", "is NaN");
 }
 
 std::string num(long long v) {
@@ -94,10 +98,15 @@ void validate(const TeamEvent& e) {
   require_not_nan(e.ball_confidence, "ball_confidence");
   require_not_nan(e.ball_age, "ball_age");
   for (std::size_t i = 0; i < e.obstacles.size(); ++i) {
+    const EventObstacle& o = e.obstacles[i];
+    if (!std::isnan(o.position.x) && !std::isnan(o.position.y) && std::isfinite(o.heading) &&
+        !std::isnan(o.confidence)) {
+      continue;
+    }
     const std::string name = "obstacles[" + std::to_string(i) + "]";
-    require_not_nan(e.obstacles[i].position, name + ".position");
-    require_finite(e.obstacles[i].heading, name + ".heading");
-    require_not_nan(e.obstacles[i].confidence, name + ".confidence");
+    require_not_nan(o.position, name + ".position");
+    require_finite(o.heading, name + ".heading");
+    require_not_nan(o.confidence, name + ".confidence");
   }
 }
 

@@ -194,6 +194,8 @@ TaskSelection select_tasks(std::span<const Task> tasks, std::size_t n, std::span
   // Distinct roles in rank order, with their primary (first-listed) task.
   std::vector<Role> roles;
   std::vector<std::size_t> primary;
+  roles.reserve(tasks.size());
+  primary.reserve(tasks.size());
   for (std::size_t t = 0; t < tasks.size(); ++t) {
     if (tasks[t].role == Role::goalie) continue;
     if (std::find(roles.begin(), roles.end(), tasks[t].role) == roles.end()) {
@@ -206,6 +208,9 @@ TaskSelection select_tasks(std::span<const Task> tasks, std::size_t n, std::span
   std::vector<std::size_t> kept;
   std::vector<bool> kept_mandatory;
   std::vector<Role> used;
+  kept.reserve(slots);
+  kept_mandatory.reserve(slots);
+  used.reserve(slots);
   auto keep = [&](std::size_t t, bool mandatory) {
     kept.push_back(t);
     kept_mandatory.push_back(mandatory);
@@ -221,6 +226,7 @@ TaskSelection select_tasks(std::span<const Task> tasks, std::size_t n, std::span
     for (std::size_t r = mandatory; r < slots; ++r) keep(primary[r], false);
   } else {
     std::vector<std::size_t> order;
+    order.reserve(tasks.size());
     for (std::size_t t = 0; t < tasks.size(); ++t) {
       if (tasks[t].role != Role::goalie) order.push_back(t);
     }
@@ -252,6 +258,9 @@ TaskSelection select_tasks(std::span<const Task> tasks, std::size_t n, std::span
     return tasks[kept[a]].rank < tasks[kept[b]].rank;
   });
   TaskSelection sel;
+  sel.columns.reserve(idx.size());
+  sel.mandatory.reserve(idx.size());
+  sel.node_distance.reserve(idx.size());
   for (std::size_t i : idx) {
     sel.columns.push_back(kept[i]);
     sel.mandatory.push_back(kept_mandatory[i]);

@@ -189,6 +189,7 @@ DistributedWorldModel merge_world_model(const LocalModel& lm,
 
   DistributedWorldModel dwm;
   dwm.time = lm.time;
+  dwm.team.reserve(teammates.size() + 1);
   dwm.team.push_back(lm.self);
   for (const TeammateModel& tm : teammates) {
     AgentState s = tm.state;
@@ -201,6 +202,7 @@ DistributedWorldModel merge_world_model(const LocalModel& lm,
 
   // Poses that explain obstacles as team members.
   std::vector<Vec2> team_poses;
+  team_poses.reserve(dwm.team.size());
   for (const AgentState& s : dwm.team) {
     const bool known = s.robot == self || s.stamp != kNever;  // never-heard teammates: no pose
     if (known && !s.penalized && is_finite(s.pose.position)) team_poses.push_back(s.pose.position);
@@ -209,6 +211,10 @@ DistributedWorldModel merge_world_model(const LocalModel& lm,
 
   std::vector<WeightedObstacle> obstacles;
   std::vector<WeightedBall> balls;
+  std::size_t reported = 0;
+  for (const Contribution& c : contributions) reported += c.obstacles->size();
+  obstacles.reserve(reported);
+  balls.reserve(contributions.size());
   for (const Contribution& c : contributions) {
     balls.push_back({*c.ball, c.ball->confidence * c.weight});
     for (const ObstacleBelief& o : *c.obstacles) {
