@@ -24,13 +24,15 @@ namespace {
 
 // Measured (13 December 2026, commit of this test): on test_elvd_seeds' scenes the certified mode
 // misses 2 of the 6108 traced nodes (the seeds alone 806; 811 after the Newton limits of
-// 14 December) and finds 5 true nodes the traced
-// diagram misses; on the 300 stress scenes below it misses 40 of 29037 (in 22 scenes) and finds 9
-// the traced diagram misses. Every miss seen is one of two nodes of the same triple, both missing
-// (docs/geometry.md).
+// 14 December) and finds 5 true nodes the traced diagram misses; on the 300 stress scenes below it
+// misses 40 of 29037 (in 22 scenes) and finds 9 the traced diagram misses. Every miss seen is one
+// of two nodes of the same triple, both missing (docs/geometry.md). 44 since 14 December: nodes
+// merged within merge_distance now list the sites tied at both points, which makes parity even in
+// one scene where it used to stay odd; the whole-diagram trace that odd parity started had found
+// two such pairs there by the way (4 nodes), and no longer runs.
 constexpr std::size_t kMeasuredSeedsSceneMisses = 2;
 constexpr std::size_t kMeasuredSeedsSceneExtra = 5;
-constexpr std::size_t kMeasuredStressMisses = 40;
+constexpr std::size_t kMeasuredStressMisses = 44;
 constexpr std::size_t kMeasuredStressExtra = 9;
 
 ElvdOptions certified() {
@@ -61,11 +63,13 @@ void compare(const std::vector<AsymmetricSite>& sites, const Bounds& b, Tally& t
     REQUIRE(cert.node_sites[i].size() >= 3);
     // Listed sites tie to 1e-6 m, except in a node merged from nodes closer than merge_distance
     // (1e-4 m: clusters around near-concurrent segment crossings, which the certified mode finds
-    // more of), whose site lists are united: a site tied at the other position is off by at most
-    // 2 x merge_distance here (2-Lipschitz). Far inside the 1 mm asked of V.
+    // more of), whose site lists are united: a site tied at the other position q (|p - q| <=
+    // merge_distance) is within 2 x merge_distance of q's distance at p, and the nearest distance
+    // at p is within 2 x merge_distance of q's (2-Lipschitz both), so 4 x merge_distance in all.
+    // Far inside the 1 mm asked of V.
     const double dmin = test::min_distance(p, foci);
     for (std::size_t s : cert.node_sites[i]) {
-      CHECK(confocal_ellipse_distance(p, foci[s].first, foci[s].second) <= dmin + 2e-4 + 1e-6);
+      CHECK(confocal_ellipse_distance(p, foci[s].first, foci[s].second) <= dmin + 4e-4 + 1e-6);
     }
     // Not a node of the reference (within 1 mm): a node the traced diagram missed (it is a node
     // by the definition, checked above).

@@ -446,6 +446,9 @@ class Builder {
   /// Newton on t from seed, re-solved with an intruder in place of t[2] (up to 3 times); adds the
   /// node if valid. True if a node was added or found.
   bool settle_node(Triple t, Vec2 seed);
+  /// certify(): more solves of a triple whose three segments cross almost at one point and whose
+  /// three pairs are all odd (each triple once per run). True if it added a node.
+  bool probe_concurrent_crossings(const std::vector<std::uint64_t>& odd);
   /// Marches the four arcs leaving every crossing of two site segments inside the bounds.
   void probe_crossings();
   /// Marches the region boundary of every site inside the bounds with no node or boundary node.
@@ -492,7 +495,8 @@ class Builder {
   };
   std::vector<Solution> solutions_;
   std::unordered_set<std::uint64_t> centroid_tried_;  // triples solved from their centroid
-  double seed_margin_ = 2.0;  // seeds farther outside the bounds than this are skipped
+  std::set<Triple> concurrent_tried_;  // triples probe_concurrent_crossings() solved again
+  double seed_margin_ = 2.0;           // seeds farther outside the bounds than this are skipped
   /// Newton iterates farther outside the bounds than twice the seed margin are abandoned: a
   /// node must lie inside the bounds, and the solutions used to seed flips come from seeds
   /// within seed_margin_ of them (a diverging solve walks off at 2 m per iteration otherwise).

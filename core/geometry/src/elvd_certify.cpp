@@ -273,6 +273,74 @@ void Builder::probe_lonely_sites() {
   }
 }
 
+namespace {
+// A triple's three segment crossings within this box size count as "almost at one point".
+constexpr double kConcurrentExtent = 0.01;
+// Seeds per side of the grid over that box.
+constexpr int kConcurrentGrid = 5;
+}  // namespace
+
+bool Builder::probe_concurrent_crossings(const std::vector<std::uint64_t>& odd) {
+  // Three site segments crossing almost at one point (within millimetres) give their triple
+  // several nodes of near-zero distance a fraction of a millimetre apart, in the small triangle of
+  // the three crossings; the seeds' and the marches' solves reach some of them only (50+50 seed 4
+  // of tacit-bench: four nodes of one triple within 4 mm, one missed, so parity stayed odd and
+  // the whole diagram was traced, which missed it too). A known node's triple whose three pairs
+  // are all odd, with its three segments crossing pairwise within kConcurrentExtent, is solved
+  // again, once per run, from a grid of seeds over the box of its three crossings. It adds
+  // validated nodes only, so what it finds is true whether or not parity is then even.
+  std::unordered_set<std::uint64_t> odd_set(odd.begin(), odd.end());
+  bool added = false;
+  std::vector<std::size_t> ends;
+  for (const std::uint64_t key : odd) {
+    ends_of(key, ends);
+    for (const std::size_t code : ends) {
+      if ((code & kBnodeFlag) != 0 || nodes_[code].tie.size() != 3) continue;
+      const Triple t{nodes_[code].tie[0], nodes_[code].tie[1], nodes_[code].tie[2]};
+      if (!odd_set.count(pair_key({t[0], t[1]})) || !odd_set.count(pair_key({t[0], t[2]})) ||
+          !odd_set.count(pair_key({t[1], t[2]})) || !concurrent_tried_.insert(t).second) {
+        continue;
+      }
+      std::vector<Vec2> corners;
+      bool crossing = true;
+      for (const auto& [x, y] :
+           {std::pair{t[0], t[1]}, std::pair{t[0], t[2]}, std::pair{t[1], t[2]}}) {
+        const auto z = common_zero_set(s_[x], s_[y]);
+        if (!z || len(z->first - z->second) > 0.0) {
+          crossing = false;
+          break;
+        }
+        corners.push_back(z->first);
+      }
+      if (!crossing) continue;
+      Vec2 lo = corners[0], hi = corners[0];
+      for (const Vec2 c : corners) {
+        lo = {std::min(lo.x, c.x), std::min(lo.y, c.y)};
+        hi = {std::max(hi.x, c.x), std::max(hi.y, c.y)};
+      }
+      const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+      if (!(extent <= kConcurrentExtent)) continue;  // not near-concurrent
+      const double pad = 0.25 * extent + 1e-4;
+      lo = lo - Vec2{pad, pad};
+      hi = hi + Vec2{pad, pad};
+      const double radius = 2.0 * len(hi - lo);
+      for (int i = 0; i < kConcurrentGrid; ++i) {
+        for (int j = 0; j < kConcurrentGrid; ++j) {
+          if (!budget_left()) return added;
+          const Vec2 seed{lo.x + (hi.x - lo.x) * (i + 0.5) / kConcurrentGrid,
+                          lo.y + (hi.y - lo.y) * (j + 0.5) / kConcurrentGrid};
+          const auto x = solve_triple(t, seed, radius);
+          if (!x || !b_.strictly_contains(*x) || find_node_within_merge(*x) != kNone) continue;
+          if (intruder(*x, t) != kNone) continue;
+          add_node_after_intruder(*x, d(t[0], *x));
+          added = true;
+        }
+      }
+    }
+  }
+  return added;
+}
+
 void Builder::certify() {
   std::vector<std::uint64_t> odd;
   odd_pairs(odd);  // the ends known of each pair, for probe_crossings()
@@ -284,6 +352,10 @@ void Builder::certify() {
   for (int round = 0; round < 32; ++round) {
     odd_pairs(odd);
     if (odd.empty()) return;
+    if (round == 0 && probe_concurrent_crossings(odd)) {  // cheap; before any march
+      odd_pairs(odd);
+      if (odd.empty()) return;
+    }
     const std::size_t before = nodes_.size();
     for (const std::uint64_t key : odd) {
       const std::size_t a = static_cast<std::size_t>(key >> 32);
@@ -339,9 +411,16 @@ void Builder::certify() {
     }
     if (active.size() == before_active && nodes_.size() == before_nodes) break;
   }
-  // 3. Still odd (e.g. an arc the tracer could not follow): trace everything.
+  // 3. Three segments crossing almost at one point: more solves of their triple there (the
+  //    triples that the nodes found since step 1 make odd).
   odd_pairs(odd);
-  if (!odd.empty()) trace_all();
+  if (odd.empty()) return;
+  if (probe_concurrent_crossings(odd)) {
+    odd_pairs(odd);
+    if (odd.empty()) return;
+  }
+  // 4. Still odd (e.g. an arc the tracer could not follow): trace everything.
+  trace_all();
 }
 
 }  // namespace tacit::elvd_detail

@@ -159,10 +159,13 @@ std::size_t Builder::push_node(Node n) {
 std::size_t Builder::add_node(Vec2 p, double dist) {
   const double tol = kTieList;
   if (const std::size_t i = find_node_within_merge(p); i != kNone) {
-    // Same node found again (e.g. from another triple of a >= 4-site node): merge site lists.
+    // Same node found again (e.g. from another triple of a >= 4-site node), or another node
+    // within merge_distance: merge site lists. The sites tied at p are those within tol of p's
+    // own distance `dist` (n.d is the other point's; two nodes 0.1 mm apart differ by up to
+    // 2e-4 m in distance, so testing against n.d dropped the new node's sites).
     Node& n = nodes_[i];
-    grid_.for_within(p, n.d + tol, [&](std::size_t l) {
-      if (std::abs(d(l, p) - n.d) <= tol && !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
+    grid_.for_within(p, dist + tol, [&](std::size_t l) {
+      if (std::abs(d(l, p) - dist) <= tol && !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
         n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), l), l);
       }
     });
