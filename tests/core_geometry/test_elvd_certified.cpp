@@ -26,8 +26,8 @@ namespace {
 // misses 2 of the 6108 traced nodes (the seeds alone 806; 811 after the Newton limits of
 // 14 December) and finds 5 true nodes the traced diagram misses; on the 300 stress scenes below it
 // misses 40 of 29037 (in 16 scenes, counted again on 14 December) and finds 9 the traced diagram
-// misses. Every miss seen is one
-// of two nodes of the same triple, both missing (docs/geometry.md). 44 since 14 December: nodes
+// misses. Every miss seen is one of two nodes of the same triple, both missing
+// (docs/geometry.md). 44 since 14 December: nodes
 // merged within merge_distance now list the sites tied at both points, which makes parity even in
 // one scene where it used to stay odd; the whole-diagram trace that odd parity started had found
 // two such pairs there by the way (4 nodes), and no longer runs.
