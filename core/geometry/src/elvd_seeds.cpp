@@ -15,7 +15,7 @@ namespace {
 // equidistant point near the seed: the three bisectors nearly meet, the iterates creep along a
 // valley of the residual) used to run 60 iterations or halve down to 1e-4, 60 % of all residual
 // evaluations at 100 sites. With these limits the certified nodes of the bench scenes and of
-// test_elvd_certified are the same (docs/performance.md, "Round 6").
+// test_elvd_certified were the same (docs/performance.md, "The certified ELVD, third pass").
 constexpr int kNewtonIterations = 24;
 constexpr double kNewtonMinStep = 1.0 / 256.0;  // at most 8 halvings of a Newton step
 }  // namespace
