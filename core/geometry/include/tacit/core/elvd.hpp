@@ -33,11 +33,13 @@ struct ElvdOptions {
   /// ends, so every pair of sites must have an even number of nodes and boundary nodes listing
   /// both; the seeds' misses come in pairs of nodes of one triple, which that count cannot see, so
   /// first the four arcs leaving every crossing of two site segments and the boundary of every
-  /// site with no node are marched, then the arcs of every odd pair (then traced with the
-  /// certified tracer, then the whole diagram is traced, while pairs stay odd). Gives the traced
-  /// diagram's nodes (not its edges or polylines) at 1.1-2x the seeds' instructions on the
-  /// tacit-bench scenes (7x where it falls back to tracing), but not all of them: about 1 in 1000
-  /// is missed on dense scenes (two nodes of one triple joined by a short arc; docs/geometry.md).
+  /// site with no node are marched, a triple whose three segments cross almost at one point is
+  /// solved again from a grid of seeds, then the arcs of every odd pair are marched (then traced
+  /// with the certified tracer, then the whole diagram is traced, while pairs stay odd). Gives
+  /// the traced diagram's nodes (not its edges or polylines) at 1.1-2.3x the seeds' time on the
+  /// tacit-bench scenes (none of them falls back to tracing since 14 December 2026), but not all
+  /// of them: about 1 in 1000 is missed on dense scenes (two nodes of one triple joined by a
+  /// short arc; docs/geometry.md).
   /// false (default): the seeds alone. Ignored with trace_bisectors.
   bool certify_nodes = false;
   /// Largest tracing step, i.e. the largest spacing of polyline points (steps are shorter near
