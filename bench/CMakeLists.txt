@@ -19,7 +19,7 @@ if(TARGET tacit_netem)
 endif()
 
 # `core`: per-stage and whole-pipeline timing of the core (bench/core/, docs/performance.md).
-add_library(tacit_bench_core STATIC core/core_bench.cpp core/core_scene.cpp)
+add_library(tacit_bench_core STATIC core/core_bench.cpp core/core_scene.cpp core/voronoi_once.cpp)
 target_include_directories(tacit_bench_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(tacit_bench_core
   PUBLIC tacit_core_agent tacit_core_codec tacit_bench_stats nlohmann_json::nlohmann_json

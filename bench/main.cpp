@@ -12,6 +12,7 @@
 
 #include "auth/auth_bench.hpp"
 #include "core/core_bench.hpp"
+#include "core/voronoi_once.hpp"
 #include "transport/transport_bench.hpp"
 
 namespace {
@@ -104,6 +105,38 @@ void add_core_command(CLI::App& app, int& exit_code) {
   });
 }
 
+/// `voronoi-once`: V once on one core scene, for callgrind and node comparisons (bench/core/).
+void add_voronoi_once_command(CLI::App& app, int& exit_code) {
+  using namespace tacit::bench;
+  auto opts = std::make_shared<VoronoiOnceOptions>();
+  auto nodes = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "voronoi-once", "point Voronoi and one ELVD mode once on a `core` scene (for callgrind)");
+  cmd->add_option("--size", opts->size, "opponents of the scene (as a `core` size)")
+      ->check(CLI::Range(2, 1000));
+  cmd->add_option("--seed", opts->seed, "as `core --seed`");
+  cmd->add_option("--mode", opts->mode, "ELVD mode")
+      ->check(CLI::IsMember({"seeds", "traced", "certified"}));
+  cmd->add_flag("--nodes", *nodes, "also print every node and boundary node (%.17g)");
+  cmd->callback([opts, nodes, &exit_code] {
+    try {
+      const VoronoiOnceResult r = run_voronoi_once(*opts);
+      std::printf("size %d seed %llu mode %s: pvd_nodes %zu elvd_nodes %zu boundary_nodes %zu%s\n",
+                  opts->size, static_cast<unsigned long long>(opts->seed), opts->mode.c_str(),
+                  r.pvd_nodes, r.elvd_nodes.size(), r.elvd_boundary_nodes.size(),
+                  r.elvd_complete ? "" : " (incomplete)");
+      if (*nodes) {
+        for (const tacit::Vec2 p : r.elvd_nodes) std::printf("N %.17g %.17g\n", p.x, p.y);
+        for (const tacit::Vec2 p : r.elvd_boundary_nodes) std::printf("B %.17g %.17g\n", p.x, p.y);
+      }
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tacit-bench voronoi-once: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+}
+
 /// `auth`: sign and verify cost per packet of the authenticated channel (bench/auth/).
 void add_auth_command(CLI::App& app, int& exit_code) {
   using namespace tacit::bench;
@@ -140,6 +173,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   add_transport_commands(app, exit_code);
   add_core_command(app, exit_code);
+  add_voronoi_once_command(app, exit_code);
   add_auth_command(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;

@@ -5,10 +5,13 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core_bench.hpp"
 #include "core_scene.hpp"
 #include "tacit/core/codec.hpp"
+#include "tacit/core/elvd.hpp"
+#include "voronoi_once.hpp"
 
 using namespace tacit;
 using namespace tacit::bench;
@@ -175,4 +178,53 @@ TEST_CASE("tacit-bench core --json prints the report and rejects bad options") {
       run_command(std::string(TACIT_BENCH) + " core --ticks 2 --sizes 7", status);
   CHECK(status == 0);
   CHECK(table.find("targets:") != std::string::npos);
+}
+
+TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELVD mode") {
+  // The scene and the sites are those of `tacit-bench core --seed 3` at 20 + 20.
+  const Scene scene = make_scene(20, 20, 3 + 20);
+  std::vector<AsymmetricSite> sites;
+  for (const Opponent& o : scene.opponents)
+    sites.push_back({o.position, Vec2::from_polar(1.0, o.heading), 1.0});
+  ElvdOptions certified;
+  certified.trace_bisectors = false;
+  certified.certify_nodes = true;
+  const Elvd expected = elliptical_line_voronoi(sites, Bounds::of_field(scene.field), certified);
+  VoronoiOnceOptions o;
+  o.size = 20;
+  o.seed = 3;
+  const VoronoiOnceResult r = run_voronoi_once(o);
+  CHECK(r.pvd_nodes > 0);
+  REQUIRE(r.elvd_nodes.size() == expected.nodes.size());
+  for (std::size_t i = 0; i < r.elvd_nodes.size(); ++i) {
+    CHECK(r.elvd_nodes[i].x == expected.nodes[i].x);
+    CHECK(r.elvd_nodes[i].y == expected.nodes[i].y);
+  }
+  CHECK(r.elvd_boundary_nodes.size() == expected.boundary_nodes.size());
+  CHECK(r.elvd_complete);
+  // The seeds alone find a subset; tracing at least as many.
+  o.mode = "seeds";
+  CHECK(run_voronoi_once(o).elvd_nodes.size() <= r.elvd_nodes.size());
+  o.mode = "traced";
+  CHECK(run_voronoi_once(o).elvd_nodes.size() >= 1);
+  o.mode = "exact";
+  CHECK_THROWS_AS(run_voronoi_once(o), std::invalid_argument);
+  o.mode = "certified";
+  o.size = 1;
+  CHECK_THROWS_AS(run_voronoi_once(o), std::invalid_argument);
+}
+
+TEST_CASE("tacit-bench voronoi-once prints the counts and, with --nodes, every node") {
+  int status = -1;
+  const std::string out = run_command(
+      std::string(TACIT_BENCH) + " voronoi-once --size 7 --seed 1 --mode certified --nodes",
+      status);
+  REQUIRE(status == 0);
+  CHECK(out.find("size 7 seed 1 mode certified: pvd_nodes ") == 0);
+  CHECK(out.find("\nN ") != std::string::npos);
+  CHECK(out.find("\nB ") != std::string::npos);
+  run_command(std::string(TACIT_BENCH) + " voronoi-once --mode exact 2>/dev/null", status);
+  CHECK(status != 0);
+  run_command(std::string(TACIT_BENCH) + " voronoi-once --size 1 2>/dev/null", status);
+  CHECK(status != 0);
 }
