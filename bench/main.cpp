@@ -26,6 +26,27 @@ std::string self_executable() {
   return self;
 }
 
+/// Runs one subcommand's work: `exit_code` gets what `work` returns, or 1 after
+/// "tacit-bench <name>: <what>" on stderr if it throws.
+template <class Work>
+void run_subcommand(const char* name, int& exit_code, Work&& work) {
+  try {
+    exit_code = work();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tacit-bench %s: %s\n", name, e.what());
+    exit_code = 1;
+  }
+}
+
+/// Prints a benchmark report as JSON or as its text table (report_json / format_report of its
+/// area); returns 0.
+template <class Report>
+int print_report(const Report& report, bool json) {
+  using namespace tacit::bench;
+  std::fputs((json ? report_json(report).dump(2) + "\n" : format_report(report)).c_str(), stdout);
+  return 0;
+}
+
 /// `transport` and the hidden `transport-pong`; `exit_code` receives the result of the one run.
 void add_transport_commands(CLI::App& app, int& exit_code) {
   using namespace tacit::bench;
@@ -50,15 +71,9 @@ void add_transport_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--timeout-ms", opts->timeout_ms, "a slower round trip counts as lost");
   cmd->add_flag("--json", *json, "print JSON instead of the table");
   cmd->callback([opts, json, &exit_code] {
-    try {
-      const auto report = run_transport_bench(*opts, self_executable());
-      std::fputs((*json ? report_json(report).dump(2) + "\n" : format_report(report)).c_str(),
-                 stdout);
-      exit_code = 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "tacit-bench transport: %s\n", e.what());
-      exit_code = 1;
-    }
+    run_subcommand("transport", exit_code, [&] {
+      return print_report(run_transport_bench(*opts, self_executable()), *json);
+    });
   });
 
   auto pong_transport = std::make_shared<std::string>("cyclonedds");
@@ -70,12 +85,8 @@ void add_transport_commands(CLI::App& app, int& exit_code) {
   pong->add_option("--domain", *pong_domain);
   pong->add_option("--topic", *pong_topics)->required();
   pong->callback([pong_transport, pong_domain, pong_topics, &exit_code] {
-    try {
-      exit_code = run_transport_pong(*pong_transport, *pong_domain, *pong_topics);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "tacit-bench transport-pong: %s\n", e.what());
-      exit_code = 1;
-    }
+    run_subcommand("transport-pong", exit_code,
+                   [&] { return run_transport_pong(*pong_transport, *pong_domain, *pong_topics); });
   });
 }
 
@@ -93,15 +104,7 @@ void add_core_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(2, 1000));
   cmd->add_flag("--json", *json, "print JSON instead of the table");
   cmd->callback([opts, json, &exit_code] {
-    try {
-      const auto report = run_core_bench(*opts);
-      std::fputs((*json ? report_json(report).dump(2) + "\n" : format_report(report)).c_str(),
-                 stdout);
-      exit_code = 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "tacit-bench core: %s\n", e.what());
-      exit_code = 1;
-    }
+    run_subcommand("core", exit_code, [&] { return print_report(run_core_bench(*opts), *json); });
   });
 }
 
@@ -119,7 +122,7 @@ void add_voronoi_once_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"seeds", "traced", "certified"}));
   cmd->add_flag("--nodes", *nodes, "also print every node and boundary node (%.17g)");
   cmd->callback([opts, nodes, &exit_code] {
-    try {
+    run_subcommand("voronoi-once", exit_code, [&] {
       const VoronoiOnceResult r = run_voronoi_once(*opts);
       std::printf("size %d seed %llu mode %s: pvd_nodes %zu elvd_nodes %zu boundary_nodes %zu%s\n",
                   opts->size, static_cast<unsigned long long>(opts->seed), opts->mode.c_str(),
@@ -129,11 +132,8 @@ void add_voronoi_once_command(CLI::App& app, int& exit_code) {
         for (const tacit::Vec2 p : r.elvd_nodes) std::printf("N %.17g %.17g\n", p.x, p.y);
         for (const tacit::Vec2 p : r.elvd_boundary_nodes) std::printf("B %.17g %.17g\n", p.x, p.y);
       }
-      exit_code = 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "tacit-bench voronoi-once: %s\n", e.what());
-      exit_code = 1;
-    }
+      return 0;
+    });
   });
 }
 
@@ -153,15 +153,7 @@ void add_auth_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", opts->seed, "key and payload bytes");
   cmd->add_flag("--json", *json, "print JSON instead of the table");
   cmd->callback([opts, json, &exit_code] {
-    try {
-      const auto report = run_auth_bench(*opts);
-      std::fputs((*json ? report_json(report).dump(2) + "\n" : format_report(report)).c_str(),
-                 stdout);
-      exit_code = 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "tacit-bench auth: %s\n", e.what());
-      exit_code = 1;
-    }
+    run_subcommand("auth", exit_code, [&] { return print_report(run_auth_bench(*opts), *json); });
   });
 }
 

@@ -1,5 +1,6 @@
 // tacit-bench core: seeded scenes, the frame and events it feeds the core, and the report's
 // shape (tiny runs: no timing is asserted).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -181,8 +182,8 @@ TEST_CASE("tacit-bench core --json prints the report and rejects bad options") {
 }
 
 TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELVD mode") {
-  // The scene and the sites are those of `tacit-bench core --seed 3` at 20 + 20.
-  const Scene scene = make_scene(20, 20, 3 + 20);
+  // The scene and the sites are those of `tacit-bench core --seed 2` at 20 + 20.
+  const Scene scene = make_scene(20, 20, 2 + 20);
   std::vector<AsymmetricSite> sites;
   for (const Opponent& o : scene.opponents)
     sites.push_back({o.position, Vec2::from_polar(1.0, o.heading), 1.0});
@@ -192,7 +193,7 @@ TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELV
   const Elvd expected = elliptical_line_voronoi(sites, Bounds::of_field(scene.field), certified);
   VoronoiOnceOptions o;
   o.size = 20;
-  o.seed = 3;
+  o.seed = 2;
   const VoronoiOnceResult r = run_voronoi_once(o);
   CHECK(r.pvd_nodes > 0);
   REQUIRE(r.elvd_nodes.size() == expected.nodes.size());
@@ -202,11 +203,18 @@ TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELV
   }
   CHECK(r.elvd_boundary_nodes.size() == expected.boundary_nodes.size());
   CHECK(r.elvd_complete);
-  // The seeds alone find a subset; tracing at least as many.
+  // The certificate only adds to the seeds' nodes (the same values), and the traced mode is
+  // its own computation with nodes of its own.
   o.mode = "seeds";
-  CHECK(run_voronoi_once(o).elvd_nodes.size() <= r.elvd_nodes.size());
+  const VoronoiOnceResult seeds = run_voronoi_once(o);
+  CHECK(seeds.elvd_nodes.size() < r.elvd_nodes.size());  // here the seeds miss 2 of 27
+  for (const Vec2 q : seeds.elvd_nodes) {
+    CAPTURE(q.x, q.y);
+    CHECK(std::find_if(r.elvd_nodes.begin(), r.elvd_nodes.end(),
+                       [&](Vec2 p) { return p.x == q.x && p.y == q.y; }) != r.elvd_nodes.end());
+  }
   o.mode = "traced";
-  CHECK(run_voronoi_once(o).elvd_nodes.size() >= 1);
+  CHECK_FALSE(run_voronoi_once(o).elvd_nodes.empty());
   o.mode = "exact";
   CHECK_THROWS_AS(run_voronoi_once(o), std::invalid_argument);
   o.mode = "certified";
