@@ -219,13 +219,10 @@ class SiteGrid {
     }
     const double r = 0.5 * (t + max_sep_);
     if (!(r >= 0.0)) return;
-    auto clampi = [](double v, int hi) {
-      return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(hi)));
-    };
-    const int ix0 = clampi((p.x - r - origin_.x) / cell_, nx_ - 1);
-    const int ix1 = clampi((p.x + r - origin_.x) / cell_, nx_ - 1);
-    const int iy0 = clampi((p.y - r - origin_.y) / cell_, ny_ - 1);
-    const int iy1 = clampi((p.y + r - origin_.y) / cell_, ny_ - 1);
+    const int ix0 = cell_index((p.x - r - origin_.x) / cell_, nx_ - 1);
+    const int ix1 = cell_index((p.x + r - origin_.x) / cell_, nx_ - 1);
+    const int iy0 = cell_index((p.y - r - origin_.y) / cell_, ny_ - 1);
+    const int iy1 = cell_index((p.y + r - origin_.y) / cell_, ny_ - 1);
     const double r2 = r * r * (1.0 + 1e-12) + 1e-18;
     for (int iy = iy0; iy <= iy1; ++iy) {
       for (int ix = ix0; ix <= ix1; ++ix) {
@@ -246,11 +243,8 @@ class SiteGrid {
   /// 2 r cell - max |F F'|.
   template <class Dist, class Visit>
   void for_nearest(Vec2 p, Dist&& bound_reached, Visit&& f) const {
-    auto clampi = [](double v, int hi) {
-      return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(hi)));
-    };
-    const int cx = clampi((p.x - origin_.x) / cell_, nx_ - 1);
-    const int cy = clampi((p.y - origin_.y) / cell_, ny_ - 1);
+    const int cx = cell_index((p.x - origin_.x) / cell_, nx_ - 1);
+    const int cy = cell_index((p.y - origin_.y) / cell_, ny_ - 1);
     const int rmax = std::max({cx, nx_ - 1 - cx, cy, ny_ - 1 - cy});
     for (int r = 0; r <= rmax; ++r) {
       for (int iy = std::max(cy - r, 0); iy <= std::min(cy + r, ny_ - 1); ++iy) {
@@ -271,6 +265,12 @@ class SiteGrid {
   bool enabled() const { return enabled_; }
 
  private:
+  /// floor(v) clamped to [0, hi]. Clamping first and truncating gives the same integer (on
+  /// [0, hi] truncation is floor) without std::floor, which is not a single instruction on plain
+  /// x86-64 (it was 2 % of the certified ELVD's instructions at 100 sites).
+  static int cell_index(double v, int hi) {
+    return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(hi)));
+  }
   std::size_t cell_of(Vec2 m) const {
     const int ix = std::clamp(static_cast<int>((m.x - origin_.x) / cell_), 0, nx_ - 1);
     const int iy = std::clamp(static_cast<int>((m.y - origin_.y) / cell_), 0, ny_ - 1);
@@ -481,7 +481,10 @@ class Builder {
                                std::make_pair(key, std::size_t{0}));
     for (; it != ends_of_pair_.end() && it->first == key; ++it) out.push_back(it->second);
   }
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> node_cells_;  // merge_distance cells
+  // Nodes hashed by merge_distance cells: node_cells_[cell] is the newest node of the cell, linked
+  // to the older ones by node_cell_next_ (no vector per cell to allocate).
+  std::unordered_map<std::uint64_t, std::size_t> node_cells_;
+  std::vector<std::size_t> node_cell_next_;  // per node: the next older node of its cell, or kNone
   struct CloseSite {
     std::size_t l;
     double d;

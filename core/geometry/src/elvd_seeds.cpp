@@ -117,7 +117,7 @@ std::size_t Builder::find_node_within_merge(Vec2 p) const {
     for (long long dx = -1; dx <= 1; ++dx) {
       const auto it = node_cells_.find(node_cell_key(ix + dx, iy + dy));
       if (it == node_cells_.end()) continue;
-      for (std::size_t i : it->second) {
+      for (std::size_t i = it->second; i != kNone; i = node_cell_next_[i]) {
         if (i < best && len(nodes_[i].p - p) <= opt_.merge_distance) best = i;
       }
     }
@@ -144,11 +144,18 @@ std::size_t Builder::push_node(Node n) {
   ends_made_.push_back(0);
   const double c = opt_.merge_distance;
   auto hash = [&](std::size_t i) {
-    node_cells_[node_cell_key(static_cast<long long>(std::floor(nodes_[i].p.x / c)),
-                              static_cast<long long>(std::floor(nodes_[i].p.y / c)))]
-        .push_back(i);
+    const auto it =
+        node_cells_
+            .try_emplace(node_cell_key(static_cast<long long>(std::floor(nodes_[i].p.x / c)),
+                                       static_cast<long long>(std::floor(nodes_[i].p.y / c))),
+                         kNone)
+            .first;
+    node_cell_next_.resize(nodes_.size(), kNone);
+    node_cell_next_[i] = it->second;
+    it->second = i;
   };
   if (nodes_.size() == kNodeHashMin + 1) {
+    node_cells_.reserve(4 * nodes_.size());
     for (std::size_t i = 0; i < nodes_.size(); ++i) hash(i);  // the hash starts here
   } else if (nodes_.size() > kNodeHashMin + 1) {
     hash(nodes_.size() - 1);
