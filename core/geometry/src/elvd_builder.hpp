@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
+#include "elvd_node_hash.hpp"
 #include "geometry_util.hpp"
 #include "tacit/core/point_voronoi.hpp"
 
@@ -399,7 +400,6 @@ class Builder {
   std::size_t push_node(Node n);
   /// The lowest-index node within merge_distance of p, or kNone.
   std::size_t find_node_within_merge(Vec2 p) const;
-  static std::uint64_t node_cell_key(long long ix, long long iy);
   void seed_nodes();
   void seed_triples(std::span<const std::size_t> labels, Vec2 seed);
   void try_triple(Triple t, Vec2 seed, int depth);
@@ -481,10 +481,9 @@ class Builder {
                                std::make_pair(key, std::size_t{0}));
     for (; it != ends_of_pair_.end() && it->first == key; ++it) out.push_back(it->second);
   }
-  // Nodes hashed by merge_distance cells: node_cells_[cell] is the newest node of the cell, linked
-  // to the older ones by node_cell_next_ (no vector per cell to allocate).
-  std::unordered_map<std::uint64_t, std::size_t> node_cells_;
-  std::vector<std::size_t> node_cell_next_;  // per node: the next older node of its cell, or kNone
+  // Nodes hashed for the merge test (above kNodeHashMin nodes): cells a little over twice
+  // merge_distance, so that a query within merge_distance meets at most 2 x 2 cells.
+  NodeCellHash node_hash_{2.0 * (1.0 + 1e-6) * opt_.merge_distance};
   struct CloseSite {
     std::size_t l;
     double d;

@@ -96,10 +96,6 @@ std::size_t Builder::intruder(Vec2 p, const Triple& t) {
   return worst;
 }
 
-std::uint64_t Builder::node_cell_key(long long ix, long long iy) {
-  return (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint64_t>(iy & 0xffffffffLL);
-}
-
 std::size_t Builder::find_node_within_merge(Vec2 p) const {
   if (nodes_.size() <= kNodeHashMin) {
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
@@ -107,21 +103,12 @@ std::size_t Builder::find_node_within_merge(Vec2 p) const {
     }
     return kNone;
   }
-  // Nodes are hashed by cells of merge_distance: a node within merge_distance of p lies in one of
-  // the 3 x 3 cells around p's. The lowest index wins (as the scan above would find).
-  const double c = opt_.merge_distance;
-  const long long ix = static_cast<long long>(std::floor(p.x / c));
-  const long long iy = static_cast<long long>(std::floor(p.y / c));
+  // Every node within merge_distance of p lies in a cell that the query square meets. The lowest
+  // index wins (as the scan above would find), whatever the order of the visits.
   std::size_t best = kNone;
-  for (long long dy = -1; dy <= 1; ++dy) {
-    for (long long dx = -1; dx <= 1; ++dx) {
-      const auto it = node_cells_.find(node_cell_key(ix + dx, iy + dy));
-      if (it == node_cells_.end()) continue;
-      for (std::size_t i = it->second; i != kNone; i = node_cell_next_[i]) {
-        if (i < best && len(nodes_[i].p - p) <= opt_.merge_distance) best = i;
-      }
-    }
-  }
+  node_hash_.for_near(p, opt_.merge_distance * (1.0 + 1e-9), [&](std::size_t i) {
+    if (i < best && len(nodes_[i].p - p) <= opt_.merge_distance) best = i;
+  });
   return best;
 }
 
@@ -142,23 +129,10 @@ std::size_t Builder::push_node(Node n) {
   nodes_.push_back(std::move(n));
   node_ends_.emplace_back();
   ends_made_.push_back(0);
-  const double c = opt_.merge_distance;
-  auto hash = [&](std::size_t i) {
-    const auto it =
-        node_cells_
-            .try_emplace(node_cell_key(static_cast<long long>(std::floor(nodes_[i].p.x / c)),
-                                       static_cast<long long>(std::floor(nodes_[i].p.y / c))),
-                         kNone)
-            .first;
-    node_cell_next_.resize(nodes_.size(), kNone);
-    node_cell_next_[i] = it->second;
-    it->second = i;
-  };
   if (nodes_.size() == kNodeHashMin + 1) {
-    node_cells_.reserve(4 * nodes_.size());
-    for (std::size_t i = 0; i < nodes_.size(); ++i) hash(i);  // the hash starts here
+    for (std::size_t i = 0; i < nodes_.size(); ++i) node_hash_.insert(i, nodes_[i].p);  // starts
   } else if (nodes_.size() > kNodeHashMin + 1) {
-    hash(nodes_.size() - 1);
+    node_hash_.insert(nodes_.size() - 1, nodes_.back().p);
   }
   return nodes_.size() - 1;
 }
