@@ -18,6 +18,7 @@
 #include <unordered_set>
 #include <utility>
 #include "elvd_node_hash.hpp"
+#include "elvd_triple_table.hpp"
 #include "geometry_util.hpp"
 #include "tacit/core/point_voronoi.hpp"
 
@@ -489,14 +490,14 @@ class Builder {
     double d;
   };
   std::vector<CloseSite> close_;  // sites near the tie distance at the last intruder() point
-  // Solutions of each triple: tried_[key] is the newest in solutions_, linked by `next`.
-  std::unordered_map<std::uint64_t, std::size_t> tried_;
+  // Per triple: the newest of its solutions in solutions_ (linked by `next`), and whether it was
+  // solved from its centroid.
+  TripleTable triples_;
   struct Solution {
     Vec2 p;
     std::size_t next;
   };
   std::vector<Solution> solutions_;
-  std::unordered_set<std::uint64_t> centroid_tried_;  // triples solved from their centroid
   std::set<Triple> concurrent_tried_;  // triples probe_concurrent_crossings() solved again
   double seed_margin_ = 2.0;           // seeds farther outside the bounds than this are skipped
   /// Newton iterates farther outside the bounds than twice the seed margin are abandoned: a

@@ -184,7 +184,9 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
     // Second chance from the centroid of the three segment midpoints. That solve depends on the
     // triple alone, so it is done once per triple: a repeat would fail again or end at the
     // solution it found before, which is then a (triple, solution) seen already (below).
-    if (!centroid_tried_.insert(key).second) return;
+    TripleTable::Entry& entry = triples_[key];
+    if (entry.centroid_tried) return;
+    entry.centroid_tried = true;
     Vec2 c{};
     for (std::size_t i : t) c += (s_[i].a + s_[i].b) * 0.5;
     p = solve_near(c / 3.0);
@@ -193,12 +195,12 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
   // A triple can have several equidistant points (e.g. a site whose region is squeezed between
   // two others has two nodes with them), so it is solved from every seed; a (triple, solution)
   // seen before is not processed again, which also ends flip cycles.
-  const auto [head, fresh] = tried_.try_emplace(key, kNone);
-  for (std::size_t k = head->second; k != kNone; k = solutions_[k].next) {
+  TripleTable::Entry& entry = triples_[key];
+  for (std::size_t k = entry.newest; k != TripleTable::kNoSolution; k = solutions_[k].next) {
     if (len(solutions_[k].p - *p) < 1e-6) return;
   }
-  solutions_.push_back({*p, head->second});
-  head->second = solutions_.size() - 1;
+  solutions_.push_back({*p, entry.newest});
+  entry.newest = solutions_.size() - 1;
   const std::size_t bad = intruder(*p, t);
   if (bad == kNone) {
     if (b_.strictly_contains(*p)) add_node_after_intruder(*p, d(t[0], *p));
