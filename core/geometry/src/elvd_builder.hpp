@@ -475,6 +475,8 @@ class Builder {
   // Arc ends of each pair of sites (odd_pairs()): node index, or kBnodeFlag | boundary node index.
   // Sorted (pair key, end) entries.
   std::vector<std::pair<std::uint64_t, std::size_t>> ends_of_pair_;
+  std::vector<std::pair<std::uint64_t, std::size_t>> ends_scratch_;  // odd_pairs()' sort buffer
+  std::vector<std::size_t> ends_count_;                              // and its counts
   /// The ends of a pair recorded by the last odd_pairs() call.
   void ends_of(std::uint64_t key, std::vector<std::size_t>& out) const {
     out.clear();

@@ -31,7 +31,24 @@ void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
   for (std::size_t j = 0; j < bnodes_.size(); ++j) {
     ends_of_pair_.emplace_back(pair_key(bnodes_[j].pair), kBnodeFlag | j);
   }
-  std::sort(ends_of_pair_.begin(), ends_of_pair_.end());
+  // Sorted by (pair key, end). The entries were appended in increasing end order, so two stable
+  // counting passes over the site ids (by the larger id of the pair, then by the smaller) give
+  // std::sort's order; they cost a fraction of it (the sort was a third of the parity count's
+  // instructions at 100 sites).
+  const std::size_t n = s_.size();
+  ends_scratch_.resize(ends_of_pair_.size());
+  auto counting_pass = [&](const std::vector<std::pair<std::uint64_t, std::size_t>>& from,
+                           std::vector<std::pair<std::uint64_t, std::size_t>>& to, int shift) {
+    ends_count_.assign(n + 1, 0);
+    auto id = [shift](std::uint64_t key) {
+      return static_cast<std::size_t>((key >> shift) & 0xffffffffULL);
+    };
+    for (const auto& e : from) ++ends_count_[id(e.first) + 1];
+    for (std::size_t k = 1; k <= n; ++k) ends_count_[k] += ends_count_[k - 1];
+    for (const auto& e : from) to[ends_count_[id(e.first)]++] = e;
+  };
+  counting_pass(ends_of_pair_, ends_scratch_, 0);
+  counting_pass(ends_scratch_, ends_of_pair_, 32);
   odd.clear();
   for (std::size_t k = 0; k < ends_of_pair_.size();) {
     std::size_t e = k + 1;
