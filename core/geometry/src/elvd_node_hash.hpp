@@ -1,6 +1,7 @@
 #pragma once
 // Internal to core/geometry: the spatial hash of the ELVD builder's nodes, for the merge test of
 // add_node() (docs/geometry.md "ELVD", step 2).
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -22,7 +23,7 @@ class NodeCellHash {
 
   void insert(std::size_t node, Vec2 p) {
     if (2 * (used_ + 1) > slots_.size()) grow();
-    if (next_.size() <= node) next_.resize(node + 1, kEmpty);
+    if (next_.size() <= node) next_.resize(std::max(node + 1, 2 * next_.size()), kEmpty);
     Slot& s = slot_of(cell_coord(p.x), cell_coord(p.y));
     if (s.head == kEmpty) ++used_;
     next_[node] = s.head;
