@@ -14,6 +14,11 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
   out.foci.reserve(input.size());
   for (const auto& site : input) out.foci.push_back(site_foci(site));
   if (s_.size() >= 2) {
+    // About two nodes per site on the bench scenes: one allocation of each per-node list.
+    nodes_.reserve(3 * s_.size());
+    node_ends_.reserve(3 * s_.size());
+    ends_made_.reserve(3 * s_.size());
+    bnodes_.reserve(s_.size() + 8);  // boundary nodes: about one per site near the bounds
     if (s_.size() >= 3) seed_nodes();
     scan_boundary();
     if (opt_.trace_bisectors) {
