@@ -144,6 +144,51 @@ TEST_CASE("greedy is rectangular-safe") {
   }
 }
 
+TEST_CASE("greedy on demand reads each entry it needs once and equals the matrix form") {
+  std::mt19937_64 g(77);
+  std::uniform_real_distribution<double> value(0.0, 4.0);
+  for (int rep = 0; rep < 200; ++rep) {
+    const auto n = static_cast<std::size_t>(g() % 7), m = static_cast<std::size_t>(g() % 7);
+    UtilityMatrix u(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
+    for (Eigen::Index i = 0; i < u.rows(); ++i) {
+      for (Eigen::Index j = 0; j < u.cols(); ++j) {
+        // Coarse values make ties (lower row wins) frequent.
+        u(i, j) = rep % 2 == 0 ? std::floor(value(g)) : value(g);
+      }
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> reads;
+    const Assignment lazy = assign_priority_greedy(n, m, [&](std::size_t i, std::size_t j) {
+      reads.emplace_back(i, j);
+      return u(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    });
+    const Assignment full = assign_priority_greedy(u);
+    CHECK(lazy == full);
+    // Exactly column j for the rows still free, column by column, rows ascending.
+    std::vector<std::pair<std::size_t, std::size_t>> expected;
+    std::vector<bool> taken(n, false);
+    for (std::size_t j = 0; j < std::min(n, m); ++j) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!taken[i]) expected.emplace_back(i, j);
+      }
+      taken[static_cast<std::size_t>(full.agent_of_task(static_cast<int>(j)))] = true;
+    }
+    CHECK(reads == expected);
+  }
+}
+
+TEST_CASE("greedy on demand rejects a bad entry it reads, naming it") {
+  auto with_bad = [](double bad) {
+    return [bad](std::size_t i, std::size_t j) { return (i == 1 && j == 2) ? bad : 1.0 + i; };
+  };
+  // Row i is worth 1 + i everywhere. 3 × 3: row 2 takes column 0, row 1 column 1, so column 2
+  // reads row 0 only and the bad (1,2) is never read.
+  CHECK(assign_priority_greedy(3, 3, with_bad(-1.0)).task_of_agent == std::vector<int>{2, 1, 0});
+  // 4 × 3: rows 3 and 2 take columns 0 and 1; rows 0 and 1 are still free at column 2.
+  CHECK_THROWS_WITH(assign_priority_greedy(4, 3, with_bad(std::nan(""))), "utility(1,2) is NaN");
+  CHECK_THROWS_WITH(assign_priority_greedy(4, 3, with_bad(-0.5)),
+                    Catch::Contains("utility(1,2) is negative"));
+}
+
 TEST_CASE("Hungarian equals brute force on random small matrices / including rectangular") {
   std::mt19937_64 g(20240611);
   struct Shape {

@@ -227,6 +227,45 @@ TEST_CASE("optimal total is never below greedy's on the same filtered UEM") {
   }
 }
 
+TEST_CASE("greedy applies W only where it reads and assigns as on the fully corrected UEM") {
+  std::mt19937_64 g(11);
+  auto coord = [&g] { return static_cast<double>(g() % 1000) / 1000.0; };
+  for (int rep = 0; rep < 50; ++rep) {
+    DistributedWorldModel d = match_dwm();
+    for (AgentState& a : d.team) {
+      a.pose.position = {9.0 * coord() - 4.5, 6.0 * coord() - 3.0};
+      a.pose.heading = 6.28 * coord() - 3.14;
+    }
+    for (ObstacleBelief& o : d.obstacles) {
+      o.position = {9.0 * coord() - 4.5, 6.0 * coord() - 3.0};
+      o.heading = 6.28 * coord() - 3.14;
+    }
+    d.ball.position = {9.0 * coord() - 4.5, 6.0 * coord() - 3.0};
+    const std::vector<AsymmetricSite> sites = sites_of(d);
+    const std::vector<Vec2> nodes = {{9.0 * coord() - 4.5, 6.0 * coord() - 3.0},
+                                     {9.0 * coord() - 4.5, 6.0 * coord() - 3.0}};
+    PersistenceState prev;
+    prev.entries = {{2, Role::striker, 90.0}, {5, Role::defender1, 95.0}};
+    const TeamAssignment gr =
+        coordinate(d, nodes, sites, CoordinationParams{}, prev, 100.0, Method::greedy);
+    // The optimal path corrects every cell; its UEM is the fully corrected one.
+    const TeamAssignment full =
+        coordinate(d, nodes, sites, CoordinationParams{}, prev, 100.0, Method::optimal);
+    const TeamAssignment plain =
+        coordinate(d, nodes, {}, CoordinationParams{}, prev, 100.0, Method::optimal);
+    REQUIRE(gr.uem.rows() == full.uem.rows());
+    REQUIRE(gr.uem.cols() == full.uem.cols());
+    CHECK(gr.assignment == assign_priority_greedy(full.uem));
+    for (Eigen::Index i = 0; i < gr.uem.rows(); ++i) {
+      const int got = gr.assignment.task_of_agent[static_cast<std::size_t>(i)];
+      for (Eigen::Index j = 0; j < gr.uem.cols(); ++j) {
+        const bool read = got < 0 || j <= got;
+        CHECK(gr.uem(i, j) == (read ? full.uem(i, j) : plain.uem(i, j)));
+      }
+    }
+  }
+}
+
 TEST_CASE("coordinate rejects bad input with clear errors") {
   DistributedWorldModel d = match_dwm();
   const double nan = std::numeric_limits<double>::quiet_NaN();

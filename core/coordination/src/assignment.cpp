@@ -16,6 +16,17 @@ std::string entry_name(Eigen::Index i, Eigen::Index j) {
   return s.str();
 }
 
+/// Throws std::invalid_argument naming entry (i, j) if x is NaN, infinite or negative.
+void check_entry(double x, Eigen::Index i, Eigen::Index j) {
+  if (std::isnan(x)) throw std::invalid_argument(entry_name(i, j) + " is NaN");
+  if (std::isinf(x)) throw std::invalid_argument(entry_name(i, j) + " is infinite");
+  if (x < 0.0) {
+    std::ostringstream s;
+    s << entry_name(i, j) << " is negative (" << x << "); utilities must be >= 0";
+    throw std::invalid_argument(s.str());
+  }
+}
+
 /// Square working problem for Kuhn–Munkres: cost(i, j) = max_u − u(i, j) on the real block, and
 /// max_u (i.e. utility 0) on the padding. Minimising cost maximises utility.
 struct Square {
@@ -176,16 +187,7 @@ class LexMatcher {
 
 void validate_utility_matrix(const UtilityMatrix& m) {
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    for (Eigen::Index j = 0; j < m.cols(); ++j) {
-      const double x = m(i, j);
-      if (std::isnan(x)) throw std::invalid_argument(entry_name(i, j) + " is NaN");
-      if (std::isinf(x)) throw std::invalid_argument(entry_name(i, j) + " is infinite");
-      if (x < 0.0) {
-        std::ostringstream s;
-        s << entry_name(i, j) << " is negative (" << x << "); utilities must be >= 0";
-        throw std::invalid_argument(s.str());
-      }
-    }
+    for (Eigen::Index j = 0; j < m.cols(); ++j) check_entry(m(i, j), i, j);
   }
 }
 
@@ -235,23 +237,39 @@ double assignment_total(const UtilityMatrix& utility, const std::vector<int>& ta
 
 Assignment assign_priority_greedy(const UtilityMatrix& utility) {
   validate_utility_matrix(utility);
-  const Eigen::Index n = utility.rows(), m = utility.cols();
+  return assign_priority_greedy(
+      static_cast<std::size_t>(utility.rows()), static_cast<std::size_t>(utility.cols()),
+      [&utility](std::size_t i, std::size_t j) {
+        return utility(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      });
+}
+
+Assignment assign_priority_greedy(std::size_t rows, std::size_t cols,
+                                  const std::function<double(std::size_t, std::size_t)>& utility) {
   Assignment a;
-  a.task_of_agent.assign(static_cast<std::size_t>(n), -1);
-  std::vector<char> taken(static_cast<std::size_t>(n), 0);
-  Eigen::Index free_rows = n;
-  for (Eigen::Index j = 0; j < m && free_rows > 0; ++j) {
-    Eigen::Index best = -1;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (taken[static_cast<std::size_t>(i)]) continue;
+  a.task_of_agent.assign(rows, -1);
+  std::vector<double> held(rows, 0.0);  // the utility of each row's assigned entry
+  std::vector<char> taken(rows, 0);
+  std::size_t free_rows = rows;
+  for (std::size_t j = 0; j < cols && free_rows > 0; ++j) {
+    std::size_t best = rows;
+    double best_u = 0.0;
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (taken[i]) continue;
+      const double u = utility(i, j);
+      check_entry(u, static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
       // Strictly greater: on equal utility the lower row index (found first) stays.
-      if (best < 0 || utility(i, j) > utility(best, j)) best = i;
+      if (best == rows || u > best_u) best = i, best_u = u;
     }
-    taken[static_cast<std::size_t>(best)] = 1;
-    a.task_of_agent[static_cast<std::size_t>(best)] = static_cast<int>(j);
+    taken[best] = 1;
+    a.task_of_agent[best] = static_cast<int>(j);
+    held[best] = best_u;
     --free_rows;
   }
-  a.total = assignment_total(utility, a.task_of_agent);
+  // Σ over the assigned rows in row order, as assignment_total sums.
+  for (std::size_t i = 0; i < rows; ++i) {
+    if (a.task_of_agent[i] >= 0) a.total += held[i];
+  }
   return a;
 }
 

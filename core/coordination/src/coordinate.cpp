@@ -120,9 +120,20 @@ TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2
   for (std::size_t c : selection.columns) out.selected.push_back(c + 1);
 
   out.uem = build_uem(rows, out.columns, profile.weights, params.utility, now);
-  apply_voronoi_correction(out.uem, rows, out.columns, obstacles, params.utility);
-  out.assignment =
-      method == Method::optimal ? assign_optimal(out.uem) : assign_priority_greedy(out.uem);
+  if (method == Method::optimal) {
+    apply_voronoi_correction(out.uem, rows, out.columns, obstacles, params.utility);
+    out.assignment = assign_optimal(out.uem);
+  } else {
+    // The greedy reads column j only for the rows still free, so W (most of a cell's cost) is
+    // applied to those cells alone; the assignment is the one of the fully corrected UEM.
+    VoronoiCellCorrection correction(rows, out.columns, obstacles, params.utility);
+    out.assignment =
+        assign_priority_greedy(rows.size(), out.columns.size(), [&](std::size_t i, std::size_t j) {
+          double& cell = out.uem(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+          cell = correction.corrected(cell, i, j);
+          return cell;
+        });
+  }
 
   for (const AgentState& a : team) {
     AgentAssignment r;

@@ -87,18 +87,10 @@ UtilityMatrix build_uem(std::span<const UemAgent> agents, std::span<const Task> 
 
 namespace {
 
-/// W at the last path sample of one column, kept while the rows are filled: every path to task j
-/// ends at (nearly always exactly) the same point, so W there is computed once per column.
-struct EndpointMemo {
-  bool valid = false;
-  Vec2 v;
-  double w = 0.0;
-};
-
 /// mean_k W(from + (to − from)·k/K) over prepared sites; with a memo, the k = K sample is taken
 /// from it when its point is bit-for-bit the memo's (the same sum, so the same result).
 double path_correction_prepared(Vec2 from, Vec2 to, const VoronoiSites& sites,
-                                const UtilityParams& params, EndpointMemo* memo) {
+                                const UtilityParams& params, detail::PathEndMemo* memo) {
   const int k = std::max(1, params.path_samples);
   const double alpha = params.correction_alpha;
   double sum = 0.0;
@@ -134,14 +126,11 @@ double path_correction(Vec2 from, Vec2 to, std::span<const AsymmetricSite> obsta
   return path_correction_prepared(from, to, sites, params, nullptr);
 }
 
-void apply_voronoi_correction(UtilityMatrix& uem, std::span<const UemAgent> agents,
-                              std::span<const Task> tasks,
-                              std::span<const AsymmetricSite> obstacles,
-                              const UtilityParams& params) {
-  if (uem.rows() != static_cast<Eigen::Index>(agents.size()) ||
-      uem.cols() != static_cast<Eigen::Index>(tasks.size())) {
-    throw std::invalid_argument("apply_voronoi_correction: matrix size differs from inputs");
-  }
+VoronoiCellCorrection::VoronoiCellCorrection(std::span<const UemAgent> agents,
+                                             std::span<const Task> tasks,
+                                             std::span<const AsymmetricSite> obstacles,
+                                             const UtilityParams& params)
+    : agents_(agents), tasks_(tasks), params_(params) {
   if (obstacles.empty() || params.correction_weight == 0.0) return;
   for (const AsymmetricSite& o : obstacles) {
     if (!is_finite(o.at) || !is_finite(o.dir) || !std::isfinite(o.f)) {
@@ -162,17 +151,33 @@ void apply_voronoi_correction(UtilityMatrix& uem, std::span<const UemAgent> agen
     throw std::invalid_argument(
         "apply_voronoi_correction: correction_alpha must be finite and >= 0");
   }
-  // The sites once per step (checked above), then W at the K samples of every path; column by
-  // column so that W at the shared end point (the task target) is computed once per column.
-  VoronoiSites sites;
-  prepare_voronoi_sites(obstacles, sites);
+  // The sites once (checked above), then W at the K samples of every path asked for; W at the
+  // shared end point (the task target) once per column.
+  prepare_voronoi_sites(obstacles, sites_);
+  memo_.resize(tasks.size());
+  active_ = true;
+}
+
+double VoronoiCellCorrection::corrected(double u, std::size_t i, std::size_t j) {
+  if (!active_) return u;
+  const double w = path_correction_prepared(agents_[i].pose.position, tasks_[j].target, sites_,
+                                            params_, &memo_[j]);
+  return std::max(0.0, u - params_.correction_weight * w);
+}
+
+void apply_voronoi_correction(UtilityMatrix& uem, std::span<const UemAgent> agents,
+                              std::span<const Task> tasks,
+                              std::span<const AsymmetricSite> obstacles,
+                              const UtilityParams& params) {
+  if (uem.rows() != static_cast<Eigen::Index>(agents.size()) ||
+      uem.cols() != static_cast<Eigen::Index>(tasks.size())) {
+    throw std::invalid_argument("apply_voronoi_correction: matrix size differs from inputs");
+  }
+  VoronoiCellCorrection correction(agents, tasks, obstacles, params);
   for (std::size_t j = 0; j < tasks.size(); ++j) {
-    EndpointMemo memo;
     for (std::size_t i = 0; i < agents.size(); ++i) {
-      const double w =
-          path_correction_prepared(agents[i].pose.position, tasks[j].target, sites, params, &memo);
       double& cell = uem(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-      cell = std::max(0.0, cell - params.correction_weight * w);
+      cell = correction.corrected(cell, i, j);
     }
   }
 }

@@ -10,6 +10,7 @@
 // Both are rectangular-safe and assign exactly min(rows, cols) pairs: every task gets an agent
 // when rows >= cols, every agent gets a task when rows <= cols.
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,6 +46,16 @@ struct Assignment {
 /// out. O(rows·cols).
 /// Throws std::invalid_argument on NaN, infinite or negative entries.
 Assignment assign_priority_greedy(const UtilityMatrix& utility);
+
+/// The same auction over a rows × cols UEM whose entries are computed on demand: utility(i, j) is
+/// called once for every entry the auction reads — column j for each row still free, columns in
+/// priority order, rows ascending — and no other. The result (total included) equals
+/// assign_priority_greedy on any matrix holding those values. For a UEM whose entries are
+/// expensive (coordinate: the W correction) and an auction that reads about half of them.
+/// Throws std::invalid_argument, naming the entry as validate_utility_matrix does, when a value
+/// read is NaN, infinite or negative.
+Assignment assign_priority_greedy(std::size_t rows, std::size_t cols,
+                                  const std::function<double(std::size_t, std::size_t)>& utility);
 
 /// Maximum-total-utility assignment (Kuhn–Munkres on the matrix padded to a square with zeros).
 /// Among all optimal assignments (ties within 1e-9·(1 + max entry) per entry) it returns the

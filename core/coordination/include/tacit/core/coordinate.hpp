@@ -75,11 +75,14 @@ struct AgentAssignment {
 
 struct TeamAssignment {
   Context context = Context::attack;
-  std::vector<Task> tasks;              ///< all M candidates, rank order (goalie first)
-  std::vector<std::size_t> selected;    ///< indices into `tasks` of the UEM columns, in order
-  std::vector<Task> columns;            ///< the UEM columns with refined targets
-  std::vector<RobotId> rows;            ///< robot ids of the UEM rows (field agents, ascending)
-  UtilityMatrix uem;                    ///< filtered, refined and W-corrected, rows × columns
+  std::vector<Task> tasks;            ///< all M candidates, rank order (goalie first)
+  std::vector<std::size_t> selected;  ///< indices into `tasks` of the UEM columns, in order
+  std::vector<Task> columns;          ///< the UEM columns with refined targets
+  std::vector<RobotId> rows;          ///< robot ids of the UEM rows (field agents, ascending)
+  /// Filtered and refined, rows × columns, W-corrected in every cell Φ read: all of them with
+  /// Method::optimal; with Method::greedy, the cells of a row right of the column it got are
+  /// never read and keep the utility without W (a row that gets none is read in every column).
+  UtilityMatrix uem;
   Assignment assignment;                ///< Φ(uem): column per row
   std::vector<AgentAssignment> agents;  ///< one per DWM agent, ascending robot id
   PersistenceState persistence;         ///< roles now held, for the next step

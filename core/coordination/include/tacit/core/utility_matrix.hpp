@@ -42,6 +42,7 @@
 #include "tacit/core/context.hpp"
 #include "tacit/core/field.hpp"
 #include "tacit/core/tasks.hpp"
+#include "tacit/core/voronoi_correction.hpp"
 
 namespace tacit {
 
@@ -87,10 +88,46 @@ UtilityMatrix build_uem(std::span<const UemAgent> agents, std::span<const Task> 
 double path_correction(Vec2 from, Vec2 to, std::span<const AsymmetricSite> obstacles,
                        const UtilityParams& params);
 
+namespace detail {
+/// W at the last sample of the paths to one task: every path to task j ends at (nearly always
+/// exactly) the same point, so W there is computed once per column.
+struct PathEndMemo {
+  bool valid = false;
+  Vec2 v;
+  double w = 0.0;
+};
+}  // namespace detail
+
+/// The W correction of single UEM cells, for a Φ that reads only some of them (the priority
+/// greedy reads column j for the rows still free: 21 of 36 cells for 6 agents, and W is most of
+/// the cost of a cell). The constructor checks the inputs as apply_voronoi_correction does and
+/// prepares the sites once; the spans must outlive the object. corrected(u, i, j) returns
+/// max(0, u − w_W·path_correction(p_i, t_j)) for u = U(i,j), bit-identical to the cell
+/// apply_voronoi_correction gives, in any order of calls (W at the task target is kept per
+/// column). Returns u itself without obstacles or with w_W = 0. Not thread-safe.
+class VoronoiCellCorrection {
+ public:
+  /// Throws std::invalid_argument on a non-finite obstacle, agent position, task target or α
+  /// (only with obstacles and w_W > 0, as apply_voronoi_correction).
+  VoronoiCellCorrection(std::span<const UemAgent> agents, std::span<const Task> tasks,
+                        std::span<const AsymmetricSite> obstacles, const UtilityParams& params);
+  /// Precondition: i < agents.size(), j < tasks.size() (not checked: the hot path).
+  double corrected(double u, std::size_t i, std::size_t j);
+
+ private:
+  std::span<const UemAgent> agents_;
+  std::span<const Task> tasks_;
+  UtilityParams params_;
+  bool active_ = false;
+  VoronoiSites sites_;
+  std::vector<detail::PathEndMemo> memo_;  ///< per column
+};
+
 /// U(i,j) ← max(0, U(i,j) − w_W·path_correction(p_i, t_j)). Sizes must match (rows = agents,
 /// cols = tasks), else std::invalid_argument. No-op for no obstacles or w_W = 0. Cost: the sites
 /// are prepared once (VoronoiSites) and W at a path's end, the task target, once per column;
 /// every cell is bit-identical to path_correction(p_i, t_j) (tests/core_coordination/test_uem.cpp).
+/// Implemented with VoronoiCellCorrection.
 void apply_voronoi_correction(UtilityMatrix& uem, std::span<const UemAgent> agents,
                               std::span<const Task> tasks,
                               std::span<const AsymmetricSite> obstacles,
