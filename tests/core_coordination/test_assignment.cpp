@@ -144,49 +144,70 @@ TEST_CASE("greedy is rectangular-safe") {
   }
 }
 
-TEST_CASE("greedy on demand reads each entry it needs once and equals the matrix form") {
+TEST_CASE("greedy with bounds reads each entry at most once and equals the matrix form") {
   std::mt19937_64 g(77);
   std::uniform_real_distribution<double> value(0.0, 4.0);
-  for (int rep = 0; rep < 200; ++rep) {
-    const auto n = static_cast<std::size_t>(g() % 7), m = static_cast<std::size_t>(g() % 7);
+  std::size_t reads_total = 0, entries_total = 0;
+  for (int rep = 0; rep < 300; ++rep) {
+    const auto n = static_cast<std::size_t>(g() % 8), m = static_cast<std::size_t>(g() % 8);
+    // bound = u + a non-negative slack; coarse values (every third matrix) make ties frequent.
     UtilityMatrix u(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(m));
+    UtilityMatrix b(u.rows(), u.cols());
     for (Eigen::Index i = 0; i < u.rows(); ++i) {
       for (Eigen::Index j = 0; j < u.cols(); ++j) {
-        // Coarse values make ties (lower row wins) frequent.
-        u(i, j) = rep % 2 == 0 ? std::floor(value(g)) : value(g);
+        const bool coarse = rep % 3 == 0;
+        u(i, j) = coarse ? std::floor(value(g)) : value(g);
+        const double slack = rep % 5 == 0 ? 0.0 : (coarse ? std::floor(value(g)) : value(g));
+        b(i, j) = u(i, j) + slack;
       }
     }
-    std::vector<std::pair<std::size_t, std::size_t>> reads;
-    const Assignment lazy = assign_priority_greedy(n, m, [&](std::size_t i, std::size_t j) {
-      reads.emplace_back(i, j);
-      return u(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-    });
+    std::vector<int> reads(n * m, 0);
+    const Assignment lazy = assign_priority_greedy(
+        n, m,
+        [&](std::size_t i, std::size_t j) {
+          ++reads[i * m + j];
+          return u(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        },
+        [&](std::size_t i, std::size_t j) {
+          return b(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        });
     const Assignment full = assign_priority_greedy(u);
     CHECK(lazy == full);
-    // Exactly column j for the rows still free, column by column, rows ascending.
-    std::vector<std::pair<std::size_t, std::size_t>> expected;
-    std::vector<bool> taken(n, false);
-    for (std::size_t j = 0; j < std::min(n, m); ++j) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!taken[i]) expected.emplace_back(i, j);
+    for (std::size_t k = 0; k < reads.size(); ++k) CHECK(reads[k] <= 1);
+    // Every assigned entry was read (the total sums them).
+    for (std::size_t i = 0; i < n; ++i) {
+      if (full.task_of_agent[i] >= 0) {
+        CHECK(reads[i * m + static_cast<std::size_t>(full.task_of_agent[i])] == 1);
       }
-      taken[static_cast<std::size_t>(full.agent_of_task(static_cast<int>(j)))] = true;
     }
-    CHECK(reads == expected);
+    for (int r : reads) reads_total += static_cast<std::size_t>(r);
+    entries_total += n * m;
   }
+  // The bounds prune: fewer reads than the rows-still-free scan (which reads > half).
+  CHECK(reads_total < entries_total / 2);
 }
 
-TEST_CASE("greedy on demand rejects a bad entry it reads, naming it") {
+TEST_CASE("greedy with bounds rejects a bad entry it reads, naming it") {
+  // Row i is worth 1 + i everywhere (its bound too), except the bad entry (1,2), bounded by 9.
   auto with_bad = [](double bad) {
     return [bad](std::size_t i, std::size_t j) { return (i == 1 && j == 2) ? bad : 1.0 + i; };
   };
-  // Row i is worth 1 + i everywhere. 3 × 3: row 2 takes column 0, row 1 column 1, so column 2
-  // reads row 0 only and the bad (1,2) is never read.
-  CHECK(assign_priority_greedy(3, 3, with_bad(-1.0)).task_of_agent == std::vector<int>{2, 1, 0});
-  // 4 × 3: rows 3 and 2 take columns 0 and 1; rows 0 and 1 are still free at column 2.
-  CHECK_THROWS_WITH(assign_priority_greedy(4, 3, with_bad(std::nan(""))), "utility(1,2) is NaN");
-  CHECK_THROWS_WITH(assign_priority_greedy(4, 3, with_bad(-0.5)),
+  auto bound = [](std::size_t i, std::size_t j) { return (i == 1 && j == 2) ? 9.0 : 1.0 + i; };
+  // 3 × 3: row 2 takes column 0, row 1 column 1, so column 2 reads row 0 only.
+  CHECK(assign_priority_greedy(3, 3, with_bad(-1.0), bound).task_of_agent ==
+        std::vector<int>{2, 1, 0});
+  // 4 × 3: rows 3 and 2 take columns 0 and 1; rows 0 and 1 are free at column 2, and (1,2) is
+  // read first (highest bound).
+  CHECK_THROWS_WITH(assign_priority_greedy(4, 3, with_bad(std::nan("")), bound),
+                    "utility(1,2) is NaN");
+  CHECK_THROWS_WITH(assign_priority_greedy(4, 3, with_bad(-0.5), bound),
                     Catch::Contains("utility(1,2) is negative"));
+  // A bad bound is rejected too.
+  auto bad_bound = [](std::size_t i, std::size_t j) {
+    return (i == 0 && j == 0) ? std::numeric_limits<double>::infinity() : 1.0;
+  };
+  CHECK_THROWS_WITH(assign_priority_greedy(2, 2, with_bad(1.0), bad_bound),
+                    "utility(0,0) is infinite");
 }
 
 TEST_CASE("Hungarian equals brute force on random small matrices / including rectangular") {

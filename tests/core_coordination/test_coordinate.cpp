@@ -227,9 +227,10 @@ TEST_CASE("optimal total is never below greedy's on the same filtered UEM") {
   }
 }
 
-TEST_CASE("greedy applies W only where it reads and assigns as on the fully corrected UEM") {
+TEST_CASE("greedy applies W only to cells that can win and assigns as on the fully corrected UEM") {
   std::mt19937_64 g(11);
   auto coord = [&g] { return static_cast<double>(g() % 1000) / 1000.0; };
+  std::size_t corrected_cells = 0, all_cells = 0;
   for (int rep = 0; rep < 50; ++rep) {
     DistributedWorldModel d = match_dwm();
     for (AgentState& a : d.team) {
@@ -256,14 +257,23 @@ TEST_CASE("greedy applies W only where it reads and assigns as on the fully corr
     REQUIRE(gr.uem.rows() == full.uem.rows());
     REQUIRE(gr.uem.cols() == full.uem.cols());
     CHECK(gr.assignment == assign_priority_greedy(full.uem));
+    std::size_t with_w = 0;
     for (Eigen::Index i = 0; i < gr.uem.rows(); ++i) {
-      const int got = gr.assignment.task_of_agent[static_cast<std::size_t>(i)];
       for (Eigen::Index j = 0; j < gr.uem.cols(); ++j) {
-        const bool read = got < 0 || j <= got;
-        CHECK(gr.uem(i, j) == (read ? full.uem(i, j) : plain.uem(i, j)));
+        // A cell is either corrected (as in the full UEM) or untouched (as without obstacles).
+        const bool corrected = gr.uem(i, j) == full.uem(i, j);
+        CHECK((corrected || gr.uem(i, j) == plain.uem(i, j)));
+        if (corrected && full.uem(i, j) != plain.uem(i, j)) ++with_w;
       }
+      // The cell a row got is always corrected.
+      const int got = gr.assignment.task_of_agent[static_cast<std::size_t>(i)];
+      if (got >= 0) CHECK(gr.uem(i, got) == full.uem(i, got));
     }
+    corrected_cells += with_w;
+    all_cells += static_cast<std::size_t>(gr.uem.size());
   }
+  // Fewer than the 21 of 36 cells that the rows-still-free scan reads.
+  CHECK(corrected_cells * 36 < all_cells * 21);
 }
 
 TEST_CASE("coordinate rejects bad input with clear errors") {

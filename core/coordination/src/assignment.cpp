@@ -237,29 +237,49 @@ double assignment_total(const UtilityMatrix& utility, const std::vector<int>& ta
 
 Assignment assign_priority_greedy(const UtilityMatrix& utility) {
   validate_utility_matrix(utility);
-  return assign_priority_greedy(
-      static_cast<std::size_t>(utility.rows()), static_cast<std::size_t>(utility.cols()),
-      [&utility](std::size_t i, std::size_t j) {
-        return utility(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-      });
+  const auto entry = [&utility](std::size_t i, std::size_t j) {
+    return utility(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  };
+  // Every entry is its own bound: the auction reads the entries that can win.
+  return assign_priority_greedy(static_cast<std::size_t>(utility.rows()),
+                                static_cast<std::size_t>(utility.cols()), entry, entry);
 }
 
 Assignment assign_priority_greedy(std::size_t rows, std::size_t cols,
-                                  const std::function<double(std::size_t, std::size_t)>& utility) {
+                                  const std::function<double(std::size_t, std::size_t)>& utility,
+                                  const std::function<double(std::size_t, std::size_t)>& bound) {
   Assignment a;
   a.task_of_agent.assign(rows, -1);
   std::vector<double> held(rows, 0.0);  // the utility of each row's assigned entry
   std::vector<char> taken(rows, 0);
+  struct Candidate {
+    double bound;
+    std::size_t row;
+  };
+  std::vector<Candidate> order;
+  order.reserve(rows);
   std::size_t free_rows = rows;
   for (std::size_t j = 0; j < cols && free_rows > 0; ++j) {
-    std::size_t best = rows;
-    double best_u = 0.0;
+    order.clear();
     for (std::size_t i = 0; i < rows; ++i) {
       if (taken[i]) continue;
-      const double u = utility(i, j);
-      check_entry(u, static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-      // Strictly greater: on equal utility the lower row index (found first) stays.
-      if (best == rows || u > best_u) best = i, best_u = u;
+      const double b = bound(i, j);
+      check_entry(b, static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      order.push_back({b, i});
+    }
+    std::sort(order.begin(), order.end(), [](const Candidate& x, const Candidate& y) {
+      return x.bound > y.bound || (x.bound == y.bound && x.row < y.row);
+    });
+    // The winner is the highest utility, the lowest row among equals (as the matrix form). A row
+    // whose bound is below the best so far, or equal with a higher row, cannot beat it; nor can
+    // any row after it in this order.
+    std::size_t best = rows;
+    double best_u = 0.0;
+    for (const Candidate& c : order) {
+      if (best != rows && (c.bound < best_u || (c.bound == best_u && c.row > best))) break;
+      const double u = utility(c.row, j);
+      check_entry(u, static_cast<Eigen::Index>(c.row), static_cast<Eigen::Index>(j));
+      if (best == rows || u > best_u || (u == best_u && c.row < best)) best = c.row, best_u = u;
     }
     taken[best] = 1;
     a.task_of_agent[best] = static_cast<int>(j);

@@ -124,14 +124,20 @@ TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2
     apply_voronoi_correction(out.uem, rows, out.columns, obstacles, params.utility);
     out.assignment = assign_optimal(out.uem);
   } else {
-    // The greedy reads column j only for the rows still free, so W (most of a cell's cost) is
-    // applied to those cells alone; the assignment is the one of the fully corrected UEM.
+    // The greedy needs column j only for the rows still free, and W only lowers a cell, so the
+    // cell without W bounds it: W (most of a cell's cost) is applied only to the cells that can
+    // still win their column. The assignment is the one of the fully corrected UEM.
     VoronoiCellCorrection correction(rows, out.columns, obstacles, params.utility);
-    out.assignment =
-        assign_priority_greedy(rows.size(), out.columns.size(), [&](std::size_t i, std::size_t j) {
+    out.assignment = assign_priority_greedy(
+        rows.size(), out.columns.size(),
+        [&](std::size_t i, std::size_t j) {
           double& cell = out.uem(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
           cell = correction.corrected(cell, i, j);
           return cell;
+        },
+        // Column j's bounds are all read before any of its cells is corrected.
+        [&](std::size_t i, std::size_t j) {
+          return out.uem(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
         });
   }
 

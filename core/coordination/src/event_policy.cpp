@@ -7,10 +7,10 @@
 namespace tacit {
 namespace {
 
-constexpr EventReason kAllReasons[] = {
-    kReasonPeriodic, kReasonBallFound, kReasonBallLost,   kReasonGameState, kReasonRoleChange,
-    kReasonFallen,   kReasonPenalized, kReasonModelDrift, kReasonBallMoved, kReasonRecovered,
-    kReasonHello,    kReasonAnswer};
+constexpr EventReason kAllReasons[] = {kReasonPeriodic,  kReasonBallFound,  kReasonBallLost,
+                                       kReasonGameState, kReasonRoleChange, kReasonFallen,
+                                       kReasonPenalized, kReasonModelDrift, kReasonBallMoved,
+                                       kReasonRecovered, kReasonHello,      kReasonAnswer};
 
 bool above(double value, double threshold) {
   return value > threshold;

@@ -47,15 +47,19 @@ struct Assignment {
 /// Throws std::invalid_argument on NaN, infinite or negative entries.
 Assignment assign_priority_greedy(const UtilityMatrix& utility);
 
-/// The same auction over a rows × cols UEM whose entries are computed on demand: utility(i, j) is
-/// called once for every entry the auction reads — column j for each row still free, columns in
-/// priority order, rows ascending — and no other. The result (total included) equals
-/// assign_priority_greedy on any matrix holding those values. For a UEM whose entries are
-/// expensive (coordinate: the W correction) and an auction that reads about half of them.
+/// The same auction over a rows × cols UEM whose entries are computed on demand, with an upper
+/// bound per entry that is cheap (coordinate: the utility before the W correction, which only
+/// lowers it). Per column, the free rows are visited by descending bound (ties: lower row first),
+/// and utility(i, j) is called only while row i could still win the column: its bound is above
+/// the best utility found so far, or equal to it with a lower row than the best's. So each entry
+/// is read at most once, and the result (total included) equals assign_priority_greedy on the
+/// matrix of the utilities, provided bound(i, j) >= utility(i, j) for every entry (not checked:
+/// computing utility everywhere is what this avoids).
 /// Throws std::invalid_argument, naming the entry as validate_utility_matrix does, when a value
-/// read is NaN, infinite or negative.
+/// read (bound or utility) is NaN, infinite or negative.
 Assignment assign_priority_greedy(std::size_t rows, std::size_t cols,
-                                  const std::function<double(std::size_t, std::size_t)>& utility);
+                                  const std::function<double(std::size_t, std::size_t)>& utility,
+                                  const std::function<double(std::size_t, std::size_t)>& bound);
 
 /// Maximum-total-utility assignment (Kuhn–Munkres on the matrix padded to a square with zeros).
 /// Among all optimal assignments (ties within 1e-9·(1 + max entry) per entry) it returns the

@@ -79,9 +79,10 @@ struct TeamAssignment {
   std::vector<std::size_t> selected;  ///< indices into `tasks` of the UEM columns, in order
   std::vector<Task> columns;          ///< the UEM columns with refined targets
   std::vector<RobotId> rows;          ///< robot ids of the UEM rows (field agents, ascending)
-  /// Filtered and refined, rows × columns, W-corrected in every cell Φ read: all of them with
-  /// Method::optimal; with Method::greedy, the cells of a row right of the column it got are
-  /// never read and keep the utility without W (a row that gets none is read in every column).
+  /// Filtered and refined, rows × columns, W-corrected in every cell Φ needed: all of them with
+  /// Method::optimal; with Method::greedy only the cells that could still win their column
+  /// (assign_priority_greedy with bounds: the cell without W bounds it), the others keep the
+  /// utility without W. Φ's result is that of the fully corrected UEM either way.
   UtilityMatrix uem;
   Assignment assignment;                ///< Φ(uem): column per row
   std::vector<AgentAssignment> agents;  ///< one per DWM agent, ascending robot id
