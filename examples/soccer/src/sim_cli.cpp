@@ -98,7 +98,10 @@ int run_match_command(const MatchCommandOptions& o) {
                     << fmt(r.roles.overlap_s_per_min[static_cast<std::size_t>(Role::striker)], 3)
                     << ", agreement " << fmt(r.roles.agreement, 3) << ", packets " << r.packets_sent
                     << ", goals " << r.goals_for << ":" << r.goals_against << ", "
-                    << fmt(r.wall_seconds, 2) << " s wall\n";
+                    << fmt(r.sim_seconds, 1) << " s simulated, " << fmt(r.wall_seconds, 2)
+                    << " s wall ("
+                    << (r.wall_seconds > 0.0 ? fmt(r.sim_seconds / r.wall_seconds, 0) : "-")
+                    << "x real time)\n";
         });
 
     std::vector<ModeSummary> summaries;
