@@ -189,8 +189,12 @@ Vec2 TeamAgent::local_target(const LocalModel& lm, const AgentAssignment& mine) 
 
 AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState game_state,
                             int team_packets_used) {
-  // Ψ
-  const LocalModel& lm = estimator_.update(frame, rng_);
+  perceive(frame);  // Ψ
+  return decide(now, game_state, team_packets_used);
+}
+
+AgentOutput TeamAgent::decide(double now, GameState game_state, int team_packets_used) {
+  const LocalModel& lm = estimator_.model();
 
   // δ for every teammate: the events received since the last tick, in stamp order, then
   // prediction to now toward the target this robot computed for the teammate.
