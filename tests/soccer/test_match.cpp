@@ -6,13 +6,11 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "../../examples/soccer/src/tick_balance.hpp"  // internal: split schedules
-#include "../../examples/soccer/src/tick_pool.hpp"     // internal: the agents' thread pool
+#include "../../examples/soccer/src/tick_pool.hpp"  // internal: the agents' thread pool
 #include "fixed_role_agent.hpp"
 #include "tacit/core/roles.hpp"
 #include "tacit/soccer/parallel.hpp"
@@ -288,14 +286,11 @@ TEST_CASE("cognition runs every cognition_every-th tick for every robot - percei
 }
 
 TEST_CASE("the tick pool runs every index exactly once per run and rethrows a step's error") {
-  using tacit::soccer::detail::Part;
   for (int workers : {1, 2, 3}) {
     INFO("workers " << workers);
     std::vector<std::atomic<int>> count(10);
     std::atomic<bool> fail{false};
-    std::atomic<int> wrong_part{0};  // Catch's REQUIRE is not for worker threads
-    const std::function<void(std::size_t, Part)> step = [&](std::size_t i, Part part) {
-      if (part != Part::whole) wrong_part.fetch_add(1);
+    const std::function<void(std::size_t)> step = [&](std::size_t i) {
       count[i].fetch_add(1, std::memory_order_relaxed);
       if (fail && i == 3) throw std::runtime_error("step 3 failed");
     };
@@ -312,81 +307,7 @@ TEST_CASE("the tick pool runs every index exactly once per run and rethrows a st
     for (auto& c : count) c.store(0);
     pool.run(7);  // usable after an error
     for (std::size_t i = 0; i < 7; ++i) REQUIRE(count[i].load() == 1);
-    CHECK(wrong_part.load() == 0);
   }
-}
-
-TEST_CASE("split schedules: every second half runs once, after its own first half") {
-  using tacit::soccer::detail::balanced_schedule;
-  using tacit::soccer::detail::Part;
-  for (int workers : {1, 2, 3}) {
-    INFO("workers " << workers);
-    const std::size_t n = 7;
-    std::vector<std::atomic<int>> firsts(n), seconds(n), order_ok(n);
-    std::atomic<bool> fail{false};
-    const std::function<void(std::size_t, Part)> step = [&](std::size_t i, Part part) {
-      if (part == Part::first) {
-        firsts[i].fetch_add(1);
-        if (fail && i == 2) throw std::runtime_error("first half 2 failed");
-        return;
-      }
-      if (part == Part::second && firsts[i].load() == 1) order_ok[i].fetch_add(1);
-      seconds[i].fetch_add(1);
-    };
-    tacit::soccer::detail::TickPool pool(workers, step);
-    std::mt19937_64 g(3);
-    for (int run = 0; run < 300; ++run) {
-      std::vector<double> cf(n), cs(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        cf[i] = static_cast<double>(g() % 100);
-        cs[i] = static_cast<double>(g() % 300);
-      }
-      for (std::size_t i = 0; i < n; ++i) firsts[i] = seconds[i] = order_ok[i] = 0;
-      pool.run(balanced_schedule(cf, cs, pool.threads()));
-      for (std::size_t i = 0; i < n; ++i) {
-        REQUIRE(firsts[i].load() == 1);
-        REQUIRE(seconds[i].load() == 1);
-        REQUIRE(order_ok[i].load() == 1);
-      }
-    }
-    fail = true;
-    for (std::size_t i = 0; i < n; ++i) firsts[i] = seconds[i] = order_ok[i] = 0;
-    const std::vector<double> flat(n, 1.0);
-    REQUIRE_THROWS_WITH(pool.run(balanced_schedule(flat, flat, pool.threads())),
-                        "first half 2 failed");
-    CHECK(seconds[2].load() == 0);  // skipped after its first half threw
-    CHECK(seconds[3].load() == 1);
-    fail = false;
-  }
-}
-
-TEST_CASE("balanced_schedule keeps second halves on their stride thread and evens the loads") {
-  using tacit::soccer::detail::balanced_schedule;
-  // 7 robots on 2 threads, first halves 1, second halves 3: whole steps split 4 : 3 (16 : 12).
-  const std::vector<double> first(7, 1.0), second(7, 3.0);
-  const auto s = balanced_schedule(first, second, 2);
-  REQUIRE(s.second.size() == 2);
-  CHECK(s.second[0] == std::vector<std::size_t>{0, 2, 4, 6});
-  CHECK(s.second[1] == std::vector<std::size_t>{1, 3, 5});
-  // Two first halves move to thread 1 (loads 14 : 14), and they come first there.
-  REQUIRE(s.first[1].size() == 5);
-  CHECK(s.first[0].size() == 2);
-  CHECK(s.first[1][0] % 2 == 0);
-  CHECK(s.first[1][1] % 2 == 0);
-  std::vector<int> seen(7, 0);
-  for (const auto& l : s.first)
-    for (std::size_t i : l) ++seen[i];
-  CHECK(seen == std::vector<int>(7, 1));
-  // Equal loads: nothing moves; no costs yet (all zero): the stride split.
-  const auto even = balanced_schedule(std::vector<double>(6, 1.0), std::vector<double>(6, 3.0), 2);
-  CHECK(even.first[0] == std::vector<std::size_t>{0, 2, 4});
-  CHECK(even.first[1] == std::vector<std::size_t>{1, 3, 5});
-  const auto zero = balanced_schedule(std::vector<double>(7, 0.0), std::vector<double>(7, 0.0), 2);
-  CHECK(zero.first[0] == std::vector<std::size_t>{0, 2, 4, 6});
-  // One thread: everything on it.
-  const auto one = balanced_schedule(first, second, 1);
-  CHECK(one.first[0].size() == 7);
-  CHECK(one.second[0].size() == 7);
 }
 
 TEST_CASE("the agents of a match in 2 or 3 threads give bit-identical results") {

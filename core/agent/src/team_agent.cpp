@@ -189,12 +189,8 @@ Vec2 TeamAgent::local_target(const LocalModel& lm, const AgentAssignment& mine) 
 
 AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState game_state,
                             int team_packets_used) {
-  perceive(frame);  // Ψ
-  return decide(now, game_state, team_packets_used);
-}
-
-AgentOutput TeamAgent::decide(double now, GameState game_state, int team_packets_used) {
-  const LocalModel& lm = estimator_.model();
+  // Ψ
+  const LocalModel& lm = estimator_.update(frame, rng_);
 
   // δ for every teammate: the events received since the last tick, in stamp order, then
   // prediction to now toward the target this robot computed for the teammate.

@@ -12,7 +12,6 @@
 #include "tacit/soccer/perception.hpp"
 #include "tacit/soccer/trace.hpp"
 #include "tacit/transport/inproc.hpp"
-#include "tick_balance.hpp"
 #include "tick_pool.hpp"
 
 namespace tacit::soccer {
@@ -132,14 +131,11 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
   bool cognition = true;
   double tick_now = 0.0;
   GameState tick_state = GameState::ready;
-  // One robot's step, whole or in halves (tick_balance.hpp): perceive, coordinate, behave.
-  std::vector<const PerceptionFrame*> frames(un, nullptr);
-  // Measured seconds of each robot's halves on the last cognition ticks (a moving average), for
-  // the split schedule; they decide only which thread runs what.
-  std::vector<double> cost_first(un, 0.0), cost_second(un, 0.0);
-  using WallClock = std::chrono::steady_clock;
-  auto behave = [&](std::size_t i) {
+  const std::function<void(std::size_t)> step = [&](std::size_t i) {
     const int number = static_cast<int>(i) + 1;
+    const PerceptionFrame& frame = perception[i].observe(world, head_target[i]);
+    decisions[i] = cognition ? &agents[i]->tick(tick_now, frame, tick_state, used)
+                             : &agents[i]->perceive(tick_now, frame, tick_state, used);
     const AgentBelief b = agents[i]->belief();
     BehaviourInput in;
     in.role = decisions[i]->role;
@@ -155,29 +151,6 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
         distance(b.ball, b.pose.position) < sp.perception.head_track_ball_distance) {
       head_target[i] = normalize_angle((b.ball - b.pose.position).angle() - b.pose.heading);
     }
-  };
-  auto average = [](double& avg, WallClock::time_point t0) {
-    avg = 0.75 * avg + 0.25 * std::chrono::duration<double>(WallClock::now() - t0).count();
-  };
-  const std::function<void(std::size_t, detail::Part)> step = [&](std::size_t i,
-                                                                  detail::Part part) {
-    if (part == detail::Part::second) {
-      const WallClock::time_point t0 = WallClock::now();
-      decisions[i] = &agents[i]->finish_tick(tick_now, *frames[i], tick_state, used);
-      behave(i);
-      average(cost_second[i], t0);
-      return;
-    }
-    const WallClock::time_point t0 = WallClock::now();
-    frames[i] = &perception[i].observe(world, head_target[i]);
-    if (part == detail::Part::first) {
-      agents[i]->begin_tick(*frames[i]);
-      average(cost_first[i], t0);
-      return;
-    }
-    decisions[i] = cognition ? &agents[i]->tick(tick_now, *frames[i], tick_state, used)
-                             : &agents[i]->perceive(tick_now, *frames[i], tick_state, used);
-    behave(i);
   };
   std::optional<detail::TickPool> pool;
   const int threads = std::min(config.agent_threads, n);
@@ -210,12 +183,10 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     cognition = tick_index % cognition_every == 0;
     tick_now = now;
     tick_state = state;
-    if (pool && cognition) {
-      pool->run(detail::balanced_schedule(cost_first, cost_second, pool->threads()));
-    } else if (pool) {
+    if (pool) {
       pool->run(un);
     } else {
-      for (std::size_t i = 0; i < un; ++i) step(i, detail::Part::whole);
+      for (std::size_t i = 0; i < un; ++i) step(i);
     }
 
     // 4. Publish the events.

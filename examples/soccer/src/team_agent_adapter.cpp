@@ -27,14 +27,12 @@ class TeamAgentAdapter final : public MatchAgent {
 
   const AgentDecision& tick(double now, const PerceptionFrame& frame, GameState state,
                             int team_packets_used) override {
-    return keep(agent_.tick(now, frame, state, team_packets_used));
-  }
-
-  void begin_tick(const PerceptionFrame& frame) override { agent_.perceive(frame); }
-
-  const AgentDecision& finish_tick(double now, const PerceptionFrame& /*frame*/, GameState state,
-                                   int team_packets_used) override {
-    return keep(agent_.decide(now, state, team_packets_used));
+    AgentOutput out = agent_.tick(now, frame, state, team_packets_used);
+    decision_.role = out.role;
+    decision_.target = out.target;
+    decision_.event_to_send = std::move(out.event_to_send);
+    decision_.team_roles = std::move(out.team_roles);
+    return decision_;
   }
 
   const AgentDecision& perceive(double /*now*/, const PerceptionFrame& frame, GameState /*state*/,
@@ -112,14 +110,6 @@ class TeamAgentAdapter final : public MatchAgent {
   const TeamAgent& agent() const { return agent_; }
 
  private:
-  const AgentDecision& keep(AgentOutput out) {
-    decision_.role = out.role;
-    decision_.target = out.target;
-    decision_.event_to_send = std::move(out.event_to_send);
-    decision_.team_roles = std::move(out.team_roles);
-    return decision_;
-  }
-
   TeamAgent agent_;
   AgentDecision decision_;
 };

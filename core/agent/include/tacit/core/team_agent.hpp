@@ -125,11 +125,6 @@ class TeamAgent {
   /// received events wait for the next tick. Same input checks as tick().
   void perceive(const PerceptionFrame& frame);
 
-  /// tick() without its Ψ: δ, f, V, UEM/W/Φ and the event decision on the local model as the last
-  /// perceive() left it. perceive(frame) then decide(now, ...) is tick(now, frame, ...), bit for
-  /// bit; the simulator runs the two halves of different robots on different threads.
-  AgentOutput decide(double now, GameState game_state, int team_packets_used);
-
   /// Outcome of publishing AgentOutput::event_to_send: accepted = the network took it.
   /// `event` is the event as the teammates decode it — decode_event() of the payload sent, or
   /// quantize_event() — not the one tick() returned: this robot's "self as seen" must be built

@@ -83,16 +83,6 @@ class MatchAgent {
                                         int team_packets_used) {
     return tick(now, frame, state, team_packets_used);
   }
-  /// tick() in two halves, so that the match runner can run the halves of different robots on
-  /// different threads (tick_balance.hpp): begin_tick(frame) integrates the frame (Ψ), then
-  /// finish_tick(now, frame, ...) with the same frame does the rest; the pair must be
-  /// equivalent to tick(now, frame, ...). Default: begin_tick does nothing and finish_tick is
-  /// tick().
-  virtual void begin_tick(const PerceptionFrame& /*frame*/) {}
-  virtual const AgentDecision& finish_tick(double now, const PerceptionFrame& frame,
-                                           GameState state, int team_packets_used) {
-    return tick(now, frame, state, team_packets_used);
-  }
   /// Whether the shaper accepted the event returned by the last tick.
   virtual void on_event_sent(const TeamEvent& event, bool accepted, double now) = 0;
   /// Beliefs after the last tick.
