@@ -24,6 +24,10 @@ if(TARGET tacit_daemon)
   tacit_add_test(test_tacitd_core SOURCES test_tacitd_core.cpp LIBS tacit_daemon)
   tacit_add_test(test_tacitd_local SOURCES test_tacitd_local.cpp LIBS tacit_daemon)
   tacit_add_test(test_tacitd_memory SOURCES test_tacitd_memory.cpp LIBS tacit_daemon)
+endif()
+# tacitd as child processes talking over Cyclone DDS, Fast DDS and both: only where both vendors
+# are built (a build without them has no DDS transport to start the daemons on).
+if(TARGET tacit_daemon AND TACIT_WITH_CYCLONEDDS AND TACIT_WITH_FASTDDS)
   tacit_add_test(test_tacitd_process SOURCES test_tacitd_process.cpp
                  LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_tacitd_process PRIVATE TACIT_TACITD="$<TARGET_FILE:tacitd>")
