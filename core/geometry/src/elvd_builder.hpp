@@ -491,6 +491,7 @@ class Builder {
     double d;
   };
   std::vector<CloseSite> close_;  // sites near the tie distance at the last intruder() point
+  double close_keep_ = 0.0;       // close_ holds every site l with d(l, p) <= close_keep_
   // Per triple: the newest of its solutions in solutions_ (linked by `next`), and whether it was
   // solved from its centroid.
   TripleTable triples_;

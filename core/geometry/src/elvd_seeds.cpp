@@ -79,6 +79,7 @@ std::size_t Builder::intruder(Vec2 p, const Triple& t) {
   close_.push_back({t[1], d1});
   close_.push_back({t[2], d2});
   const double keep = dt + 2.0 * kTieList;
+  close_keep_ = keep;
   std::size_t worst = kNone;
   double worst_d = dt - kTie;
   grid_.for_within(p, keep, [&](std::size_t l) {
@@ -113,7 +114,26 @@ std::size_t Builder::find_node_within_merge(Vec2 p) const {
 }
 
 std::size_t Builder::add_node_after_intruder(Vec2 p, double dist) {
-  if (find_node_within_merge(p) != kNone) return add_node(p, dist);
+  if (const std::size_t i = find_node_within_merge(p); i != kNone) {
+    // Merged into node i: add_node()'s merge adds the sites l with |d(l, p) - dist| <= kTieList,
+    // found by a grid query that evaluates every site of the cells around p. intruder() has just
+    // evaluated d(l, p) (the same function, so the same values) for every site with
+    // d(l, p) <= close_keep_ (a superset of that grid query's hits, pruned only where
+    // d(l, p) > close_keep_), so when dist + kTieList <= close_keep_ the sites are those of
+    // close_, and the sorted tie list comes out the same. (Always true for a solved triple:
+    // |dist - dt| < 1e-9 against kTieList = 1e-6; the grid query stays as the fallback.)
+    if (dist + kTieList <= close_keep_) {
+      Node& n = nodes_[i];
+      for (const CloseSite& c : close_) {
+        if (std::abs(c.d - dist) <= kTieList &&
+            !std::binary_search(n.tie.begin(), n.tie.end(), c.l)) {
+          n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), c.l), c.l);
+        }
+      }
+      return i;
+    }
+    return add_node(p, dist);
+  }
   Node n;
   n.p = p;
   n.d = dist;
