@@ -20,3 +20,9 @@ target_include_directories(tacit_core_world PUBLIC
 target_link_libraries(tacit_core_world PUBLIC tacit_core_common Eigen3::Eigen
                       PRIVATE tacit_warnings)
 target_compile_features(tacit_core_world PUBLIC cxx_std_20)
+# `#pragma omp simd` on the particle filter's per-particle loops (no OpenMP runtime: -fopenmp-simd
+# only honours the simd pragmas). -fno-trapping-math lets the compiler turn the loops' selects
+# (a ? b : c on doubles) into lane-wise blends; tacit enables no floating-point traps, and the flag
+# changes no value. The lanes perform the scalar code's operations in its order, so the results
+# are the same bit for bit (docs/performance.md, round 8).
+target_compile_options(tacit_core_world PRIVATE -fopenmp-simd -fno-trapping-math)

@@ -1,10 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <vector>
 
 #include "../../core/world/src/fast_trig.hpp"  // internal: the particles' direction update
+#include "tacit/core/fast_normal.hpp"
 #include "tacit/core/field_landmarks.hpp"
 #include "tacit/core/self_locator.hpp"
 
@@ -186,4 +188,78 @@ TEST_CASE("rotate_by_small_angle turns a unit direction like cos/sin and keeps i
   CHECK(std::abs(std::hypot(c, s) - 1.0) < 1e-12);
   CHECK(std::abs(c - std::cos(h)) < 1e-7);
   CHECK(std::abs(s - std::sin(h)) < 1e-7);
+}
+
+TEST_CASE("rotate_by_small_turn is rotate_by_small_angle's Taylor branch bit for bit") {
+  // predict() runs the branch-free form in SIMD lanes when every turn is within kSmallTurn.
+  tacit::Rng rng(9);
+  for (int k = 0; k < 10000; ++k) {
+    const double h = rng.uniform(-kPi, kPi);
+    const double t = rng.uniform(-tacit::detail::kSmallTurn, tacit::detail::kSmallTurn);
+    double c1 = std::cos(h), s1 = std::sin(h);
+    double c2 = c1, s2 = s1;
+    tacit::detail::rotate_by_small_angle(c1, s1, t);
+    tacit::detail::rotate_by_small_turn(c2, s2, t);
+    REQUIRE(c1 == c2);
+    REQUIRE(s1 == s2);
+  }
+}
+
+TEST_CASE("fast_atan2 is within 2e-6 rad of std::atan2 on every octant, the axes and the origin") {
+  CHECK(tacit::detail::fast_atan2(0.0, 0.0) == 0.0);
+  for (double a = -kPi; a <= kPi; a += kPi / 360.0) {
+    for (double r : {1e-9, 0.3, 1.0, 7.5}) {
+      const double y = r * std::sin(a), x = r * std::cos(a);
+      INFO("a " << a << " r " << r);
+      CHECK(std::abs(tacit::detail::fast_atan2(y, x) - std::atan2(y, x)) <= 2e-6);
+    }
+  }
+  for (double v : {-2.0, 2.0}) {  // exactly on the axes
+    CHECK(std::abs(tacit::detail::fast_atan2(0.0, v) - std::atan2(0.0, v)) <= 2e-6);
+    CHECK(std::abs(tacit::detail::fast_atan2(v, 0.0) - std::atan2(v, 0.0)) <= 2e-6);
+  }
+}
+
+TEST_CASE("SelfLocator: the SIMD and the scalar motion update agree (small and large turns)") {
+  // One frame with every turn within kSmallTurn (the SIMD loop) and one with large turns (the
+  // scalar loop, std::sin/std::cos), each against a direct particle-by-particle replay of the
+  // motion model from the same seed.
+  const FieldDimensions field;
+  for (double dtheta : {0.02, 0.9}) {
+    tacit::Rng rng(21), replay_rng(21);
+    SelfLocator loc({}, field, Pose2{{5.0, -3.5}, 0.3}, rng);
+    SelfLocator ref({}, field, Pose2{{5.0, -3.5}, 0.3}, replay_rng);
+    const Odometry odo{0.3, 0.1, dtheta};
+    loc.predict(odo, rng);
+    // Replay: the same draws, particle by particle, through the scalar helpers.
+    std::vector<Particle> expect = ref.particles();
+    const double trans = std::hypot(odo.dx, odo.dy), rot = std::abs(odo.dtheta);
+    const SelfLocatorParams p;
+    const double s_xy =
+        p.translation_noise * trans + p.translation_per_rotation * rot + p.min_translation_stddev;
+    const double s_th =
+        p.rotation_noise * rot + p.rotation_per_translation * trans + p.min_rotation_stddev;
+    const double cx = field.half_length() + field.border, cy = field.half_width() + field.border;
+    for (Particle& q : expect) {
+      const double sx = odo.dx + s_xy * fast_normal(replay_rng);
+      const double sy = odo.dy + s_xy * fast_normal(replay_rng);
+      const double turn = odo.dtheta + s_th * fast_normal(replay_rng);
+      double c = std::cos(q.pose.heading), s = std::sin(q.pose.heading);
+      q.pose.position.x = std::clamp(q.pose.position.x + (c * sx - s * sy), -cx, cx);
+      q.pose.position.y = std::clamp(q.pose.position.y + (s * sx + c * sy), -cy, cy);
+      q.pose.heading = normalize_angle(q.pose.heading + turn);
+      tacit::detail::rotate_by_small_angle(c, s, turn);
+    }
+    const std::vector<Particle> got = loc.particles();
+    REQUIRE(got.size() == expect.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      INFO("dtheta " << dtheta << " particle " << i);
+      CHECK(got[i].pose.position.x == expect[i].pose.position.x);
+      CHECK(got[i].pose.position.y == expect[i].pose.position.y);
+      CHECK(std::abs(got[i].pose.heading - expect[i].pose.heading) <= 1e-15);
+    }
+    // Some particles were clamped to the carpet's edge (the start is 0.2 m inside it).
+    CHECK(std::any_of(got.begin(), got.end(),
+                      [&](const Particle& q) { return q.pose.position.x == cx; }));
+  }
 }

@@ -57,39 +57,50 @@ SelfLocator::SelfLocator(const SelfLocatorParams& params, const FieldDimensions&
   initialise_around(initial, rng);
 }
 
-void SelfLocator::set_direction(std::size_t i) {
-  const double h = particles_[i].pose.heading;
-  dir_[i] = {std::cos(h), std::sin(h)};
+void SelfLocator::resize(std::size_t n) {
+  for (std::vector<double>* v : {&x_, &y_, &h_, &w_, &c_, &s_}) v->assign(n, 0.0);
+}
+
+void SelfLocator::set_particle(std::size_t i, const Pose2& pose) {
+  Pose2 p = pose;
+  clamp_to_carpet(p);
+  x_[i] = p.position.x;
+  y_[i] = p.position.y;
+  h_[i] = p.heading;
+  c_[i] = std::cos(p.heading);
+  s_[i] = std::sin(p.heading);
+}
+
+std::vector<Particle> SelfLocator::particles() const {
+  std::vector<Particle> out(x_.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {{{x_[i], y_[i]}, h_[i]}, w_[i]};
+  return out;
 }
 
 void SelfLocator::initialise_around(const Pose2& pose, Rng& rng) {
   const std::size_t n = params_.particle_count;
-  particles_.assign(n, Particle{});
-  dir_.assign(n, Vec2{1.0, 0.0});
+  resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    Particle& p = particles_[i];
-    p.pose.position.x = fast_normal(rng, pose.position.x, params_.initial_position_stddev);
-    p.pose.position.y = fast_normal(rng, pose.position.y, params_.initial_position_stddev);
-    p.pose.heading = fast_normal(rng, pose.heading, params_.initial_heading_stddev);
-    clamp_to_carpet(p.pose);
-    p.weight = 1.0 / static_cast<double>(n);
-    set_direction(i);
+    Pose2 p;
+    p.position.x = fast_normal(rng, pose.position.x, params_.initial_position_stddev);
+    p.position.y = fast_normal(rng, pose.position.y, params_.initial_position_stddev);
+    p.heading = fast_normal(rng, pose.heading, params_.initial_heading_stddev);
+    set_particle(i, p);
+    w_[i] = 1.0 / static_cast<double>(n);
   }
   smoothed_likelihood_ = 1.0;
 }
 
 void SelfLocator::initialise_own_half(Rng& rng) {
   const std::size_t n = params_.particle_count;
-  particles_.assign(n, Particle{});
-  dir_.assign(n, Vec2{1.0, 0.0});
+  resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    Particle& p = particles_[i];
-    p.pose.position.x = rng.uniform(-field_.half_length(), 0.0);
-    p.pose.position.y = rng.uniform(-field_.half_width(), field_.half_width());
-    p.pose.heading = rng.uniform(-kPi, kPi);
-    clamp_to_carpet(p.pose);
-    p.weight = 1.0 / static_cast<double>(n);
-    set_direction(i);
+    Pose2 p;
+    p.position.x = rng.uniform(-field_.half_length(), 0.0);
+    p.position.y = rng.uniform(-field_.half_width(), field_.half_width());
+    p.heading = rng.uniform(-kPi, kPi);
+    set_particle(i, p);
+    w_[i] = 1.0 / static_cast<double>(n);
   }
   smoothed_likelihood_ = 1.0;
 }
@@ -101,20 +112,54 @@ void SelfLocator::predict(const Odometry& odo, Rng& rng) {
                       params_.min_translation_stddev;
   const double s_th = params_.rotation_noise * rot + params_.rotation_per_translation * trans +
                       params_.min_rotation_stddev;
-  // The generator's state in a local copy (registers) for the loop; see fast_normal_local.
+  // Two passes with the arithmetic of one loop (the same values bit for bit): the draws are a
+  // serial chain through the generator (its state in a local copy, see fast_normal_local); the
+  // motion is independent per particle and runs in SIMD lanes (omp simd: each lane performs the
+  // scalar code's IEEE operations in its order; no FMA on the baseline x86-64 target).
+  const std::size_t n = x_.size();
+  step_x_.resize(n);
+  step_y_.resize(n);
+  turn_.resize(n);
+  double max_turn = 0.0;
   Rng local = rng;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    Particle& p = particles_[i];
-    Vec2& d = dir_[i];
-    const double sx = odo.dx + s_xy * fast_normal_local(local, rng);
-    const double sy = odo.dy + s_xy * fast_normal_local(local, rng);
+  for (std::size_t i = 0; i < n; ++i) {
+    step_x_[i] = odo.dx + s_xy * fast_normal_local(local, rng);
+    step_y_[i] = odo.dy + s_xy * fast_normal_local(local, rng);
     const double turn = odo.dtheta + s_th * fast_normal_local(local, rng);
-    p.pose.position += Vec2{d.x * sx - d.y * sy, d.y * sx + d.x * sy};
-    p.pose.heading += turn;
-    detail::rotate_by_small_angle(d.x, d.y, turn);
-    clamp_to_carpet(p.pose);
+    turn_[i] = turn;
+    max_turn = std::max(max_turn, std::abs(turn));
   }
   rng = local;
+  double* const x = x_.data();
+  double* const y = y_.data();
+  double* const h = h_.data();
+  double* const c = c_.data();
+  double* const s = s_.data();
+  const double* const sx = step_x_.data();
+  const double* const sy = step_y_.data();
+  const double* const turn = turn_.data();
+  const double cx = carpet_x_, cy = carpet_y_;
+  if (max_turn <= detail::kSmallTurn) {
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = c[i], dy = s[i];
+      const double px = x[i] + (dx * sx[i] - dy * sy[i]);
+      const double py = y[i] + (dy * sx[i] + dx * sy[i]);
+      h[i] += turn[i];
+      detail::rotate_by_small_turn(c[i], s[i], turn[i]);
+      x[i] = px < -cx ? -cx : (cx < px ? cx : px);  // std::clamp's comparisons, branch-free
+      y[i] = py < -cy ? -cy : (cy < py ? cy : py);
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = c[i], dy = s[i];
+      x[i] = std::clamp(x[i] + (dx * sx[i] - dy * sy[i]), -cx, cx);
+      y[i] = std::clamp(y[i] + (dy * sx[i] + dx * sy[i]), -cy, cy);
+      h[i] += turn[i];
+      detail::rotate_by_small_angle(c[i], s[i], turn[i]);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) h[i] = wrap_heading(h[i]);
 }
 
 std::size_t SelfLocator::update(std::span<const LandmarkObservation> observations, Rng& rng) {
@@ -132,43 +177,54 @@ std::size_t SelfLocator::update(std::span<const LandmarkObservation> observation
   const std::span<const LandmarkObservation> used(used_);
   const double n_obs = static_cast<double>(used.size());
   const double inv_bearing = 1.0 / params_.bearing_stddev;
+  const double r_base = params_.range_stddev_base, r_per_m = params_.range_stddev_per_metre;
 
-  log_like_.resize(particles_.size());
-  double frame_likelihood = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const Vec2 pos = particles_[i].pose.position;
-    const Vec2 d = dir_[i];
-    double e = 0.0;
-    for (std::size_t k = 0; k < used.size(); ++k) {
+  // e_i = sum over the observations k of ((r - r^)/sigma_r)^2 + (bearing error / sigma_b)^2,
+  // accumulated in k order for every particle (observation outer, particles in SIMD lanes).
+  const std::size_t n = x_.size();
+  error_.assign(n, 0.0);
+  double* const e = error_.data();
+  const double* const x = x_.data();
+  const double* const y = y_.data();
+  const double* const c = c_.data();
+  const double* const s = s_.data();
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    const Vec2 at = where_[k];
+    const Vec2 u = seen_dir_[k];
+    const double range = used[k].range;
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
       // Landmark in the particle's frame; r^ its range, the bearing error the angle from the
       // expected to the observed direction (= wrap(b - b^)).
-      const Vec2 w = where_[k] - pos;
-      const Vec2 rel{d.x * w.x + d.y * w.y, d.x * w.y - d.y * w.x};
-      const double r_hat = std::sqrt(rel.x * rel.x + rel.y * rel.y);
-      const double s_r = params_.range_stddev_base + params_.range_stddev_per_metre * r_hat;
-      const double er = (used[k].range - r_hat) / s_r;
-      const Vec2 u = seen_dir_[k];
-      const double eb =
-          detail::fast_atan2(rel.x * u.y - rel.y * u.x, rel.x * u.x + rel.y * u.y) * inv_bearing;
-      e += er * er + eb * eb;
+      const double wx = at.x - x[i], wy = at.y - y[i];
+      const double rx = c[i] * wx + s[i] * wy, ry = c[i] * wy - s[i] * wx;
+      const double r_hat = std::sqrt(rx * rx + ry * ry);
+      const double s_r = r_base + r_per_m * r_hat;
+      const double er = (range - r_hat) / s_r;
+      const double eb = detail::fast_atan2(rx * u.y - ry * u.x, rx * u.x + ry * u.y) * inv_bearing;
+      e[i] += er * er + eb * eb;
     }
-    log_like_[i] = -0.5 * e;
-    frame_likelihood += particles_[i].weight * std::exp(-0.5 * e / n_obs);
+  }
+  double frame_likelihood = 0.0;
+  double max_ll = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    frame_likelihood += w_[i] * std::exp(-0.5 * e[i] / n_obs);
+    e[i] *= -0.5;  // the log likelihood
+    max_ll = std::max(max_ll, e[i]);
   }
   const double a = params_.likelihood_smoothing;
   smoothed_likelihood_ = a * frame_likelihood + (1.0 - a) * smoothed_likelihood_;
 
-  const double max_ll = *std::max_element(log_like_.begin(), log_like_.end());
   double sum = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    particles_[i].weight *= std::exp(log_like_[i] - max_ll);
-    sum += particles_[i].weight;
+  for (std::size_t i = 0; i < n; ++i) {
+    w_[i] *= std::exp(e[i] - max_ll);
+    sum += w_[i];
   }
-  const double uniform = 1.0 / static_cast<double>(particles_.size());
+  const double uniform = 1.0 / static_cast<double>(n);
   double sum_sq = 0.0;
-  for (Particle& p : particles_) {
-    p.weight = (sum > 0.0 && std::isfinite(sum)) ? p.weight / sum : uniform;
-    sum_sq += p.weight * p.weight;
+  for (double& w : w_) {
+    w = (sum > 0.0 && std::isfinite(sum)) ? w / sum : uniform;
+    sum_sq += w * w;
   }
   const double ess = 1.0 / sum_sq;
 
@@ -176,8 +232,7 @@ std::size_t SelfLocator::update(std::span<const LandmarkObservation> observation
   const double inject = smoothed_likelihood_ < thr
                             ? params_.max_injection_fraction * (1.0 - smoothed_likelihood_ / thr)
                             : 0.0;
-  if (ess < params_.resample_ess_fraction * static_cast<double>(particles_.size()) ||
-      inject > 0.0) {
+  if (ess < params_.resample_ess_fraction * static_cast<double>(n) || inject > 0.0) {
     resample(rng, used, inject);
   }
   return used.size();
@@ -185,37 +240,41 @@ std::size_t SelfLocator::update(std::span<const LandmarkObservation> observation
 
 void SelfLocator::resample(Rng& rng, std::span<const LandmarkObservation> used,
                            double inject_fraction) {
-  const std::size_t n = particles_.size();
+  const std::size_t n = x_.size();
   const double step = 1.0 / static_cast<double>(n);
-  next_particles_.clear();
-  next_dir_.clear();
+  for (std::vector<double>* v : {&next_x_, &next_y_, &next_h_, &next_c_, &next_s_}) v->resize(n);
   const double r = rng.uniform() * step;
-  double c = particles_[0].weight;
+  double cum = w_[0];
   std::size_t i = 0;
   for (std::size_t m = 0; m < n; ++m) {
     const double u = r + static_cast<double>(m) * step;
-    while (u > c && i + 1 < n) c += particles_[++i].weight;
-    Particle p = particles_[i];
-    Vec2 d = dir_[i];
-    p.pose.position.x = fast_normal(rng, p.pose.position.x, params_.roughening_position_stddev);
-    p.pose.position.y = fast_normal(rng, p.pose.position.y, params_.roughening_position_stddev);
+    while (u > cum && i + 1 < n) cum += w_[++i];
+    Pose2 p{{x_[i], y_[i]}, h_[i]};
+    double dc = c_[i], ds = s_[i];
+    p.position.x = fast_normal(rng, p.position.x, params_.roughening_position_stddev);
+    p.position.y = fast_normal(rng, p.position.y, params_.roughening_position_stddev);
     const double jitter = fast_normal(rng, 0.0, params_.roughening_heading_stddev);
-    p.pose.heading += jitter;
-    detail::rotate_by_small_angle(d.x, d.y, jitter);
-    clamp_to_carpet(p.pose);
-    p.weight = step;
-    next_particles_.push_back(p);
-    next_dir_.push_back(d);
+    p.heading += jitter;
+    detail::rotate_by_small_angle(dc, ds, jitter);
+    clamp_to_carpet(p);
+    next_x_[m] = p.position.x;
+    next_y_[m] = p.position.y;
+    next_h_[m] = p.heading;
+    next_c_[m] = dc;
+    next_s_[m] = ds;
   }
-  particles_.swap(next_particles_);
-  dir_.swap(next_dir_);
+  x_.swap(next_x_);
+  y_.swap(next_y_);
+  h_.swap(next_h_);
+  c_.swap(next_c_);
+  s_.swap(next_s_);
+  std::fill(w_.begin(), w_.end(), step);
   const auto injected = static_cast<std::size_t>(inject_fraction * static_cast<double>(n) + 0.5);
   for (std::size_t k = 0; k < injected; ++k) {
-    Pose2 h;
-    if (!make_hypothesis(used, rng, h)) break;
+    Pose2 hyp;
+    if (!make_hypothesis(used, rng, hyp)) break;
     const auto slot = static_cast<std::size_t>(rng.uniform_int(n));
-    particles_[slot].pose = h;
-    set_direction(slot);
+    set_particle(slot, hyp);
   }
 }
 
@@ -254,17 +313,19 @@ PoseEstimate SelfLocator::estimate() const {
   PoseEstimate e;
   Vec2 mean;
   double c = 0.0, s = 0.0, wsum = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const Particle& p = particles_[i];
-    mean += p.pose.position * p.weight;
-    c += p.weight * dir_[i].x;
-    s += p.weight * dir_[i].y;
-    wsum += p.weight;
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    mean.x += x_[i] * w_[i];
+    mean.y += y_[i] * w_[i];
+    c += w_[i] * c_[i];
+    s += w_[i] * s_[i];
+    wsum += w_[i];
   }
   if (!(wsum > 0.0)) return e;
   mean = mean / wsum;
   double var = 0.0;
-  for (const Particle& p : particles_) var += p.weight * (p.pose.position - mean).squared_norm();
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    var += w_[i] * (Vec2{x_[i], y_[i]} - mean).squared_norm();
+  }
   var = 0.5 * var / wsum;
   const double r_len = std::hypot(c, s) / wsum;
   e.pose.position = mean;

@@ -104,7 +104,9 @@ class SelfLocator {
   /// Weighted mean pose, spread and confidence of the particle set.
   PoseEstimate estimate() const;
 
-  const std::vector<Particle>& particles() const { return particles_; }
+  /// The particle set (a copy, built from the filter's per-field arrays).
+  std::vector<Particle> particles() const;
+  std::size_t particle_count() const { return x_.size(); }
   std::span<const Landmark> landmarks() const { return landmarks_; }
   double smoothed_likelihood() const { return smoothed_likelihood_; }
   const SelfLocatorParams& params() const { return params_; }
@@ -120,7 +122,9 @@ class SelfLocator {
     constexpr double kPi = 3.141592653589793;
     return (a > -kPi && a <= kPi) ? a : normalize_angle(a);
   }
-  void set_direction(std::size_t i);  ///< dir_[i] = exact (cos, sin) of particle i's heading
+  /// Particle i := pose (clamped to the carpet), its direction the exact (cos, sin) of its heading.
+  void set_particle(std::size_t i, const Pose2& pose);
+  void resize(std::size_t n);
   void resample(Rng& rng, std::span<const LandmarkObservation> used, double inject_fraction);
   bool make_hypothesis(std::span<const LandmarkObservation> used, Rng& rng, Pose2& out) const;
 
@@ -128,15 +132,17 @@ class SelfLocator {
   FieldDimensions field_;
   double carpet_x_ = 0.0, carpet_y_ = 0.0;  ///< half extents of the carpet (field + border)
   std::vector<Landmark> landmarks_;
-  std::vector<Particle> particles_;
-  std::vector<Vec2> dir_;  ///< (cos, sin) of every particle's heading, same index
+  // The particles, one array per field (structure of arrays, so that the per-particle loops run
+  // in SIMD lanes): position (x_, y_), heading h_, weight w_, and the heading's unit direction
+  // (c_, s_) = (cos h, sin h), carried along instead of a sin/cos per use.
+  std::vector<double> x_, y_, h_, w_, c_, s_;
   double smoothed_likelihood_ = 1.0;
   // Scratch, reused across frames.
   std::vector<LandmarkObservation> used_;
   std::vector<Vec2> where_, seen_dir_;
-  std::vector<double> log_like_;
-  std::vector<Particle> next_particles_;
-  std::vector<Vec2> next_dir_;
+  std::vector<double> step_x_, step_y_, turn_;  ///< predict(): per particle the noisy odometry
+  std::vector<double> error_;                   ///< update(): per particle the squared error sum
+  std::vector<double> next_x_, next_y_, next_h_, next_c_, next_s_;  ///< resample()
 };
 
 }  // namespace tacit
