@@ -1,4 +1,5 @@
 #include "tacit/core/team_agent.hpp"
+#include "tacit/core/small_stable_sort.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -198,8 +199,8 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
     TeammateModel& model = teammates_[k];
     const TeammatePrediction hint = hint_for(model.robot);
     std::vector<TeamEvent>& events = pending_[k];
-    std::stable_sort(events.begin(), events.end(),
-                     [](const TeamEvent& a, const TeamEvent& b) { return a.stamp < b.stamp; });
+    small_stable_sort(events.begin(), events.end(),
+                      [](const TeamEvent& a, const TeamEvent& b) { return a.stamp < b.stamp; });
     for (const TeamEvent& e : events) {
       TeammateUpdate status = TeammateUpdate::predicted;
       model = update_teammate_model(model, &e, now, hint, config_.params.teammate, &status);
@@ -254,6 +255,7 @@ AgentOutput TeamAgent::tick(double now, const PerceptionFrame& frame, GameState 
       role_ = to_role_id(mine->role);
       target_ = traits_.local_targets ? local_target(lm, *mine) : mine->target;
     }
+    out.team_roles.reserve(assignment_.agents.size());
     for (const AgentAssignment& a : assignment_.agents)
       out.team_roles.emplace_back(a.robot, to_role_id(a.role));
   }
@@ -331,11 +333,13 @@ TeamEvent TeamAgent::make_event(double now, GameState game_state, std::uint16_t 
     e.ball_age = std::max(0.0, now - lm.ball.last_seen);
   }
   std::vector<ObstacleBelief> obstacles;
+  obstacles.reserve(lm.obstacles.size());
   for (const ObstacleBelief& o : lm.obstacles)
     if (o.kind != ObstacleKind::teammate) obstacles.push_back(o);
-  std::stable_sort(
+  small_stable_sort(
       obstacles.begin(), obstacles.end(),
       [](const ObstacleBelief& a, const ObstacleBelief& b) { return a.confidence > b.confidence; });
+  e.obstacles.reserve(obstacles.size());
   for (const ObstacleBelief& o : obstacles)
     e.obstacles.push_back({o.position, o.heading, std::clamp(o.confidence, 0.0, 1.0)});
   return e;

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "fixed_point.hpp"
+#include "tacit/core/small_stable_sort.hpp"
 
 namespace tacit {
 namespace {
@@ -117,7 +118,7 @@ std::vector<std::size_t> obstacles_to_send(const std::vector<EventObstacle>& obs
   std::vector<std::size_t> order(obstacles.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   if (keep >= obstacles.size()) return order;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+  small_stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return obstacles[a].confidence > obstacles[b].confidence;
   });
   order.resize(keep);

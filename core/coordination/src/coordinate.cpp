@@ -1,4 +1,5 @@
 #include "tacit/core/coordinate.hpp"
+#include "tacit/core/small_stable_sort.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -50,11 +51,12 @@ const AgentAssignment* TeamAssignment::find(RobotId robot) const {
 
 PersistenceState persistence_from_reported(const DistributedWorldModel& dwm, double since) {
   PersistenceState s;
+  s.entries.reserve(dwm.team.size());
   for (const AgentState& a : dwm.team) {
     if (const std::optional<Role> r = role_from_id(a.role))
       s.entries.push_back({a.robot, *r, since});
   }
-  std::stable_sort(
+  small_stable_sort(
       s.entries.begin(), s.entries.end(),
       [](const PersistenceEntry& x, const PersistenceEntry& y) { return x.robot < y.robot; });
   return s;
@@ -77,8 +79,8 @@ TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2
 
   // Agents in ascending robot id, whatever the input order.
   std::vector<AgentState> team = dwm.team;
-  std::stable_sort(team.begin(), team.end(),
-                   [](const AgentState& a, const AgentState& b) { return a.robot < b.robot; });
+  small_stable_sort(team.begin(), team.end(),
+                    [](const AgentState& a, const AgentState& b) { return a.robot < b.robot; });
   for (std::size_t i = 1; i < team.size(); ++i) {
     if (team[i].robot == team[i - 1].robot) {
       throw std::invalid_argument("coordinate: robot id " + std::to_string(team[i].robot) +
@@ -100,6 +102,8 @@ TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2
   const std::span<const Task> field_tasks = std::span<const Task>(out.tasks).subspan(1);
 
   std::vector<UemAgent> rows;
+  rows.reserve(team.size());
+  out.rows.reserve(team.size());
   for (const AgentState& a : team) {
     if (!available(a)) continue;
     if (a.robot == params.goalie_robot) continue;  // the goalie is not auctioned
@@ -117,6 +121,7 @@ TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2
   const TaskSelection selection = select_tasks(field_tasks, rows.size(), nodes, params.filter);
   out.columns = refine_targets(field_tasks, selection, nodes, params.filter, params.field,
                                params.tasks.field_margin);
+  out.selected.reserve(selection.columns.size());
   for (std::size_t c : selection.columns) out.selected.push_back(c + 1);
 
   out.uem = build_uem(rows, out.columns, profile.weights, params.utility, now);
@@ -141,6 +146,8 @@ TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2
         });
   }
 
+  out.persistence.entries.reserve(team.size());
+  out.agents.reserve(team.size());
   for (const AgentState& a : team) {
     AgentAssignment r;
     r.robot = a.robot;

@@ -1,6 +1,7 @@
 #include "tacit/core/tasks.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -86,24 +87,33 @@ struct Variant {
   Vec2 target;
 };
 
-std::vector<Variant> variants(Role role, const Frame& fr, const FieldDimensions& f,
-                              const TaskParams& p) {
+/// A role's variants (one or two), without a heap allocation.
+struct Variants {
+  std::array<Variant, 2> v;
+  std::size_t count;
+  explicit Variants(Variant a) : v{a, a}, count(1) {}
+  Variants(Variant a, Variant b) : v{a, b}, count(2) {}
+  const Variant& front() const { return v[0]; }
+};
+
+Variants variants(Role role, const Frame& fr, const FieldDimensions& f, const TaskParams& p) {
   switch (role) {
     case Role::goalie:
-      return {{"goalie", goalie(fr, f, p)}};
+      return Variants({"goalie", goalie(fr, f, p)});
     case Role::striker:
-      return {{"striker", striker(fr, p)}};
+      return Variants({"striker", striker(fr, p)});
     case Role::defender1:
-      return {{"defender1", defender1(fr, p)}};
+      return Variants({"defender1", defender1(fr, p)});
     case Role::jolly:
-      return {{"jolly", jolly(fr, p)}, {"jolly_centre", jolly_centre(fr, p)}};
+      return Variants({"jolly", jolly(fr, p)}, {"jolly_centre", jolly_centre(fr, p)});
     case Role::defender2:
-      return {{"defender2", defender2(fr, p, -fr.s)},
-              {"defender2_ball_side", defender2(fr, p, fr.s)}};
+      return Variants({"defender2", defender2(fr, p, -fr.s)},
+                      {"defender2_ball_side", defender2(fr, p, fr.s)});
     case Role::libero:
-      return {{"libero", libero(fr, f, p)}, {"libero_ball_side", libero_ball_side(fr, f, p)}};
+      return Variants({"libero", libero(fr, f, p)},
+                      {"libero_ball_side", libero_ball_side(fr, f, p)});
     case Role::supporter:
-      return {{"supporter", supporter(fr, p)}, {"second_forward", second_forward(fr, p)}};
+      return Variants({"supporter", supporter(fr, p)}, {"second_forward", second_forward(fr, p)});
   }
   throw std::invalid_argument("role targets: invalid role value");
 }
@@ -152,15 +162,16 @@ std::vector<Task> make_tasks(const DistributedWorldModel& dwm, Context context,
                              const TaskParams& params) {
   const Frame fr = make_frame(dwm.ball.position, context, field, params);
   std::vector<Task> tasks;
+  tasks.reserve(2 * (1 + profile.field_priority.size()));  // at most two variants per role
   auto add = [&](Role role) {
-    const std::vector<Variant> vs = variants(role, fr, field, params);
-    for (std::size_t v = 0; v < vs.size(); ++v) {
+    const Variants vs = variants(role, fr, field, params);
+    for (std::size_t v = 0; v < vs.count; ++v) {
       Task t;
-      t.name = vs[v].name;
+      t.name = vs.v[v].name;
       t.role = role;
       t.rank = static_cast<int>(tasks.size());
       t.variant = static_cast<int>(v);
-      t.target = clamp_to_field(vs[v].target, field, params.field_margin);
+      t.target = clamp_to_field(vs.v[v].target, field, params.field_margin);
       tasks.push_back(std::move(t));
     }
   };

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "tacit/core/small_stable_sort.hpp"
 #include "tacit/core/voronoi_correction.hpp"
 #include "tacit/core/voronoi_nodes.hpp"
 
@@ -236,8 +237,8 @@ TaskSelection select_tasks(std::span<const Task> tasks, std::size_t n, std::span
       if (tasks[t].role != Role::goalie) order.push_back(t);
     }
     // Input is in rank order, so a stable sort by distance breaks ties by rank.
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return node_dist[a] < node_dist[b]; });
+    small_stable_sort(order.begin(), order.end(),
+                      [&](std::size_t a, std::size_t b) { return node_dist[a] < node_dist[b]; });
     for (int pass = 0; pass < 2 && kept.size() < slots; ++pass) {
       for (std::size_t t : order) {
         if (kept.size() >= slots) break;
@@ -259,7 +260,7 @@ TaskSelection select_tasks(std::span<const Task> tasks, std::size_t n, std::span
   // Rank order for the columns.
   std::vector<std::size_t> idx(kept.size());
   std::iota(idx.begin(), idx.end(), std::size_t{0});
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+  small_stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
     return tasks[kept[a]].rank < tasks[kept[b]].rank;
   });
   TaskSelection sel;

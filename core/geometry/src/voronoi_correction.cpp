@@ -44,6 +44,9 @@ void prepare_voronoi_sites(std::span<const AsymmetricSite> obstacles, VoronoiSit
   out.at.clear();
   out.dir.clear();
   out.axis.clear();
+  out.at.reserve(obstacles.size());
+  out.dir.reserve(obstacles.size());
+  out.axis.reserve(obstacles.size());
   for (std::size_t j = 0; j < obstacles.size(); ++j) {
     const AsymmetricSite& o = obstacles[j];
     check_site(o, j, "prepare_voronoi_sites");

@@ -1,7 +1,6 @@
 #include "tacit/core/dbscan.hpp"
 
 #include <cmath>
-#include <deque>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +35,10 @@ std::vector<int> dbscan(std::span<const Vec2> points, double eps, std::size_t mi
   std::vector<int> label(points.size(), kUnvisited);
   std::vector<std::size_t> neighbours;
   std::vector<std::size_t> expansion;
+  std::vector<std::size_t> seeds;  // FIFO of the cluster being grown (from `head` on), reused
+  neighbours.reserve(points.size());
+  expansion.reserve(points.size());
+  seeds.reserve(points.size());
   int next_cluster = 0;
 
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -47,10 +50,9 @@ std::vector<int> dbscan(std::span<const Vec2> points, double eps, std::size_t mi
     }
     const int cluster = next_cluster++;
     label[i] = cluster;
-    std::deque<std::size_t> seeds(neighbours.begin(), neighbours.end());
-    while (!seeds.empty()) {
-      const std::size_t q = seeds.front();
-      seeds.pop_front();
+    seeds.assign(neighbours.begin(), neighbours.end());
+    for (std::size_t head = 0; head < seeds.size(); ++head) {
+      const std::size_t q = seeds[head];
       if (label[q] == kDbscanNoise) {
         label[q] = cluster;  // border point: first cluster to reach it keeps it
         continue;            // it was already found to be non-core

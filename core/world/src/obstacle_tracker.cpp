@@ -8,6 +8,7 @@
 #include "angles.hpp"
 #include "param_check.hpp"
 #include "symmetrize.hpp"
+#include "tacit/core/small_stable_sort.hpp"
 
 namespace tacit {
 
@@ -213,7 +214,7 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
   tracks_.resize(kept);
   if (tracks_.size() > params_.max_tracks) {
     std::vector<ObstacleTrack> sorted = tracks_;
-    std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
+    small_stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
       if (a.confidence != b.confidence) return a.confidence > b.confidence;
       return a.id < b.id;
     });

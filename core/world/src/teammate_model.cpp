@@ -139,6 +139,7 @@ void apply_event(TeammateModel& m, const TeamEvent& e, double now, const Teammat
   }
 
   m.obstacles.clear();
+  m.obstacles.reserve(e.obstacles.size());
   for (const EventObstacle& o : e.obstacles) {
     ObstacleBelief ob;
     ob.position = o.position;

@@ -7,6 +7,7 @@
 
 #include "param_check.hpp"
 #include "tacit/core/dbscan.hpp"
+#include "tacit/core/small_stable_sort.hpp"
 
 namespace tacit {
 
@@ -41,6 +42,7 @@ bool finite_ball(const BallBelief& b) {
 
 BallBelief merge_balls(std::span<const WeightedBall> beliefs, const MergeParams& params) {
   std::vector<const WeightedBall*> use;
+  use.reserve(beliefs.size());
   for (const WeightedBall& wb : beliefs) {
     if (wb.ball.valid && finite_ball(wb.ball) && std::isfinite(wb.weight) &&
         wb.weight > params.min_ball_weight) {
@@ -156,8 +158,8 @@ std::vector<Contribution> sorted_contributions(const LocalModel& lm,
     const double conf = std::isfinite(tm.confidence) ? std::clamp(tm.confidence, 0.0, 1.0) : 0.0;
     contributions.push_back({tm.robot, conf, &tm.ball, &tm.obstacles});
   }
-  std::stable_sort(contributions.begin(), contributions.end(),
-                   [](const Contribution& a, const Contribution& b) { return a.robot < b.robot; });
+  small_stable_sort(contributions.begin(), contributions.end(),
+                    [](const Contribution& a, const Contribution& b) { return a.robot < b.robot; });
   for (std::size_t i = 1; i < contributions.size(); ++i) {
     if (contributions[i].robot == contributions[i - 1].robot) {
       throw std::invalid_argument(std::string(who) + ": robot id " +
@@ -197,8 +199,8 @@ DistributedWorldModel merge_world_model(const LocalModel& lm,
     if (tm.last_event == kNever) s.active = false;  // never heard of: not on the team sheet
     dwm.team.push_back(s);
   }
-  std::stable_sort(dwm.team.begin(), dwm.team.end(),
-                   [](const AgentState& a, const AgentState& b) { return a.robot < b.robot; });
+  small_stable_sort(dwm.team.begin(), dwm.team.end(),
+                    [](const AgentState& a, const AgentState& b) { return a.robot < b.robot; });
 
   // Poses that explain obstacles as team members.
   std::vector<Vec2> team_poses;
