@@ -16,9 +16,21 @@ struct Vec2 {
   constexpr Vec2 operator-() const { return {-x, -y}; }
   constexpr Vec2 operator*(double s) const { return {x * s, y * s}; }
   constexpr Vec2 operator/(double s) const { return {x / s, y / s}; }
-  constexpr Vec2& operator+=(Vec2 o) { x += o.x; y += o.y; return *this; }
-  constexpr Vec2& operator-=(Vec2 o) { x -= o.x; y -= o.y; return *this; }
-  constexpr Vec2& operator*=(double s) { x *= s; y *= s; return *this; }
+  constexpr Vec2& operator+=(Vec2 o) {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  constexpr Vec2& operator-=(Vec2 o) {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
+  constexpr Vec2& operator*=(double s) {
+    x *= s;
+    y *= s;
+    return *this;
+  }
   constexpr bool operator==(const Vec2&) const = default;
 
   /// sqrt(x² + y²), not std::hypot: hypot guards against overflow of x² beyond 1e154, which no
@@ -45,14 +57,29 @@ struct Vec2 {
   }
 };
 
-constexpr Vec2 operator*(double s, Vec2 v) { return v * s; }
-inline double distance(Vec2 a, Vec2 b) { return (a - b).norm(); }
-inline bool is_finite(Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+constexpr Vec2 operator*(double s, Vec2 v) {
+  return v * s;
+}
+inline double distance(Vec2 a, Vec2 b) {
+  return (a - b).norm();
+}
+inline bool is_finite(Vec2 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y);
+}
+
+/// std::fmod(x, y) for y > 0, without the call where x is within (-y, 2y): there the remainder
+/// is x itself or x - y, which is exact (Sterbenz), so the value is fmod's bit for bit.
+inline double fmod_positive(double x, double y) {
+  if (x >= 0.0 && x < y) return x;  // also -0.0, as fmod
+  if (x >= y && x < 2.0 * y) return x - y;
+  if (x < 0.0 && x > -y) return x;
+  return std::fmod(x, y);
+}
 
 /// Wraps an angle to (-pi, pi].
 inline double normalize_angle(double a) {
   constexpr double kTwoPi = 6.283185307179586;
-  a = std::fmod(a + 3.141592653589793, kTwoPi);
+  a = fmod_positive(a + 3.141592653589793, kTwoPi);
   if (a <= 0.0) a += kTwoPi;
   return a - 3.141592653589793;
 }
