@@ -5,7 +5,6 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <queue>
 #include <thread>
 
 #include "tacit/netem/delay_model.hpp"
@@ -300,14 +299,18 @@ struct ShapedChannel::Impl {
       item.order = next_order++;
       item.arrival_index = arrival_index;
       item.link = link;
-      delay_line.push(std::move(item));
+      delay_line.push_back(std::move(item));
+      std::push_heap(delay_line.begin(), delay_line.end(), Later{});
     }
   }
 
   void release_delay_line(TimeNs now) {
-    while (!delay_line.empty() && delay_line.top().release_ns <= now) {
-      DelayItem item = delay_line.top();
-      delay_line.pop();
+    while (!delay_line.empty() && delay_line.front().release_ns <= now) {
+      // The heap's top moved to the back and out (std::priority_queue::top() could only copy it,
+      // payload and all).
+      std::pop_heap(delay_line.begin(), delay_line.end(), Later{});
+      DelayItem item = std::move(delay_line.back());
+      delay_line.pop_back();
       std::uint64_t& highest = highest_released[item.link];
       if (item.arrival_index < highest)
         ++counters.reordered;
@@ -342,7 +345,7 @@ struct ShapedChannel::Impl {
     std::optional<TimeNs> next;
     if (!send_queue.empty()) next = send_queue.front().release_ns;
     if (!delay_line.empty()) {
-      const TimeNs t = delay_line.top().release_ns;
+      const TimeNs t = delay_line.front().release_ns;
       if (!next || t < *next) next = t;
     }
     return next;
@@ -373,7 +376,7 @@ struct ShapedChannel::Impl {
   TimeNs link_free = std::numeric_limits<TimeNs>::min();
   std::uint64_t rate_remainder = 0;
 
-  std::priority_queue<DelayItem, std::vector<DelayItem>, Later> delay_line;
+  std::vector<DelayItem> delay_line;  ///< a heap by Later (std::push_heap / std::pop_heap)
   std::uint64_t next_order = 0;
   std::size_t due_in_line = 0;  ///< items put in the delay line this pump already due
   std::map<std::uint32_t, std::uint64_t> arrivals;
@@ -466,7 +469,7 @@ void ShapedChannel::close() {
   impl_->closed = true;
   impl_->counters.dropped_at_close += impl_->send_queue.size() + impl_->delay_line.size();
   impl_->send_queue.clear();
-  while (!impl_->delay_line.empty()) impl_->delay_line.pop();
+  impl_->delay_line.clear();
   impl_->inner->close();
 }
 
