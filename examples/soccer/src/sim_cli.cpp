@@ -55,6 +55,23 @@ void set_agent_threads(std::vector<MatchConfig>& configs, int requested, int job
   for (MatchConfig& c : configs) c.agent_threads = threads;
 }
 
+/// The experiment's settings common to `match` and `sweep` (the "config" object of their JSON).
+nlohmann::json common_config(const CommonOptions& c, std::uint64_t seed, int matches,
+                             const std::vector<std::string>& modes, const char* match_seeds) {
+  return {{"minutes", c.minutes},
+          {"halves", 2},
+          {"budget", c.budget},
+          {"seed", seed},
+          {"matches", matches},
+          {"modes", modes},
+          {"team_size", c.team_size},
+          {"opponents", c.opponents},
+          {"tick_hz", c.tick_hz},
+          {"shaper", c.shaper_path.empty() ? "default" : c.shaper_path},
+          {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
+          {"match_seeds", match_seeds}};
+}
+
 std::string fmt(double v, int decimals = 2) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
@@ -110,19 +127,9 @@ int run_match_command(const MatchCommandOptions& o) {
       summaries.push_back(
           summarize(o.modes[m], std::span(&*first, static_cast<std::size_t>(o.matches))));
     }
-    const nlohmann::json config = {
-        {"minutes", o.common.minutes},
-        {"halves", 2},
-        {"budget", o.common.budget},
-        {"seed", o.seed},
-        {"matches", o.matches},
-        {"modes", o.modes},
-        {"team_size", o.common.team_size},
-        {"opponents", o.common.opponents},
-        {"tick_hz", o.common.tick_hz},
-        {"shaper", o.common.shaper_path.empty() ? "default" : o.common.shaper_path},
-        {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
-        {"match_seeds", "derive_seed(seed, k), k = 0..K-1, the same for every mode"}};
+    const nlohmann::json config =
+        common_config(o.common, o.seed, o.matches, o.modes,
+                      "derive_seed(seed, k), k = 0..K-1, the same for every mode");
     const std::filesystem::path out(o.out_dir);
     write_text_file((out / "results.json").string(),
                     results_json(config, summaries).dump(2) + "\n");
@@ -211,22 +218,12 @@ int run_sweep_command(const SweepCommandOptions& o) {
       burst_json = {
           {"r", burst->r}, {"loss_bad", burst->loss_bad}, {"loss_good", burst->loss_good}};
     }
-    const nlohmann::json config = {
-        {"minutes", o.common.minutes},
-        {"halves", 2},
-        {"budget", o.common.budget},
-        {"seed", o.seed},
-        {"matches", o.matches},
-        {"modes", o.modes},
-        {"team_size", o.common.team_size},
-        {"opponents", o.common.opponents},
-        {"tick_hz", o.common.tick_hz},
-        {"shaper", o.common.shaper_path.empty() ? "default" : o.common.shaper_path},
-        {"loss_percent", levels},
-        {"loss_side", "receiver"},
-        {"burst", burst_json},
-        {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
-        {"match_seeds", "derive_seed(seed, k), k = 0..K-1, the same for every mode and level"}};
+    nlohmann::json config =
+        common_config(o.common, o.seed, o.matches, o.modes,
+                      "derive_seed(seed, k), k = 0..K-1, the same for every mode and level");
+    config["loss_percent"] = levels;
+    config["loss_side"] = "receiver";
+    config["burst"] = burst_json;
     const std::filesystem::path out(o.out_dir);
     write_text_file((out / "sweep.json").string(),
                     sweep_json(config, points, o.common.budget).dump(2) + "\n");
