@@ -28,7 +28,8 @@
 //   (Taylor sin/cos, renormalised) instead of a sin/cos per use; the bearing error of a landmark
 //   is the angle between the observed and the expected direction (polynomial atan2, error
 //   <= 2e-6 rad against bearing_stddev 0.06 rad); scratch buffers are reused (no allocation per
-//   frame once warm).
+//   frame once warm); the particles are stored one array per field, and the motion update and
+//   the per-observation errors run in SIMD lanes (omp simd) with the scalar code's values.
 #include <algorithm>
 #include <cstddef>
 #include <span>
@@ -106,7 +107,6 @@ class SelfLocator {
 
   /// The particle set (a copy, built from the filter's per-field arrays).
   std::vector<Particle> particles() const;
-  std::size_t particle_count() const { return x_.size(); }
   std::span<const Landmark> landmarks() const { return landmarks_; }
   double smoothed_likelihood() const { return smoothed_likelihood_; }
   const SelfLocatorParams& params() const { return params_; }
