@@ -1,10 +1,11 @@
 #include "tacit/core/coordinate.hpp"
-#include "tacit/core/small_stable_sort.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "tacit/core/small_stable_sort.hpp"
 
 namespace tacit {
 namespace {
