@@ -18,6 +18,9 @@ namespace {
 // test_elvd_certified were the same (docs/performance.md, "The certified ELVD, third pass").
 constexpr int kNewtonIterations = 24;
 constexpr double kNewtonMinStep = 1.0 / 256.0;  // at most 8 halvings of a Newton step
+// Below this residual norm, solve_triple() checks whether the next step's remainder bound makes
+// the evaluation after it unnecessary.
+constexpr double kEarlyNorm = 1e-5;
 }  // namespace
 
 std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius) {
@@ -25,14 +28,16 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double rad
   const Site& B = s_[t[1]];
   const Site& C = s_[t[2]];
   Vec2 p = seed, ga, gb, gc;
+  double da = 0.0;  // d_a at the last residual point
   auto residual = [&](Vec2 q, double& r1, double& r2) {
     evals_ += 3;
-    const double da = site_dist_grad(A, q, ga);
+    da = site_dist_grad(A, q, ga);
     r1 = da - site_dist_grad(B, q, gb);
     r2 = da - site_dist_grad(C, q, gc);
   };
   double r1, r2;
   residual(p, r1, r2);
+  double p_da = da;  // d_a at p
   for (int it = 0; it < kNewtonIterations; ++it) {
     const double norm = std::max(std::abs(r1), std::abs(r2));
     if (norm < kSolveTol) {
@@ -46,10 +51,25 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double rad
     Vec2 step{-(j2.y * r1 - j1.y * r2) / det, -(-j2.x * r1 + j1.x * r2) / det};
     const double sl = len(step);
     if (sl > 2.0) step = step * (2.0 / sl);
-    // Backtracking on the residual norm (the gradients of the accepted point are kept).
     double lambda = 1.0;
     double q1, q2;
     Vec2 q = p + step;
+    if (norm < kEarlyNorm) {
+      // Converged one evaluation early. The full step's residual is Newton's Taylor remainder:
+      // at most |step|^2 / 2 x a bound of the Hessians of d_a - d_b and d_a - d_c on the step.
+      // A site's Hessian has norm 1 / |P - F| + 1 / |P - F'| <= 4 / d (both foci are at least
+      // d / 2 away: |P - F| >= (|P - F| + |P - F'| - |F F'|) / 2), and that at most doubles
+      // while |step| <= dmin / 4 (each focus stays beyond half its distance). So the remainder
+      // is at most 8 |step|^2 / dmin; below kSolveTol / 2 (distances of a few metres round to
+      // ~1e-15), the evaluation at q would accept the full step and the next iteration return
+      // q: return it now (the same point, after the same checks).
+      const double dmin = std::min({p_da, p_da - r1, p_da - r2});
+      if (sl <= 0.25 * dmin && 8.0 * sl * sl <= 0.5 * kSolveTol * dmin) {
+        if (!is_finite(q) || !inside_solve_box(q) || len(q - seed) > radius) return std::nullopt;
+        return q;
+      }
+    }
+    // Backtracking on the residual norm (the gradients of the accepted point are kept).
     residual(q, q1, q2);
     while (std::max(std::abs(q1), std::abs(q2)) >= norm && lambda > kNewtonMinStep) {
       lambda *= 0.5;
@@ -60,6 +80,7 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double rad
     p = q;
     r1 = q1;
     r2 = q2;
+    p_da = da;
     if (!is_finite(p) || !inside_solve_box(p) || len(p - seed) > 2.0 * radius) {
       return std::nullopt;
     }
