@@ -69,11 +69,10 @@ Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_
   r.g = cap;
   const double keep = dab + cap;
   double best = std::numeric_limits<double>::infinity();
-  grid_.for_within(q, keep, [&](std::size_t l) {
+  // Sites with d(q, l) >= 2 |q - M_l| - |F F'|_l > keep (dropped by the tight query) are neither
+  // nearer than a, b nor within the cap.
+  grid_.for_within_tight(q, keep, [&](std::size_t l) {
     if (l == a || l == b) return;
-    // d(q, l) >= 2 |q - M_l| - |F F'|_l >= keep: neither nearer than a, b nor within the cap.
-    const double reach = keep + s_[l].sep;
-    if (4.0 * (q - s_[l].mid).squared_norm() > reach * reach * (1.0 + 1e-9) + 1e-12) return;
     const double dl = d(l, q);
     if (dl < dab) {
       if (dl < best || (dl == best && l < r.intruder)) {

@@ -103,11 +103,10 @@ std::size_t Builder::intruder(Vec2 p, const Triple& t) {
   close_keep_ = keep;
   std::size_t worst = kNone;
   double worst_d = dt - kTie;
-  grid_.for_within(p, keep, [&](std::size_t l) {
+  // Sites with d(p, l) >= 2 |p - M_l| - |F F'|_l > keep (dropped by the tight query) are neither
+  // kept nor an intruder (worst_d < keep).
+  grid_.for_within_tight(p, keep, [&](std::size_t l) {
     if (l == t[0] || l == t[1] || l == t[2]) return;
-    // d(p, l) >= 2 |p - M_l| - |F F'|_l > keep: neither kept nor an intruder (worst_d < keep).
-    const double reach = keep + s_[l].sep;
-    if (4.0 * (p - s_[l].mid).squared_norm() > reach * reach * (1.0 + 1e-9) + 1e-12) return;
     const double dl = d(l, p);
     if (dl <= keep) close_.push_back({l, dl});
     if (dl < worst_d || (dl == worst_d && worst != kNone && l < worst)) {
