@@ -463,7 +463,7 @@ class Builder {
     Vec2 grad_diff;
   };
   bool correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
-                      AcrossResult* at = nullptr);
+                      AcrossResult* at = nullptr, double* dab = nullptr);
   ArcResult trace(const End& e);
   std::size_t arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b);
   void mark_arrival(std::size_t node, Pair pair, Vec2 from);
@@ -485,6 +485,9 @@ class Builder {
   ArcNeighbours arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap);
   /// The same with dab = max(d_a, d_b) at q already known.
   ArcNeighbours arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap, double dab);
+  /// True if some site other than a and b is nearer at q than dab = max(d_a, d_b) (that is,
+  /// arc_neighbours(q, a, b, 0, dab).intruder != kNone; stops at the first one).
+  bool has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab);
   /// Follows the (a, b) arc from one of its ends with a cheap march and adds the node it ends at.
   void probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h = 0.02);
   /// Newton on t from seed, re-solved with an intruder in place of t[2] (up to 3 times); adds the

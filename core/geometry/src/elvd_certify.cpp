@@ -87,6 +87,16 @@ Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_
   return r;
 }
 
+bool Builder::has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab) {
+  // arc_neighbours() with cap 0 visits the same sites; its intruder exists iff one has dl < dab.
+  bool found = false;
+  grid_.for_within_tight(q, dab, [&](std::size_t l) {
+    if (found || l == a || l == b) return;
+    if (d(l, q) < dab) found = true;
+  });
+  return found;
+}
+
 bool Builder::settle_node(Triple t, Vec2 seed) {
   for (int k = 0; k < 3; ++k) {
     const auto x = solve_triple(t, seed, 2.0);
@@ -195,11 +205,12 @@ bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, s
   for (const double f : {0.25, 0.5, 0.75}) {
     const Vec2 lin = x + (n - x) * f;
     Vec2 q = lin;
-    if (!correct_across(q, unit_or_zero(perp(n - x)), 0.3 * best_l, a, b) ||
+    double dab = 0.0;  // max(d_a, d_b) at q, as correct_across() computed it there
+    if (!correct_across(q, unit_or_zero(perp(n - x)), 0.3 * best_l, a, b, nullptr, &dab) ||
         (q - x).dot(v) <= 0.0) {
       return false;
     }
-    if (arc_neighbours(q, a, b, 0.0).intruder != kNone) return false;
+    if (has_intruder(q, a, b, dab)) return false;
   }
   return true;
 }

@@ -25,7 +25,7 @@ bool Builder::correct(Vec2& p, std::size_t a, std::size_t b) {
 }
 
 bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
-                             AcrossResult* at) {
+                             AcrossResult* at, double* dab) {
   // 1-D Newton on g(s) = d_a(p + s n) - d_b(p + s n). Unlike correct() it converges fast near a
   // crossing of the two segments too, where grad g vanishes and the bisector is singular.
   const Site& A = s_[a];
@@ -41,6 +41,7 @@ bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size
     const double g = da - db;
     if (std::abs(g) < 1e-9) {  // a march point, not a result: 1e-9 m of distance is plenty
       p = q;
+      if (dab != nullptr) *dab = std::max(da, db);
       if (at != nullptr) {
         at->dab = std::max(da, db);
         at->grad_diff = site_grad_of_terms(A, fa) - site_grad_of_terms(B, fb);
