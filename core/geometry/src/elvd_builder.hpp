@@ -49,6 +49,9 @@ constexpr std::size_t kBruteForceDelaunay = 16;
 constexpr double kLipschitz = 4.0;
 /// Safety factor on Lipschitz steps (the traced arc is slightly longer than its chord).
 constexpr double kStepSafety = 0.8;
+/// Newton's backtracking (solve_triple) halves a step at most this many times (a solve that
+/// converges rarely needs more than two halvings; see elvd_seeds.cpp).
+constexpr int kNewtonHalvings = 8;
 /// Distance from a singular point of a bisector at which the trace jumps across it.
 constexpr double kSingularJump = 1e-4;
 
@@ -431,9 +434,11 @@ class Builder {
   // --- nodes ----------------------------------------------------------------------------------
   /// Newton on d_a = d_b = d_c from seed; nullopt if it does not converge, or leaves the bounds
   /// by more than twice the seed margin, or ends farther than `radius` from the seed (iterates
-  /// beyond 2 x radius are abandoned early).
+  /// beyond 2 x radius are abandoned early), or a step halved `max_halvings` times still does
+  /// not lower the residual.
   std::optional<Vec2> solve_triple(const Triple& t, Vec2 seed,
-                                   double radius = std::numeric_limits<double>::infinity());
+                                   double radius = std::numeric_limits<double>::infinity(),
+                                   int max_halvings = kNewtonHalvings);
   /// kNone if p is a valid node of t (no site nearer), else the nearest intruding site.
   std::size_t intruder(Vec2 p, const Triple& t);
   /// Adds (or merges) a validated node whose nearest sites are at distance dist.

@@ -114,6 +114,10 @@ bool Builder::settle_node(Triple t, Vec2 seed) {
   return false;
 }
 
+namespace {
+constexpr int kMarchHalvings = 8;
+}  // namespace
+
 void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h) {
   // March along the bisector d_a = d_b (tangent step, Newton back onto it) while a and b stay the
   // two nearest sites. With g the gap of the third-nearest site m and r its rate of decrease per
@@ -164,7 +168,7 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     if (rate > 0.0 && g < 1.5 * rate * next && newton_tries < 2) {
       // m's gap would vanish within the step: its node is near.
       ++newton_tries;
-      const auto x = solve_triple({a, b, m}, q, 2.0 * next + 0.05);
+      const auto x = solve_triple({a, b, m}, q, 2.0 * next + 0.05, kMarchHalvings);
       if (x && (*x - q).dot(t) > 0.0 && b_.strictly_contains(*x)) {
         const Triple tr{a, b, m};
         if (intruder(*x, tr) == kNone) {

@@ -17,13 +17,14 @@ namespace {
 // evaluations at 100 sites. With these limits the certified nodes of the bench scenes and of
 // test_elvd_certified were the same (docs/performance.md, "The certified ELVD, third pass").
 constexpr int kNewtonIterations = 24;
-constexpr double kNewtonMinStep = 1.0 / 256.0;  // at most 8 halvings of a Newton step
 // Below this residual norm, solve_triple() checks whether the next step's remainder bound makes
 // the evaluation after it unnecessary.
 constexpr double kEarlyNorm = 1e-5;
 }  // namespace
 
-std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius) {
+std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius,
+                                          int max_halvings) {
+  const double min_step = 1.0 / static_cast<double>(1 << max_halvings);  // smallest step fraction
   const Site& A = s_[t[0]];
   const Site& B = s_[t[1]];
   const Site& C = s_[t[2]];
@@ -71,12 +72,12 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double rad
     }
     // Backtracking on the residual norm (the gradients of the accepted point are kept).
     residual(q, q1, q2);
-    while (std::max(std::abs(q1), std::abs(q2)) >= norm && lambda > kNewtonMinStep) {
+    while (std::max(std::abs(q1), std::abs(q2)) >= norm && lambda > min_step) {
       lambda *= 0.5;
       q = p + step * lambda;
       residual(q, q1, q2);
     }
-    if (lambda <= kNewtonMinStep) return std::nullopt;
+    if (lambda <= min_step) return std::nullopt;
     p = q;
     r1 = q1;
     r2 = q2;
@@ -165,7 +166,14 @@ std::size_t Builder::add_node_after_intruder(Vec2 p, double dist) {
 }
 
 std::size_t Builder::push_node(Node n) {
-  std::sort(n.tie.begin(), n.tie.end());
+  // Insertion sort: a tie list has three or four sites (distinct ids, so the same order as
+  // std::sort, without its call overhead).
+  for (std::size_t i = 1; i < n.tie.size(); ++i) {
+    const std::size_t v = n.tie[i];
+    std::size_t j = i;
+    for (; j > 0 && n.tie[j - 1] > v; --j) n.tie[j] = n.tie[j - 1];
+    n.tie[j] = v;
+  }
   nodes_.push_back(std::move(n));
   node_ends_.emplace_back();
   ends_made_.push_back(0);
