@@ -115,7 +115,13 @@ bool Builder::settle_node(Triple t, Vec2 seed) {
 }
 
 namespace {
-constexpr int kMarchHalvings = 8;
+// Backtracking halvings of the march's Newton try at the node ahead (kNewtonHalvings elsewhere).
+// The try starts next to the node it looks for, where a converging solve needs few halvings;
+// the tries that fail (no node there: the three bisectors nearly meet) used to spend most of
+// their evaluations halving. With 5 the certified nodes of the 40 bench scenes are
+// byte-identical and test_elvd_certified misses no more nodes (2 and 44; with 3 the seeds'
+// scenes miss 4), and a failed try leaves the march to go on as before.
+constexpr int kMarchHalvings = 5;
 }  // namespace
 
 void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h) {
