@@ -39,12 +39,13 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
   out.node_sites.reserve(nodes_.size());
   out.node_distance.reserve(nodes_.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
-    const Node& n = nodes_[order[i]];
+    Node& n = nodes_[order[i]];
     rank[order[i]] = i;
     out.nodes.push_back(n.p);
-    std::vector<std::size_t> ids;
-    ids.reserve(n.tie.size());
-    for (std::size_t l : n.tie) ids.push_back(s_[l].input);
+    // The node's own tie list becomes its output site list (input ids, sorted): the builder
+    // is done with it, and one allocation per node is saved.
+    std::vector<std::size_t> ids = std::move(n.tie);
+    for (std::size_t& l : ids) l = s_[l].input;
     std::sort(ids.begin(), ids.end());
     out.node_sites.push_back(std::move(ids));
     out.node_distance.push_back(n.d);
