@@ -136,7 +136,11 @@ Elvd elliptical_line_voronoi(std::span<const AsymmetricSite> sites, const Bounds
     s.input = i;
     bool duplicate = false;
     for (const Site& o : internal) {
-      if (len(o.a - s.a) <= 1e-6 && len(o.b - s.b) <= 1e-6) duplicate = true;
+      // A coordinate difference above 2e-6 puts the foci farther apart than 1e-6 (rounding
+      // included), so the square roots are needed only for near pairs.
+      const Vec2 da = o.a - s.a;
+      if (std::abs(da.x) > 2e-6 || std::abs(da.y) > 2e-6) continue;
+      if (len(da) <= 1e-6 && len(o.b - s.b) <= 1e-6) duplicate = true;
     }
     if (!duplicate) internal.push_back(s);
   }
