@@ -167,14 +167,7 @@ std::size_t Builder::add_node_after_intruder(Vec2 p, double dist) {
 }
 
 std::size_t Builder::push_node(Node n) {
-  // Insertion sort: a tie list has three or four sites (distinct ids, so the same order as
-  // std::sort, without its call overhead).
-  for (std::size_t i = 1; i < n.tie.size(); ++i) {
-    const std::size_t v = n.tie[i];
-    std::size_t j = i;
-    for (; j > 0 && n.tie[j - 1] > v; --j) n.tie[j] = n.tie[j - 1];
-    n.tie[j] = v;
-  }
+  sort_ids(n.tie);
   nodes_.push_back(std::move(n));
   node_ends_.emplace_back();
   ends_made_.push_back(0);
