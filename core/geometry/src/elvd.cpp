@@ -46,7 +46,7 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
     // is done with it, and one allocation per node is saved.
     std::vector<std::size_t> ids = std::move(n.tie);
     for (std::size_t& l : ids) l = s_[l].input;
-    sort_ids(ids);  // distinct input ids
+    small_stable_sort(ids.begin(), ids.end(), std::less<>{});  // distinct input ids
     out.node_sites.push_back(std::move(ids));
     out.node_distance.push_back(n.d);
   }

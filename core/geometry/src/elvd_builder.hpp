@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <set>
@@ -20,6 +21,7 @@
 #include "elvd_triple_table.hpp"
 #include "geometry_util.hpp"
 #include "tacit/core/point_voronoi.hpp"
+#include "tacit/core/small_stable_sort.hpp"
 
 namespace tacit::elvd_detail {
 
@@ -67,16 +69,6 @@ inline Vec2 perp(Vec2 v) {
 }
 inline Pair ordered(std::size_t a, std::size_t b) {
   return a < b ? Pair{a, b} : Pair{b, a};
-}
-/// Sorts a short list of distinct ids (a node's sites: three or four) by insertion: the same
-/// order as std::sort, without its call overhead.
-inline void sort_ids(std::vector<std::size_t>& v) {
-  for (std::size_t i = 1; i < v.size(); ++i) {
-    const std::size_t x = v[i];
-    std::size_t j = i;
-    for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
-    v[j] = x;
-  }
 }
 /// Key of an (unordered) pair of internal site ids.
 inline std::uint64_t pair_key(Pair p) {

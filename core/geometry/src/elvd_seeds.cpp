@@ -167,7 +167,7 @@ std::size_t Builder::add_node_after_intruder(Vec2 p, double dist) {
 }
 
 std::size_t Builder::push_node(Node n) {
-  sort_ids(n.tie);
+  small_stable_sort(n.tie.begin(), n.tie.end(), std::less<>{});
   nodes_.push_back(std::move(n));
   node_ends_.emplace_back();
   ends_made_.push_back(0);
