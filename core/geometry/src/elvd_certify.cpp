@@ -115,14 +115,12 @@ bool Builder::settle_node(Triple t, Vec2 seed) {
 }
 
 namespace {
-// Backtracking halvings of the march's Newton try at the node ahead (kNewtonHalvings elsewhere).
-// The try starts next to the node it looks for, where a converging solve needs few halvings
-// (of all the Newton iterations of converging solves at 100+100 seeds 3, 9, 10, 0.15 % halved
-// more than five times); the tries that fail (no node there: the three bisectors nearly meet)
-// spent most of their evaluations halving. With 5 the certified nodes of the 40 bench scenes are
-// byte-identical and test_elvd_certified misses no more nodes (2 and 44; with 3 the seeds'
-// scenes miss 4), and a failed try leaves the march to go on as before.
-constexpr int kMarchHalvings = 5;
+// Backtracking halvings of the march's Newton try at the node ahead: kNewtonHalvings, as in every
+// solve. 5 (of all the Newton iterations of converging solves at 100+100 seeds 3, 9, 10, 0.15 %
+// halved more than five times) saved 0.3-1.8 % of the certified ELVD's instructions at 100 sites
+// and left the 40 bench scenes' nodes byte-identical, but changed two points of the loss sweep
+// (docs/performance.md, "The certified ELVD, sixth pass"): not exact, not kept.
+constexpr int kMarchHalvings = kNewtonHalvings;
 }  // namespace
 
 void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h) {

@@ -16,7 +16,7 @@ namespace {
 // valley of the residual) used to run 60 iterations or halve down to 1e-4, 60 % of all residual
 // evaluations at 100 sites. With these limits the certified nodes of the bench scenes and of
 // test_elvd_certified were the same (docs/performance.md, "The certified ELVD, third pass").
-// The halvings' limit is kNewtonHalvings (elvd_builder.hpp); the march's tries use fewer.
+// The halvings' limit is kNewtonHalvings (elvd_builder.hpp).
 constexpr int kNewtonIterations = 24;
 // Below this residual norm, solve_triple() checks whether the next step's remainder bound makes
 // the evaluation after it unnecessary.
