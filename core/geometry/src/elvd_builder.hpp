@@ -436,11 +436,10 @@ class Builder {
   // --- nodes ----------------------------------------------------------------------------------
   /// Newton on d_a = d_b = d_c from seed; nullopt if it does not converge, or leaves the bounds
   /// by more than twice the seed margin, or ends farther than `radius` from the seed (iterates
-  /// beyond 2 x radius are abandoned early), or a step halved `max_halvings` times still does
+  /// beyond 2 x radius are abandoned early), or a step halved kNewtonHalvings times still does
   /// not lower the residual.
   std::optional<Vec2> solve_triple(const Triple& t, Vec2 seed,
-                                   double radius = std::numeric_limits<double>::infinity(),
-                                   int max_halvings = kNewtonHalvings);
+                                   double radius = std::numeric_limits<double>::infinity());
   /// kNone if p is a valid node of t (no site nearer), else the nearest intruding site.
   std::size_t intruder(Vec2 p, const Triple& t);
   /// Adds (or merges) a validated node whose nearest sites are at distance dist.

@@ -114,15 +114,6 @@ bool Builder::settle_node(Triple t, Vec2 seed) {
   return false;
 }
 
-namespace {
-// Backtracking halvings of the march's Newton try at the node ahead: kNewtonHalvings, as in every
-// solve. 5 (of all the Newton iterations of converging solves at 100+100 seeds 3, 9, 10, 0.15 %
-// halved more than five times) saved 0.3-1.8 % of the certified ELVD's instructions at 100 sites
-// and left the 40 bench scenes' nodes byte-identical, but changed two points of the loss sweep
-// (docs/performance.md, "The certified ELVD, sixth pass"): not exact, not kept.
-constexpr int kMarchHalvings = kNewtonHalvings;
-}  // namespace
-
 void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h) {
   // March along the bisector d_a = d_b (tangent step, Newton back onto it) while a and b stay the
   // two nearest sites. With g the gap of the third-nearest site m and r its rate of decrease per
@@ -173,7 +164,7 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     if (rate > 0.0 && g < 1.5 * rate * next && newton_tries < 2) {
       // m's gap would vanish within the step: its node is near.
       ++newton_tries;
-      const auto x = solve_triple({a, b, m}, q, 2.0 * next + 0.05, kMarchHalvings);
+      const auto x = solve_triple({a, b, m}, q, 2.0 * next + 0.05);
       if (x && (*x - q).dot(t) > 0.0 && b_.strictly_contains(*x)) {
         const Triple tr{a, b, m};
         if (intruder(*x, tr) == kNone) {

@@ -23,9 +23,8 @@ constexpr int kNewtonIterations = 24;
 constexpr double kEarlyNorm = 1e-5;
 }  // namespace
 
-std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius,
-                                          int max_halvings) {
-  const double min_step = 1.0 / static_cast<double>(1 << max_halvings);  // smallest step fraction
+std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double radius) {
+  constexpr double min_step = 1.0 / static_cast<double>(1 << kNewtonHalvings);  // smallest step
   const Site& A = s_[t[0]];
   const Site& B = s_[t[1]];
   const Site& C = s_[t[2]];
