@@ -120,6 +120,8 @@ void add_voronoi_once_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", opts->seed, "as `core --seed`");
   cmd->add_option("--mode", opts->mode, "ELVD mode")
       ->check(CLI::IsMember({"seeds", "traced", "certified"}));
+  cmd->add_option("--repeat", opts->repeat, "run each diagram this many times (for perf record)")
+      ->check(CLI::Range(1, 1000000));
   cmd->add_flag("--nodes", *nodes, "also print every node and boundary node (%.17g)");
   cmd->callback([opts, nodes, &exit_code] {
     run_subcommand("voronoi-once", exit_code, [&] {

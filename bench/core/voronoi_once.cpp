@@ -10,6 +10,7 @@ namespace tacit::bench {
 
 VoronoiOnceResult run_voronoi_once(const VoronoiOnceOptions& options) {
   if (options.size < 2) throw std::invalid_argument("voronoi-once: --size must be >= 2");
+  if (options.repeat < 1) throw std::invalid_argument("voronoi-once: --repeat must be >= 1");
   ElvdOptions elvd_options;
   if (options.mode == "seeds") {
     elvd_options.trace_bisectors = false;
@@ -31,8 +32,13 @@ VoronoiOnceResult run_voronoi_once(const VoronoiOnceOptions& options) {
   }
   const Bounds bounds = Bounds::of_field(scene.field);
   VoronoiOnceResult r;
-  r.pvd_nodes = point_voronoi(pvd_sites, bounds).nodes.size();
-  const Elvd elvd = elliptical_line_voronoi(elvd_sites, bounds, elvd_options);
+  for (int i = 0; i < options.repeat; ++i) {
+    r.pvd_nodes = point_voronoi(pvd_sites, bounds).nodes.size();
+  }
+  Elvd elvd;
+  for (int i = 0; i < options.repeat; ++i) {
+    elvd = elliptical_line_voronoi(elvd_sites, bounds, elvd_options);
+  }
   r.elvd_nodes = elvd.nodes;
   r.elvd_boundary_nodes = elvd.boundary_nodes;
   r.elvd_complete = elvd.complete;

@@ -15,6 +15,7 @@ struct VoronoiOnceOptions {
   int size = 100;                  ///< opponents (= agents) of the scene, >= 2
   std::uint64_t seed = 1;          ///< as `tacit-bench core --seed`: the scene is seed + size
   std::string mode = "certified";  ///< ELVD mode: "seeds", "traced" or "certified"
+  int repeat = 1;                  ///< runs of each diagram (> 1 for `perf record`), >= 1
 };
 
 struct VoronoiOnceResult {
@@ -26,8 +27,8 @@ struct VoronoiOnceResult {
 
 /// Builds the scene `tacit-bench core --seed seed` uses for `size` (make_scene(size, size,
 /// seed + size)), its opponents as sites (f = 1 m along the heading, as the bench), and runs
-/// point_voronoi and elliptical_line_voronoi once each. Throws std::invalid_argument for a size
-/// below 2 or an unknown mode.
+/// point_voronoi and elliptical_line_voronoi `repeat` times each (the result is the last run's).
+/// Throws std::invalid_argument for a size below 2, a repeat below 1 or an unknown mode.
 VoronoiOnceResult run_voronoi_once(const VoronoiOnceOptions& options);
 
 }  // namespace tacit::bench
