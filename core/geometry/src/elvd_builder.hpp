@@ -494,8 +494,18 @@ class Builder {
   /// True if some site other than a and b is nearer at q than dab = max(d_a, d_b) (that is,
   /// arc_neighbours(q, a, b, 0, dab).intruder != kNone; stops at the first one).
   bool has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab);
+  /// A march from a crossing X of two site segments (probe_crossings) also stops where it comes
+  /// back to X: the arc is then a loop from X to X.
+  struct MarchHome {
+    Vec2 x;                 // the crossing
+    double radius = 0.0;    // no node within it of x
+    bool left = false;      // the march has been farther than radius from x
+    bool returned = false;  // it came back: a chord passed within radius of x
+    Vec2 arrival;           // the direction from x of the ray it came back on (when returned)
+  };
   /// Follows the (a, b) arc from one of its ends with a cheap march and adds the node it ends at.
-  void probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h = 0.02);
+  void probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h = 0.02,
+                 MarchHome* home = nullptr);
   /// Newton on t from seed, re-solved with an intruder in place of t[2] (up to 3 times); adds the
   /// node if valid. True if a node was added or found.
   bool settle_node(Triple t, Vec2 seed);

@@ -114,7 +114,8 @@ bool Builder::settle_node(Triple t, Vec2 seed) {
   return false;
 }
 
-void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h) {
+void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h,
+                        MarchHome* home) {
   // March along the bisector d_a = d_b (tangent step, Newton back onto it) while a and b stay the
   // two nearest sites. With g the gap of the third-nearest site m and r its rate of decrease per
   // metre of arc (from the last step), the step is the larger of g / 4 (g is 4-Lipschitz, so no
@@ -146,6 +147,19 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
       continue;
     }
     if (!b_.contains(q)) return;  // the arc ends on the boundary (the scan's boundary node)
+    if (home != nullptr) {
+      // Back at the crossing X it started from (the chord passes within the node-free radius of
+      // X after the march had left that disc): the arc is a loop from X to X. It came back along
+      // the ray from X towards p, the chord's direction reversed.
+      const Vec2 c = q - p;
+      const double along = std::clamp((home->x - p).dot(c) / c.squared_norm(), 0.0, 1.0);
+      if (home->left && len(p + c * along - home->x) <= home->radius) {
+        home->returned = true;
+        home->arrival = unit_or_zero(p - q);
+        return;
+      }
+      if (len(q - home->x) > home->radius) home->left = true;
+    }
     // The sites nearer than a and b, and the nearest other site m with its gap g, exactly when
     // g < cap (cap >= 8 h, so a capped gap still allows the next step of at most 2 h).
     const double cap = std::max(8.0 * h, 0.1);
@@ -248,15 +262,33 @@ void Builder::probe_crossings() {
       const ArcNeighbours at_x = arc_neighbours(x, a, b, 0.5);
       const double g0 = at_x.intruder == kNone ? at_x.g : 0.0;  // 0.5 if no site within 0.5
       ends_of(pair_key({a, b}), known);
-      for (const double sign : {1.0, -1.0}) {
-        const Vec2 dir = unit_or_zero(perp(na * ka - nb * (sign * kb)));
-        for (const double orient : {1.0, -1.0}) {
-          if (!budget_left()) return;
-          const Vec2 v = dir * orient;
-          if (arc_reaches_known_node(x, v, g0, a, b, known)) continue;
-          // First step: a quarter of g0 (at least 2 cm), but well inside the scale on which the
-          // bisector bends near a focus.
-          probe_arc(x, v, a, b, std::max(1e-4, std::min(std::max(0.25 * g0, 0.02), 0.25 * focus)));
+      const Vec2 d0 = unit_or_zero(perp(na * ka - nb * kb));
+      const Vec2 d1 = unit_or_zero(perp(na * ka + nb * kb));
+      const std::array<Vec2, 4> rays{d0, -d0, d1, -d1};
+      std::array<bool, 4> done{};  // the ray is the far end of a loop already marched
+      // No node within radius of X: g0 / 4 bounds the third site's approach (4-Lipschitz), and
+      // well inside the scale of the bends near a focus.
+      MarchHome home;
+      home.x = x;
+      home.radius = std::min(kStepSafety * 0.25 * g0, 0.25 * focus);
+      for (std::size_t k = 0; k < rays.size(); ++k) {
+        if (done[k]) continue;
+        if (!budget_left()) return;
+        const Vec2 v = rays[k];
+        if (arc_reaches_known_node(x, v, g0, a, b, known)) continue;
+        // First step: a quarter of g0 (at least 2 cm), but well inside the scale on which the
+        // bisector bends near a focus.
+        home.left = home.returned = false;
+        probe_arc(x, v, a, b, std::max(1e-4, std::min(std::max(0.25 * g0, 0.02), 0.25 * focus)),
+                  &home);
+        if (home.returned) {
+          // A loop (around a focus, typically): it came back on the ray nearest to its arrival
+          // direction, which needs no march of its own.
+          std::size_t back = k;
+          for (std::size_t j = 0; j < rays.size(); ++j) {
+            if (rays[j].dot(home.arrival) > rays[back].dot(home.arrival)) back = j;
+          }
+          done[back] = true;
         }
       }
     });
