@@ -28,29 +28,40 @@ bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size
                              AcrossResult* at, double* dab) {
   // 1-D Newton on g(s) = d_a(p + s n) - d_b(p + s n). Unlike correct() it converges fast near a
   // crossing of the two segments too, where grad g vanishes and the bisector is singular.
+  // g'(s) = sum over the four foci of +-((q - F) . n) / |q - F| (a point site counts its focus
+  // twice); the Newton step g / g' is taken as g L / N over the common denominator L of the four
+  // lengths, one division per iteration instead of five (the chain of square root, division and
+  // division was the correction's latency).
   const Site& A = s_[a];
   const Site& B = s_[b];
-  Vec2 ga, gb;
-  FocusTerms fa, fb;
+  const Vec2 fa = A.a, fa2 = A.b, fb = B.a, fb2 = B.b;  // a point site has b = a, sep = 0
   double s = 0.0;
   for (int it = 0; it < 10; ++it) {
     evals_ += 2;
     const Vec2 q = p + n * s;
-    const double da = site_dist_grad_terms(A, q, ga, fa);
-    const double db = site_dist_grad_terms(B, q, gb, fb);
+    const Vec2 u0 = q - fa, u1 = q - fa2, u2 = q - fb, u3 = q - fb2;
+    const double l0 = len(u0), l1 = len(u1), l2 = len(u2), l3 = len(u3);
+    const double da = l0 + l1 - A.sep;
+    const double db = l2 + l3 - B.sep;
     const double g = da - db;
     if (std::abs(g) < 1e-9) {  // a march point, not a result: 1e-9 m of distance is plenty
       p = q;
       if (dab != nullptr) *dab = std::max(da, db);
       if (at != nullptr) {
         at->dab = std::max(da, db);
-        at->grad_diff = site_grad_of_terms(A, fa) - site_grad_of_terms(B, fb);
+        auto unit = [](Vec2 u, double l) { return l > 0.0 ? Vec2{u.x / l, u.y / l} : Vec2{}; };
+        at->grad_diff = (unit(u0, l0) + unit(u1, l1)) - (unit(u2, l2) + unit(u3, l3));
       }
       return true;
     }
-    const double slope = (ga - gb).dot(n);
-    if (!(std::abs(slope) > 1e-12)) return false;
-    s -= g / slope;
+    const double c0 = u0.dot(n), c1 = u1.dot(n), c2 = u2.dot(n), c3 = u3.dot(n);
+    const double l01 = l0 * l1, l23 = l2 * l3;
+    // slope = (c0 / l0 + c1 / l1 - c2 / l2 - c3 / l3) = num / (l01 l23)
+    const double num = (c0 * l1 + c1 * l0) * l23 - (c2 * l3 + c3 * l2) * l01;
+    const double den = l01 * l23;
+    if (!(den > 0.0)) return false;  // at a focus: no Newton step from here
+    if (!(std::abs(num) > 1e-12 * den)) return false;
+    s -= g * den / num;
     if (!(std::abs(s) <= h)) return false;  // not near the predicted point
   }
   return false;
