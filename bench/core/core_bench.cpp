@@ -141,12 +141,21 @@ SceneReport run_scene(int n, std::size_t ticks, std::uint64_t seed) {
     t["merge"] = timed([&] { dwm = merge_world_model(lm, teammates, merge_params); });
     PointVoronoi pvd;
     Elvd elvd, elvd_traced, elvd_certified;
+    // Each variant of V runs right after f, as V does in a tick: f is run again (untimed) before
+    // every variant but the first. Run one after the other, a variant found the caches and branch
+    // predictors its predecessor left (the certified ELVD after the seeds-only one, whose work it
+    // repeats, took 4 % less time than after f at 100+100; the point Voronoi after an ELVD 7 %
+    // less).
+    auto v_after_f = [&](auto&& v) {
+      (void)merge_world_model(lm, teammates, merge_params);
+      return timed(v);
+    };
     t["v_pvd"] = timed([&] { pvd = point_voronoi(pvd_sites, bounds); });
-    t["v_elvd"] = timed([&] { elvd = elliptical_line_voronoi(elvd_sites, bounds, untraced); });
+    t["v_elvd"] = v_after_f([&] { elvd = elliptical_line_voronoi(elvd_sites, bounds, untraced); });
     t["v_elvd_certified"] =
-        timed([&] { elvd_certified = elliptical_line_voronoi(elvd_sites, bounds, certified); });
+        v_after_f([&] { elvd_certified = elliptical_line_voronoi(elvd_sites, bounds, certified); });
     t["v_elvd_traced"] =
-        timed([&] { elvd_traced = elliptical_line_voronoi(elvd_sites, bounds, traced); });
+        v_after_f([&] { elvd_traced = elliptical_line_voronoi(elvd_sites, bounds, traced); });
     const std::vector<AsymmetricSite> pvd_w_sites = [&] {
       std::vector<AsymmetricSite> s;
       for (Vec2 p : pvd_sites) s.push_back({p, {}, 0.0});
