@@ -468,8 +468,9 @@ class Builder {
     double dab = 0.0;
     Vec2 grad_diff;
   };
+  /// Newton starts at p + s0 n (a prediction of where the bisector crosses the line).
   bool correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
-                      AcrossResult* at = nullptr, double* dab = nullptr);
+                      AcrossResult* at = nullptr, double* dab = nullptr, double s0 = 0.0);
   ArcResult trace(const End& e);
   std::size_t arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b);
   void mark_arrival(std::size_t node, Pair pair, Vec2 from);

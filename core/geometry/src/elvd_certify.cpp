@@ -127,6 +127,7 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
   std::size_t prev_m = kNone;
   double prev_g = std::numeric_limits<double>::infinity();
   int newton_tries = 0;
+  double bend = 0.0;  // curvature of the last accepted step (left turns positive)
   for (int step = 0; step < 80 && budget_left(); ++step) {
     // A step is accepted when it continues the arc smoothly (chord within ~25 deg and new
     // tangent within 45 deg of the current tangent), otherwise halved: the march must not turn
@@ -134,7 +135,10 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     Vec2 q = p + t * h;
     Vec2 tn;
     AcrossResult at;  // d and gradients at q from the correction (not evaluated again)
-    bool ok = correct_across(q, perp(t), h, a, b, &at);
+    // Newton starts where the arc would cross the correction line if it kept the curvature of
+    // the last step (sin of its turn over its length); it ends at the same crossing.
+    const double s0 = std::clamp(0.5 * bend * h * h, -0.5 * h, 0.5 * h);
+    bool ok = correct_across(q, perp(t), h, a, b, &at, nullptr, s0);
     if (ok) {
       const double cl = len(q - p);
       tn = unit_or_zero(perp(at.grad_diff));
@@ -189,6 +193,7 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     }
     prev_m = m;
     prev_g = g;
+    bend = t.cross(tn) / moved;
     p = q;
     t = tn;
     h = next;

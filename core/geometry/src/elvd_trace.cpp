@@ -25,7 +25,7 @@ bool Builder::correct(Vec2& p, std::size_t a, std::size_t b) {
 }
 
 bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
-                             AcrossResult* at, double* dab) {
+                             AcrossResult* at, double* dab, double s0) {
   // 1-D Newton on g(s) = d_a(p + s n) - d_b(p + s n). Unlike correct() it converges fast near a
   // crossing of the two segments too, where grad g vanishes and the bisector is singular.
   // g'(s) = sum over the four foci of +-((q - F) . n) / |q - F| (a point site counts its focus
@@ -35,7 +35,7 @@ bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size
   const Site& A = s_[a];
   const Site& B = s_[b];
   const Vec2 fa = A.a, fa2 = A.b, fb = B.a, fb2 = B.b;  // a point site has b = a, sep = 0
-  double s = 0.0;
+  double s = s0;
   for (int it = 0; it < 10; ++it) {
     evals_ += 2;
     const Vec2 q = p + n * s;
