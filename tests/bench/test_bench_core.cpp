@@ -203,8 +203,9 @@ TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELV
   }
   CHECK(r.elvd_boundary_nodes.size() == expected.boundary_nodes.size());
   CHECK(r.elvd_complete);
-  // The certificate only adds to the seeds' nodes (the same values), and the traced mode is
-  // its own computation with nodes of its own.
+  // Here the seeds-only nodes are among the certified ones, with the same values (not so by
+  // construction: the certified mode's own seeds skip some flips, and test_elvd_certified counts
+  // the exceptions), and the traced mode is its own computation with nodes of its own.
   o.mode = "seeds";
   const VoronoiOnceResult seeds = run_voronoi_once(o);
   CHECK(seeds.elvd_nodes.size() < r.elvd_nodes.size());  // here the seeds miss 2 of 27

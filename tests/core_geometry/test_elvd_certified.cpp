@@ -2,9 +2,9 @@
 // parity certificate and marches from segment crossings) against the traced ELVD, itself checked
 // against brute force in test_elvd_bruteforce, on the scenes of test_elvd_bruteforce and
 // test_elvd_seeds (fixed seeds). What must hold exactly: every node reported is a node by the
-// definition, the seeds' nodes are among its nodes, and the boundary nodes are the traced
-// diagram's. The traced nodes it misses, and the true nodes it finds that the traced diagram
-// misses, are counted and bounded by what was measured.
+// definition, and the boundary nodes are the traced diagram's. The traced nodes it misses, the
+// true nodes it finds that the traced diagram misses, and the seeds-only nodes it lacks are
+// counted and bounded by what was measured.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -30,11 +30,15 @@ namespace {
 // (docs/geometry.md). 44 since 14 December: nodes
 // merged within merge_distance now list the sites tied at both points, which makes parity even in
 // one scene where it used to stay odd; the whole-diagram trace that odd parity started had found
-// two such pairs there by the way (4 nodes), and no longer runs.
+// two such pairs there by the way (4 nodes), and no longer runs. 34 since 23 December: the
+// certified mode's seeds skip the flips to triples solved before and the centroid retry, the
+// certificate has more to do and finds more (the seeds-scene figures are unchanged); of the
+// seeds-only nodes, 1 in the stress scenes has no certified node within 1 mm.
 constexpr std::size_t kMeasuredSeedsSceneMisses = 2;
 constexpr std::size_t kMeasuredSeedsSceneExtra = 5;
-constexpr std::size_t kMeasuredStressMisses = 44;
+constexpr std::size_t kMeasuredStressMisses = 34;
 constexpr std::size_t kMeasuredStressExtra = 9;
+constexpr std::size_t kMeasuredStressSeedsNotCertified = 1;
 
 ElvdOptions certified() {
   ElvdOptions o;
@@ -45,6 +49,7 @@ ElvdOptions certified() {
 
 struct Tally {
   std::size_t reference = 0, missed = 0, missed_by_seeds = 0, extra = 0, scenes = 0;
+  std::size_t seeds_not_certified = 0;  // seeds-only nodes with no certified node within 1 mm
   std::size_t incomplete_refs = 0;
 };
 
@@ -76,8 +81,14 @@ void compare(const std::vector<AsymmetricSite>& sites, const Bounds& b, Tally& t
     // by the definition, checked above).
     if (!has_point(ref.nodes, p, 1e-3)) ++t.extra;
   }
-  // The seeds' nodes are among the certified ones (the certificate only adds).
-  for (Vec2 q : seeds.nodes) CHECK(has_point(cert.nodes, q, 1e-9));
+  // The seeds-only nodes are among the certified ones, within 1 mm, but for a measured few: the
+  // certified mode's own seeds skip the flips to triples solved before and the centroid retry
+  // (the certificate finds what they found, and more), so this no longer holds by construction.
+  // Within 1 mm and not 1e-9 m: another member of a sub-millimetre cluster of nodes around a
+  // near-concurrent crossing.
+  for (Vec2 q : seeds.nodes) {
+    if (!has_point(cert.nodes, q, 1e-3)) ++t.seeds_not_certified;
+  }
   REQUIRE(cert.boundary_nodes.size() == seeds.boundary_nodes.size());
   for (Vec2 q : cert.boundary_nodes) CHECK(has_point(ref.boundary_nodes, q, 1e-9));
   ++t.scenes;
@@ -108,10 +119,12 @@ TEST_CASE("elvd certified: the brute-force scenes give the traced nodes") {
     compare(test::random_sites(seed, 7, field, 0.8, 0.0), field, t);
   }
   INFO("reference " << t.reference << ", missed " << t.missed
-                    << " (seeds alone: " << t.missed_by_seeds << "), extra " << t.extra);
+                    << " (seeds alone: " << t.missed_by_seeds << "), extra " << t.extra
+                    << ", seeds-only nodes not certified " << t.seeds_not_certified);
   CHECK(t.reference > 100);
   CHECK(t.missed == 0);
   CHECK(t.extra == 0);
+  CHECK(t.seeds_not_certified == 0);
 }
 
 TEST_CASE("elvd certified: the seeds test scenes give the traced nodes up to 100 sites") {
@@ -132,12 +145,14 @@ TEST_CASE("elvd certified: the seeds test scenes give the traced nodes up to 100
   }
   INFO("reference " << t.reference << ", missed " << t.missed
                     << " (seeds alone: " << t.missed_by_seeds << "), extra " << t.extra
-                    << ", incomplete references " << t.incomplete_refs);
+                    << ", incomplete references " << t.incomplete_refs
+                    << ", seeds-only nodes not certified " << t.seeds_not_certified);
   CHECK(t.reference > 5000);
   CHECK(t.missed_by_seeds > 500);  // not vacuous: the seeds alone miss many of these
   // Not zero: parity cannot see two missing nodes of the same triple (docs/geometry.md).
   CHECK(t.missed <= kMeasuredSeedsSceneMisses);
   CHECK(t.extra <= kMeasuredSeedsSceneExtra);
+  CHECK(t.seeds_not_certified == 0);
 }
 
 TEST_CASE("elvd certified: 300 stress scenes of six kinds give the traced nodes") {
@@ -171,9 +186,11 @@ TEST_CASE("elvd certified: 300 stress scenes of six kinds give the traced nodes"
   }
   INFO("reference " << t.reference << ", missed " << t.missed
                     << " (seeds alone: " << t.missed_by_seeds << "), extra " << t.extra
-                    << ", incomplete references " << t.incomplete_refs);
+                    << ", incomplete references " << t.incomplete_refs
+                    << ", seeds-only nodes not certified " << t.seeds_not_certified);
   CHECK(t.reference > 25000);
   CHECK(t.missed_by_seeds > 1000);
   CHECK(t.missed <= kMeasuredStressMisses);
   CHECK(t.extra <= kMeasuredStressExtra);
+  CHECK(t.seeds_not_certified <= kMeasuredStressSeedsNotCertified);
 }

@@ -376,7 +376,10 @@ struct ArcResult {
 class Builder {
  public:
   Builder(std::vector<Site> sites, const Bounds& bounds, const ElvdOptions& opt)
-      : s_(std::move(sites)), b_(bounds), opt_(opt) {
+      : s_(std::move(sites)),
+        b_(bounds),
+        opt_(opt),
+        complete_after_seeds_(opt.certify_nodes && !opt.trace_bisectors) {
     grid_.build(s_);
   }
 
@@ -565,7 +568,10 @@ class Builder {
   };
   std::vector<Solution> solutions_;
   std::set<Triple> concurrent_tried_;  // triples probe_concurrent_crossings() solved again
-  double seed_margin_ = 2.0;           // seeds farther outside the bounds than this are skipped
+  // The seeds are completed by the certificate afterwards (certify_nodes): try_triple() skips
+  // the flips to triples solved before.
+  bool complete_after_seeds_ = false;
+  double seed_margin_ = 2.0;  // seeds farther outside the bounds than this are skipped
   /// Newton iterates farther outside the bounds than twice the seed margin are abandoned: a
   /// node must lie inside the bounds, and the solutions used to seed flips come from seeds
   /// within seed_margin_ of them (a diverging solve walks off at 2 m per iteration otherwise).
