@@ -44,7 +44,7 @@ bool Builder::correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size
     const double da = l0 + l1 - A.sep;
     const double db = l2 + l3 - B.sep;
     const double g = da - db;
-    if (std::abs(g) < 1e-9) {  // a march point, not a result: 1e-9 m of distance is plenty
+    if (std::abs(g) < 1e-7) {  // a march point, not a result: 1e-7 m of distance is plenty
       p = q;
       if (dab != nullptr) *dab = std::max(da, db);
       if (at != nullptr) {
