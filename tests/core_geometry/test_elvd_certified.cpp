@@ -33,11 +33,13 @@ namespace {
 // two such pairs there by the way (4 nodes), and no longer runs. 34 since 23 December: the
 // certified mode's seeds skip the flips to triples solved before and the centroid retry, the
 // certificate has more to do and finds more (the seeds-scene figures are unchanged); of the
-// seeds-only nodes, 1 in the stress scenes has no certified node within 1 mm.
+// seeds-only nodes, 1 in the stress scenes has no certified node within 1 mm. 30 and 10 true
+// nodes the traced diagram misses since the chord test of a crossing's arc starts its
+// corrections on a parabola (the same day).
 constexpr std::size_t kMeasuredSeedsSceneMisses = 2;
 constexpr std::size_t kMeasuredSeedsSceneExtra = 5;
-constexpr std::size_t kMeasuredStressMisses = 34;
-constexpr std::size_t kMeasuredStressExtra = 9;
+constexpr std::size_t kMeasuredStressMisses = 30;
+constexpr std::size_t kMeasuredStressExtra = 10;
 constexpr std::size_t kMeasuredStressSeedsNotCertified = 1;
 
 ElvdOptions certified() {

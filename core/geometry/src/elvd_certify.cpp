@@ -221,11 +221,16 @@ bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, s
   }
   if (best == kNone || !(g0 > 0.0)) return false;  // no candidate, or a third site tied at X
   const Vec2 n = at(best);
+  // Newton across starts on the parabola that leaves X along v and reaches N: at a fraction f of
+  // the chord it lies l tan(angle(chord, v)) f (1 - f) to the side of v.
+  const Vec2 c = unit_or_zero(n - x);
+  const double side = best_l * c.cross(v) / c.dot(v);  // c.v >= 0.7: N is within ~45 deg
   for (const double f : {0.25, 0.5, 0.75}) {
     const Vec2 lin = x + (n - x) * f;
     Vec2 q = lin;
     double dab = 0.0;  // max(d_a, d_b) at q, as correct_across() computed it there
-    if (!correct_across(q, unit_or_zero(perp(n - x)), 0.3 * best_l, a, b, nullptr, &dab) ||
+    const double s0 = std::clamp(side * f * (1.0 - f), -0.15 * best_l, 0.15 * best_l);
+    if (!correct_across(q, perp(c), 0.3 * best_l, a, b, nullptr, &dab, s0) ||
         (q - x).dot(v) <= 0.0) {
       return false;
     }
