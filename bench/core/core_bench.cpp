@@ -268,14 +268,15 @@ std::vector<Target> targets(const CoreBenchReport& r) {
     out.push_back(t);
   }
   {
-    Target t{"ELVD <= 5x PVD (V stage, every scene)",
-             "largest v_elvd / v_pvd median ratio",
+    // The certified ELVD: the mode TeamAgent runs (the seeds alone miss nodes).
+    Target t{"ELVD <= 5x PVD (V stage, certified ELVD, every scene)",
+             "largest v_elvd_certified / v_pvd median ratio",
              0,
              5,
              false,
              false};
     for (const SceneReport& s : r.scenes) {
-      t.value = std::max(t.value, ratio(s, "v_elvd", "v_pvd"));
+      t.value = std::max(t.value, ratio(s, "v_elvd_certified", "v_pvd"));
       t.measured = true;
     }
     t.met = t.measured && t.value <= t.limit;
