@@ -167,11 +167,13 @@ SceneReport run_scene(int n, std::size_t ticks, std::uint64_t seed) {
     });
     persist_gp = a.persistence;
     t["coord_greedy_elvd"] = timed([&] {
-      a = coordinate(dwm, elvd.nodes, elvd_sites, coord_params, persist_ge, now, Method::greedy);
+      a = coordinate(dwm, elvd_certified.nodes, elvd_sites, coord_params, persist_ge, now,
+                     Method::greedy);
     });
     persist_ge = a.persistence;
     t["coord_hungarian_elvd"] = timed([&] {
-      a = coordinate(dwm, elvd.nodes, elvd_sites, coord_params, persist_he, now, Method::optimal);
+      a = coordinate(dwm, elvd_certified.nodes, elvd_sites, coord_params, persist_he, now,
+                     Method::optimal);
     });
     persist_he = a.persistence;
     const TeamEvent own = robot_event(scene, 1, now, noise);
@@ -184,8 +186,8 @@ SceneReport run_scene(int n, std::size_t ticks, std::uint64_t seed) {
     // Whole chain per tick = the sum of its stages in this tick.
     t["pipeline_pvd"] =
         t["psi"] + t["delta"] + t["merge"] + t["v_pvd"] + t["coord_greedy_pvd"] + t["codec"];
-    t["pipeline_elvd"] =
-        t["psi"] + t["delta"] + t["merge"] + t["v_elvd"] + t["coord_greedy_elvd"] + t["codec"];
+    t["pipeline_elvd"] = t["psi"] + t["delta"] + t["merge"] + t["v_elvd_certified"] +
+                         t["coord_greedy_elvd"] + t["codec"];
 
     for (std::optional<TeamAgent>* agent : {&agent_pvd, &agent_elvd}) {
       if (!agent->has_value()) continue;
@@ -198,12 +200,12 @@ SceneReport run_scene(int n, std::size_t ticks, std::uint64_t seed) {
       if (out.event_to_send) ag.on_event_sent(*out.event_to_send, true, now);
     }
 
-    if (!elvd.complete) ++report.elvd_incomplete;
+    if (!elvd_certified.complete) ++report.elvd_incomplete;
     if (!measured) continue;
     for (const auto& [name, ns] : t) samples[name].push_back(ns);
     report.dwm_obstacles = dwm.obstacles.size();
     report.pvd_nodes = pvd.nodes.size();
-    report.elvd_nodes = elvd.nodes.size();
+    report.elvd_nodes = elvd_certified.nodes.size();
   }
   for (const std::string& name : kStages) {
     auto it = samples.find(name);

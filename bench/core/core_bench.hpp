@@ -30,10 +30,10 @@ struct SceneReport {
   std::string label;  ///< "7v7", "20+20", ...
   int agents = 0;
   int opponents = 0;
-  std::size_t dwm_obstacles = 0;  ///< obstacles f merged (last tick)
-  std::size_t pvd_nodes = 0;      ///< V's nodes (last tick)
-  std::size_t elvd_nodes = 0;
-  std::size_t elvd_incomplete = 0;  ///< ticks whose ELVD reported complete = false
+  std::size_t dwm_obstacles = 0;    ///< obstacles f merged (last tick)
+  std::size_t pvd_nodes = 0;        ///< V's nodes (last tick)
+  std::size_t elvd_nodes = 0;       ///< nodes of the certified ELVD (TeamAgent's mode)
+  std::size_t elvd_incomplete = 0;  ///< ticks whose certified ELVD reported complete = false
   bool has_tick = false;            ///< TeamAgent::tick measured (team size <= 20)
   std::vector<StageTiming> stages;
   /// Median of the named stage in ns; throws std::out_of_range for an unknown stage.
