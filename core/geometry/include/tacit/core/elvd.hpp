@@ -29,9 +29,11 @@ struct ElvdOptions {
   /// faster, but they miss nodes: ~1-5 % on spread random scenes, 13 % on the tacit-bench core
   /// scenes and ~25 % in dense clusters of crossing areas of interest (see docs/geometry.md).
   bool trace_bisectors = true;
-  /// Without tracing: complete the seeds' nodes ("certified" mode). Every bisector arc has two
-  /// ends, so every pair of sites must have an even number of nodes and boundary nodes listing
-  /// both; the seeds' misses come in pairs of nodes of one triple, which that count cannot see, so
+  /// Without tracing: complete the seeds' nodes ("certified" mode; its seeds skip the flips to
+  /// triples solved before and the centroid retry, which the completion makes up for). Every
+  /// bisector arc has two ends, so every pair of sites must have an even number of nodes and
+  /// boundary nodes listing both; the seeds' misses come in pairs of nodes of one triple, which
+  /// that count cannot see, so
   /// first the four arcs leaving every crossing of two site segments and the boundary of every
   /// site with no node are marched, a triple whose three segments cross almost at one point is
   /// solved again from a grid of seeds, then the arcs of every odd pair are marched (then traced
