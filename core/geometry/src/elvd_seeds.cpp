@@ -222,16 +222,19 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
       (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
   if (depth > 0 && complete_after_seeds_ && triples_[key].newest != TripleTable::kNoSolution) {
     // A flip to a triple solved before (from its own Delaunay seed or another flip): solved
-    // again, it nearly always ends at a solution seen already (40 % of the flips' solves at 100
-    // sites). The rare second solution near this seed is left to the certificate (its marches
-    // and parity count); the seeds alone and the traced diagram keep every flip.
+    // again, it nearly always ends at a solution seen already (302 of the 552 flips at 100+100
+    // seed 9 of tacit-bench core did). The rare second solution near this seed is left to the
+    // certificate (its marches and parity count); the seeds alone and the traced diagram keep
+    // every flip.
     return;
   }
   std::optional<Vec2> p = solve_near(seed);
   if (!p) {
     // Second chance from the centroid of the three segment midpoints. That solve depends on the
     // triple alone, so it is done once per triple: a repeat would fail again or end at the
-    // solution it found before, which is then a (triple, solution) seen already (below).
+    // solution it found before, which is then a (triple, solution) seen already (below). Not
+    // when the certificate completes the seeds: the stress scenes of test_elvd_certified lost
+    // no node without it.
     TripleTable::Entry& entry = triples_[key];
     if (entry.centroid_tried || complete_after_seeds_) return;
     entry.centroid_tried = true;
