@@ -233,8 +233,8 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
     // Second chance from the centroid of the three segment midpoints. That solve depends on the
     // triple alone, so it is done once per triple: a repeat would fail again or end at the
     // solution it found before, which is then a (triple, solution) seen already (below). Not
-    // when the certificate completes the seeds: the stress scenes of test_elvd_certified lost
-    // no node without it.
+    // when the certificate completes the seeds: without it the stress scenes of
+    // test_elvd_certified missed 34 traced nodes instead of 36.
     TripleTable::Entry& entry = triples_[key];
     if (entry.centroid_tried || complete_after_seeds_) return;
     entry.centroid_tried = true;
