@@ -234,7 +234,7 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
     // triple alone, so it is done once per triple: a repeat would fail again or end at the
     // solution it found before, which is then a (triple, solution) seen already (below). Not
     // when the certificate completes the seeds: without it the stress scenes of
-    // test_elvd_certified missed 34 traced nodes instead of 36.
+    // test_elvd_certified miss no more traced nodes (34 either way, before the parabola start).
     TripleTable::Entry& entry = triples_[key];
     if (entry.centroid_tried || complete_after_seeds_) return;
     entry.centroid_tried = true;
