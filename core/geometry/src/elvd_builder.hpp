@@ -124,34 +124,6 @@ inline double site_dist_grad(const Site& s, Vec2 p, Vec2& grad) {
   return lu + lv - s.sep;
 }
 
-/// The focus vectors of the last site_dist_grad_terms() call: enough to give site_grad() at the
-/// same point without its two square roots.
-struct FocusTerms {
-  Vec2 u, v;  // p - F, p - F'
-  double lu = 0.0, lv = 0.0;
-};
-/// site_dist_grad() that also keeps its focus vectors (same operations, so the same values).
-inline double site_dist_grad_terms(const Site& s, Vec2 p, Vec2& grad, FocusTerms& ft) {
-  ft.u = p - s.a;
-  ft.lu = len(ft.u);
-  const Vec2 gu = ft.lu > 0.0 ? ft.u * (1.0 / ft.lu) : Vec2{};
-  if (s.point) {
-    grad = gu * 2.0;
-    return 2.0 * ft.lu;
-  }
-  ft.v = p - s.b;
-  ft.lv = len(ft.v);
-  grad = gu + (ft.lv > 0.0 ? ft.v * (1.0 / ft.lv) : Vec2{});
-  return ft.lu + ft.lv - s.sep;
-}
-/// site_grad(s, p) from the focus terms at p: unit_or_zero() divides by the same len(), so the
-/// result is bit-identical.
-inline Vec2 site_grad_of_terms(const Site& s, const FocusTerms& ft) {
-  const Vec2 gu = ft.lu > 0.0 ? Vec2{ft.u.x / ft.lu, ft.u.y / ft.lu} : Vec2{};
-  if (s.point) return gu * 2.0;
-  return gu + (ft.lv > 0.0 ? Vec2{ft.v.x / ft.lv, ft.v.y / ft.lv} : Vec2{});
-}
-
 /// The points where both distances vanish, i.e. where the two site segments cross, touch or
 /// overlap: the singular points of their bisector (two branches cross there). Returned as a
 /// segment (both ends equal for a single point), or nullopt. Point sites have none (a point site
@@ -376,10 +348,7 @@ struct ArcResult {
 class Builder {
  public:
   Builder(std::vector<Site> sites, const Bounds& bounds, const ElvdOptions& opt)
-      : s_(std::move(sites)),
-        b_(bounds),
-        opt_(opt),
-        complete_after_seeds_(opt.certify_nodes && !opt.trace_bisectors) {
+      : s_(std::move(sites)), b_(bounds), opt_(opt) {
     grid_.build(s_);
   }
 
@@ -388,6 +357,9 @@ class Builder {
  private:
   // --- evaluation -----------------------------------------------------------------------------
   bool budget_left() const { return evals_ < opt_.max_evaluations; }
+  /// The certificate completes the seeds afterwards (certify_nodes without tracing): try_triple()
+  /// skips the flips to triples solved before and the centroid retry.
+  bool certificate_completes_seeds() const { return opt_.certify_nodes && !opt_.trace_bisectors; }
   double d(std::size_t i, Vec2 p) {
     ++evals_;
     return site_dist(s_[i], p);
@@ -568,10 +540,7 @@ class Builder {
   };
   std::vector<Solution> solutions_;
   std::set<Triple> concurrent_tried_;  // triples probe_concurrent_crossings() solved again
-  // The seeds are completed by the certificate afterwards (certify_nodes): try_triple() skips
-  // the flips to triples solved before.
-  bool complete_after_seeds_ = false;
-  double seed_margin_ = 2.0;  // seeds farther outside the bounds than this are skipped
+  double seed_margin_ = 2.0;           // seeds farther outside the bounds than this are skipped
   /// Newton iterates farther outside the bounds than twice the seed margin are abandoned: a
   /// node must lie inside the bounds, and the solutions used to seed flips come from seeds
   /// within seed_margin_ of them (a diverging solve walks off at 2 m per iteration otherwise).

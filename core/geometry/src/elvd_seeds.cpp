@@ -220,7 +220,8 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
   };
   const std::uint64_t key =
       (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
-  if (depth > 0 && complete_after_seeds_ && triples_[key].newest != TripleTable::kNoSolution) {
+  if (depth > 0 && certificate_completes_seeds() &&
+      triples_[key].newest != TripleTable::kNoSolution) {
     // A flip to a triple solved before (from its own Delaunay seed or another flip): solved
     // again, it nearly always ends at a solution seen already (302 of the 552 flips at 100+100
     // seed 9 of tacit-bench core did). The rare second solution near this seed is left to the
@@ -236,7 +237,7 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
     // when the certificate completes the seeds: without it the stress scenes of
     // test_elvd_certified miss no more traced nodes (34 either way, before the parabola start).
     TripleTable::Entry& entry = triples_[key];
-    if (entry.centroid_tried || complete_after_seeds_) return;
+    if (entry.centroid_tried || certificate_completes_seeds()) return;
     entry.centroid_tried = true;
     Vec2 c{};
     for (std::size_t i : t) c += (s_[i].a + s_[i].b) * 0.5;
