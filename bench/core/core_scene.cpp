@@ -115,7 +115,7 @@ TeamEvent robot_event(const Scene& scene, RobotId robot, double now, Rng& rng) {
   e.ball_age = 0.2;
   const std::vector<Vec2> opp = opponent_positions(scene);
   for (std::size_t i : nearest_first(opp, pose.position)) {
-    if (distance(opp[i], pose.position) > kEventRadius || e.obstacles.size() >= kEventMaxObstacles)
+    if (distance(opp[i], pose.position) > kEventRadius || e.obstacles.size() >= kCodecMaxObstacles)
       break;
     e.obstacles.push_back({noisy(opp[i], rng), scene.opponents[i].heading, 0.8});
   }

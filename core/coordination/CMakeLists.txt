@@ -10,7 +10,8 @@ add_library(tacit_core_coordination STATIC
   src/utility_matrix.cpp
   src/coordinate.cpp
   src/event_policy.cpp
-  src/budget.cpp)
+  src/budget.cpp
+  src/striker.cpp)
 add_library(tacit::core_coordination ALIAS tacit_core_coordination)
 target_include_directories(tacit_core_coordination PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

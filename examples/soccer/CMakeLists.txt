@@ -23,9 +23,10 @@ target_include_directories(tacit_soccer PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(tacit_soccer
   PUBLIC tacit_core_world tacit_core_coordination tacit_core_codec tacit_core_agent tacit_netem
-         tacit_transport nlohmann_json::nlohmann_json Threads::Threads
+         tacit_transport tacit_packet_path nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE Boost::headers tacit_warnings)
 target_compile_features(tacit_soccer PUBLIC cxx_std_20)
 
 add_executable(tacit-sim src/tacit_sim_main.cpp src/sim_cli.cpp)
-target_link_libraries(tacit-sim PRIVATE tacit_soccer CLI11::CLI11 Threads::Threads tacit_warnings)
+target_link_libraries(tacit-sim PRIVATE tacit_soccer CLI11::CLI11 spdlog::spdlog Threads::Threads
+                                        tacit_warnings)

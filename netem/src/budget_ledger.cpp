@@ -12,9 +12,15 @@ bool TeamBudgetLedger::try_consume(std::uint64_t limit) {
   return true;
 }
 
+void TeamBudgetLedger::note_heard() {
+  std::lock_guard lock(mutex_);
+  ++used_;
+  ++heard_;
+}
+
 bool TeamBudgetLedger::refund() {
   std::lock_guard lock(mutex_);
-  if (used_ == 0) return false;
+  if (used_ <= heard_) return false;  // nothing of ours counted
   --used_;
   return true;
 }
@@ -28,6 +34,11 @@ std::uint64_t TeamBudgetLedger::remaining(std::uint64_t limit) const {
   if (limit == kUnlimited) return kUnlimited;
   std::lock_guard lock(mutex_);
   return used_ >= limit ? 0 : limit - used_;
+}
+
+std::uint64_t TeamBudgetLedger::heard() const {
+  std::lock_guard lock(mutex_);
+  return heard_;
 }
 
 std::uint64_t TeamBudgetLedger::refused() const {

@@ -18,7 +18,6 @@ std::vector<std::pair<std::string, std::uint64_t>> counters_as_list(const Shaper
       {"received", c.received},
       {"partitioned", c.partitioned},
       {"lost_on_receive", c.lost_on_receive},
-      {"heard_for_budget", c.heard_for_budget},
       {"duplicated", c.duplicated},
       {"corrupted", c.corrupted},
       {"delayed", c.delayed},

@@ -90,6 +90,7 @@ struct ShapedChannel::Impl {
   Impl(std::unique_ptr<Channel> inner_channel, const ShaperProfile& p, const Clock& c,
        std::uint64_t seed, const ShapedChannelOptions& o)
       : inner(std::move(inner_channel)), clock(c), options(o), start(c.now_ns()), last_pump(start) {
+    if (!options.ledger) options.ledger = &own_ledger;  // counts this robot's sends only
     set(p);
     const std::uint64_t identity =
         (static_cast<std::uint64_t>(o.team ? *o.team : kUnknownId) << 32) |
@@ -108,9 +109,7 @@ struct ShapedChannel::Impl {
     return profile.budget.enabled ? profile.budget.packets : TeamBudgetLedger::kUnlimited;
   }
 
-  std::uint64_t used() const {
-    return options.ledger ? options.ledger->used() : local_sent + local_heard;
-  }
+  std::uint64_t used() const { return options.ledger->used(); }
 
   /// Impairments in force at time t (resolved once per phase, see resolve_phases()).
   const ImpairmentParams& impairments(TimeNs t) const {
@@ -134,18 +133,8 @@ struct ShapedChannel::Impl {
   }
 
   // Budget: a send is counted before it reaches the radio; refunded if the inner channel refuses.
-  bool consume_budget() {
-    if (options.ledger) return options.ledger->try_consume(limit());
-    if (local_sent + local_heard >= limit()) return false;
-    ++local_sent;
-    return true;
-  }
-  void refund_budget() {
-    if (options.ledger)
-      options.ledger->refund();
-    else if (local_sent > 0)
-      --local_sent;
-  }
+  bool consume_budget() { return options.ledger->try_consume(limit()); }
+  void refund_budget() { options.ledger->refund(); }
 
   /// Hands one packet to the inner channel. Returns its status; on failure refunds the budget.
   TransportStatus hand_to_inner(const SendItem& item) {
@@ -260,12 +249,8 @@ struct ShapedChannel::Impl {
       ++counters.lost_on_receive;
       return;
     }
-    // 3. heard: a teammate's packet counts toward the budget (GameController rule)
-    if (!options.team || packet.team == *options.team) {
-      ++counters.heard_for_budget;
-      if (!options.ledger) ++local_heard;
-    }
-    // 4. duplicate
+    // 3. duplicate (a teammate's packet counts toward the budget only once the receiver has
+    // checked it: the packet path, not the radio, notes it in the ledger)
     int copies = 1;
     if (imp.duplicate_probability > 0.0 && bernoulli(duplicate_rng, imp.duplicate_probability)) {
       copies = 2;
@@ -275,7 +260,7 @@ struct ShapedChannel::Impl {
     for (int c = 0; c < copies; ++c) {
       DelayItem item;
       item.packet = (c + 1 == copies) ? std::move(packet) : packet;
-      // 5. corrupt: one random bit of the payload (as netem), drawn per copy
+      // 4. corrupt: one random bit of the payload (as netem), drawn per copy
       if (imp.corrupt_probability > 0.0 && bernoulli(corrupt_rng, imp.corrupt_probability) &&
           !item.packet.payload.empty()) {
         const auto byte = uniform_below(corrupt_rng, item.packet.payload.size());
@@ -283,7 +268,7 @@ struct ShapedChannel::Impl {
         item.packet.payload[byte] ^= static_cast<std::uint8_t>(1u << bit);
         ++counters.corrupted;
       }
-      // 6. delay (+ no-reordering constraint per link)
+      // 5. delay (+ no-reordering constraint per link)
       TimeNs release = arrival + draw_delay(imp.delay, delay_rng);
       TimeNs& last = last_release[link];
       if (!imp.delay.reorder) release = std::max(release, last);
@@ -362,9 +347,8 @@ struct ShapedChannel::Impl {
   bool closed = false;
 
   ShaperCounters counters;
-  ChannelCounters app;  ///< the application's view (published / received)
-  std::uint64_t local_sent = 0;
-  std::uint64_t local_heard = 0;
+  ChannelCounters app;          ///< the application's view (published / received)
+  TeamBudgetLedger own_ledger;  ///< the ledger when the options give none
   std::uint32_t next_sequence = 0;
 
   Xoshiro256ss send_loss_rng, receive_loss_rng, duplicate_rng, corrupt_rng, delay_rng;

@@ -17,7 +17,7 @@ add_library(tacit_daemon STATIC
   src/shaped_link.cpp)
 target_include_directories(tacit_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tacit_daemon
-  PUBLIC tacit_core_agent tacit_core_codec tacit_netem tacit_transport
+  PUBLIC tacit_core_agent tacit_core_codec tacit_netem tacit_transport tacit_packet_path
   PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::LIBSYSTEMD
           tacit_warnings)
 

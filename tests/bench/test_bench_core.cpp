@@ -91,7 +91,7 @@ TEST_CASE("robot_event reports the nearby opponents nearest first and fits the c
     const TeamEvent e = robot_event(s, r, 2.0, rng);
     CHECK(e.sender == r);
     CHECK(e.stamp == 2.0);
-    CHECK(e.obstacles.size() <= kEventMaxObstacles);
+    CHECK(e.obstacles.size() <= kCodecMaxObstacles);
     const Vec2 me = s.team[static_cast<std::size_t>(r - 1)].position;
     for (std::size_t i = 0; i < e.obstacles.size(); ++i) {
       CHECK(distance(e.obstacles[i].position, me) < 3.2);  // 3 m + noise
@@ -99,10 +99,14 @@ TEST_CASE("robot_event reports the nearby opponents nearest first and fits the c
         CHECK(distance(e.obstacles[i].position, me) + 0.2 >=
               distance(e.obstacles[i - 1].position, me));
     }
-    CHECK(decode_event(encode_event(e)).ok());
+    if (r <= kCodecMaxRobot) {
+      CHECK(decode_event(encode_event(e)).ok());
+    } else {
+      CHECK_THROWS_AS(encode_event(e), CodecError);  // the codec carries robot ids 1..31
+    }
   }
   // 100 opponents on 54 m²: 3 m around a robot holds more than fit one packet.
-  CHECK(robot_event(s, 50, 2.0, rng).obstacles.size() == kEventMaxObstacles);
+  CHECK(robot_event(s, 50, 2.0, rng).obstacles.size() == kCodecMaxObstacles);
   CHECK_THROWS_AS(robot_event(s, 0, 2.0, rng), std::invalid_argument);
   CHECK_THROWS_AS(robot_event(s, 101, 2.0, rng), std::invalid_argument);
 }

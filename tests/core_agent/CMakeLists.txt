@@ -1,1 +1,2 @@
 tacit_add_test(test_team_agent SOURCES test_team_agent.cpp LIBS tacit_core_agent tacit_core_codec)
+tacit_add_test(test_team_table SOURCES test_team_table.cpp LIBS tacit_core_agent)

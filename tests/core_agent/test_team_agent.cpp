@@ -154,7 +154,8 @@ TEST_CASE("tacit: agents that heard the same decoded events merge the same DWM b
 TEST_CASE("tacit places its role on its fresh private DWM / perfect on the shared one") {
   // Robot 1 (the goalie) told the team the ball was at b1, then sees it at b2 and sends nothing
   // more (every send refused). The shared DWM still has b1; in tacit the goalie still walks to
-  // the goalie target of b2, in perfect to that of b1.
+  // the goalie target of b2, in perfect to that of b1. (3.5 s: tacit's auction runs on the
+  // records committed AgentParams::commit_delay = 2.5 s ago.)
   const Vec2 b1{1.0, 2.0}, b2{1.0, -2.0};
   std::map<CoordinationMode, Vec2> target;
   for (CoordinationMode mode : {CoordinationMode::tacit, CoordinationMode::perfect}) {
@@ -169,7 +170,7 @@ TEST_CASE("tacit places its role on its fresh private DWM / perfect on the share
     REQUIRE(out.event_to_send);
     agent.on_event_sent(quantize_event(*out.event_to_send), true, 0.0);
     world.ball = b2;
-    for (int k = 1; k <= 60; ++k) {
+    for (int k = 1; k <= 105; ++k) {
       const double t = k / 30.0;
       out = agent.tick(t, world.frame_for(0, t), GameState::playing, 0);
       if (out.event_to_send) agent.on_event_sent(*out.event_to_send, false, t);
@@ -281,14 +282,24 @@ TEST_CASE("an invalid config is refused with a reason") {
   CHECK_THROWS_WITH(TeamAgent(c, 1), Catch::Contains("area_of_interest"));
 }
 
-TEST_CASE("a restarted agent says hello, every teammate answers, and the team agrees again") {
-  auto team = make_team(CoordinationMode::tacit);
+namespace {
+
+/// Runs a team for 30 s in which robot 3 restarts at 20 s (a new TeamAgent: everything it knew is
+/// gone). Returns the robots that answered its hello, whether its first event was a hello with
+/// the restart flag, and when the team agreed again for at least a second (or −1).
+struct RestartRun {
+  std::set<RobotId> answered;
+  bool hello_seen = false;
+  double agreed_again_after = -1.0;
+};
+
+RestartRun run_restart(CoordinationMode mode) {
+  auto team = make_team(mode);
   TestWorld world({1.0, 0.5});
   const double dt = 1.0 / 30.0;
   const double restart_at = 20.0;
   constexpr std::size_t kRestarted = 2;  // robot 3
-  std::set<RobotId> answered;
-  bool hello_seen = false;
+  RestartRun run;
   double agreed_again_at = -1.0;
   std::vector<AgentOutput> out(team.size());
   for (int tick = 0; tick * dt <= 30.0; ++tick) {
@@ -306,8 +317,8 @@ TEST_CASE("a restarted agent says hello, every teammate answers, and the team ag
       team[i].on_event_sent(e, true, t);
       sent.push_back(e);
       if (t >= restart_at) {
-        if (i == kRestarted && (e.reasons & kReasonHello)) hello_seen = true;
-        if (i != kRestarted && (e.reasons & kReasonAnswer)) answered.insert(e.sender);
+        if (i == kRestarted && (e.reasons & kReasonHello) && e.restart) run.hello_seen = true;
+        if (i != kRestarted && (e.reasons & kReasonAnswer)) run.answered.insert(e.sender);
       }
     }
     for (std::size_t i = 0; i < team.size(); ++i) world.walk(i, out[i].target, dt);
@@ -319,10 +330,26 @@ TEST_CASE("a restarted agent says hello, every teammate answers, and the team ag
       for (std::size_t i = 0; i < team.size(); ++i)
         if (static_cast<RobotId>(i + 1) != e.sender) team[i].on_event(e);
   }
-  CHECK(hello_seen);
-  CHECK(answered.size() == static_cast<std::size_t>(kTeam - 1));
-  REQUIRE(agreed_again_at > 0);
-  CHECK(agreed_again_at - restart_at <= 3.0);
+  if (agreed_again_at > 0) run.agreed_again_after = agreed_again_at - restart_at;
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("event mode: a restarted agent says hello and every teammate answers") {
+  const RestartRun run = run_restart(CoordinationMode::event);
+  CHECK(run.hello_seen);
+  CHECK(run.answered.size() == static_cast<std::size_t>(kTeam - 1));
+}
+
+TEST_CASE("tacit: a restarted agent's restart record - no answers - the team agrees again") {
+  const RestartRun run = run_restart(CoordinationMode::tacit);
+  CHECK(run.hello_seen);        // its first event voids its old records everywhere
+  CHECK(run.answered.empty());  // the relays bring it the team's records, no round of answers
+  REQUIRE(run.agreed_again_after > 0);
+  // Its restart record is used once committed (AgentParams::commit_delay on a lossless radio),
+  // after its discovery-free first send; a second more at most.
+  CHECK(run.agreed_again_after <= AgentParams{}.commit_delay + 1.0);
 }
 
 TEST_CASE("agents started together send one hello each and no answers") {

@@ -19,9 +19,21 @@ void check_one(const std::vector<std::uint8_t>& bytes, std::map<DecodeStatus, in
   ++seen[r.status];
   if (r.ok()) {
     REQUIRE(encode_event(r.event) == bytes);
+    REQUIRE(encoded_event_size(r.event) == bytes.size());
   } else {
     REQUIRE(r.event.obstacles.empty());
+    REQUIRE(r.event.relays.empty());
+    REQUIRE(r.event.acks.empty());
   }
+}
+
+// A valid header: version 2, sender 1..31, known reason bits; the rest noise.
+void plausible_header(std::vector<std::uint8_t>& b, std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> byte(0, 255);
+  if (b.size() < 8) b.resize(8);
+  b[0] = kCodecVersion;
+  b[1] = static_cast<std::uint8_t>(1 + byte(rng) % 31);
+  b[7] = static_cast<std::uint8_t>(b[7] & 0x3F);
 }
 
 }  // namespace
@@ -29,8 +41,9 @@ void check_one(const std::vector<std::uint8_t>& bytes, std::map<DecodeStatus, in
 TEST_CASE("100k random byte strings: decode or reject / accepted ones re-encode identically") {
   std::mt19937_64 rng(0x7AC17);
   std::uniform_int_distribution<std::size_t> length(0, 160);
+  std::uniform_int_distribution<std::size_t> valid_length(kEventMinBytes, kEventMaxBytes);
   std::uniform_int_distribution<int> byte(0, 255);
-  std::uniform_int_distribution<int> mode(0, 3);
+  std::uniform_int_distribution<int> mode(0, 5);
   std::map<DecodeStatus, int> seen;
   for (int i = 0; i < 100000; ++i) {
     std::vector<std::uint8_t> b;
@@ -40,27 +53,44 @@ TEST_CASE("100k random byte strings: decode or reject / accepted ones re-encode 
         for (auto& x : b) x = static_cast<std::uint8_t>(byte(rng));
         break;
       }
-      case 1: {  // noise with a plausible version byte
+      case 1: {  // noise with the version byte
         b.resize(length(rng));
         for (auto& x : b) x = static_cast<std::uint8_t>(byte(rng));
         if (!b.empty()) b[0] = kCodecVersion;
         break;
       }
-      case 2: {  // noise with a consistent header: version and length match the count
-        const std::size_t count = static_cast<std::size_t>(byte(rng)) % 17;
-        b.resize(encoded_event_size(count));
-        for (auto& x : b) x = static_cast<std::uint8_t>(byte(rng));
-        b[0] = kCodecVersion;
-        b[37] = static_cast<std::uint8_t>(count);
-        if (b.size() > kEventMaxBytes) b.resize(kEventMaxBytes);
+      case 2: {  // noise behind a valid header, mostly zero bits (small counts, zero padding)
+        b.resize(valid_length(rng));
+        for (auto& x : b) x = static_cast<std::uint8_t>(byte(rng) & byte(rng) & byte(rng));
+        plausible_header(b, rng);
+        b[8] = static_cast<std::uint8_t>((b[8] & 0xF8) | (byte(rng) % 5));
         break;
       }
-      default: {  // a valid payload with a few flipped bytes
-        b = encode_event(tacit::test::random_event(rng, 15, true));
-        std::uniform_int_distribution<std::size_t> at(0, b.size() - 1);
-        const int flips = byte(rng) % 4;
-        for (int k = 0; k < flips; ++k)
-          b[at(rng)] ^= static_cast<std::uint8_t>(1 + byte(rng) % 255);
+      case 3: {  // a valid payload with relays and acks, 1..4 flipped bits
+        b = encode_event(tacit::test::random_event(rng, 15, true, 7));
+        const int flips = 1 + byte(rng) % 4;
+        std::uniform_int_distribution<std::size_t> at(0, b.size() * 8 - 1);
+        for (int k = 0; k < flips; ++k) {
+          const std::size_t bit = at(rng);
+          b[bit / 8] = static_cast<std::uint8_t>(b[bit / 8] ^ (1u << (bit % 8)));
+        }
+        break;
+      }
+      case 4: {  // a valid payload cut short or extended
+        b = encode_event(tacit::test::random_event(rng, 15, true, 7));
+        if (byte(rng) % 2 == 0) {
+          b.resize(static_cast<std::size_t>(byte(rng)) % b.size());
+        } else {
+          const std::size_t extra = 1 + static_cast<std::size_t>(byte(rng)) % 8;
+          for (std::size_t k = 0; k < extra; ++k) b.push_back(static_cast<std::uint8_t>(byte(rng)));
+        }
+        break;
+      }
+      default: {  // a valid payload with a few replaced bytes in its stream
+        b = encode_event(tacit::test::random_event(rng, 15, true, 7));
+        std::uniform_int_distribution<std::size_t> at(kEventStreamOffset, b.size() - 1);
+        const int changes = byte(rng) % 3;
+        for (int k = 0; k < changes; ++k) b[at(rng)] = static_cast<std::uint8_t>(byte(rng));
         break;
       }
     }
@@ -68,9 +98,9 @@ TEST_CASE("100k random byte strings: decode or reject / accepted ones re-encode 
   }
   // The soup reaches every format-level verdict (so the property above is not vacuous).
   for (DecodeStatus s : {DecodeStatus::ok, DecodeStatus::truncated, DecodeStatus::bad_version,
-                         DecodeStatus::bad_length, DecodeStatus::bad_obstacle_count,
-                         DecodeStatus::trailing_bytes, DecodeStatus::out_of_range}) {
-    INFO(to_string(s));
+                         DecodeStatus::bad_length, DecodeStatus::trailing_bytes,
+                         DecodeStatus::out_of_range, DecodeStatus::bad_relay}) {
+    INFO(to_string(s) << " " << seen[s]);
     CHECK(seen[s] > 100);
   }
   CHECK(seen[DecodeStatus::unexpected_sender] == 0);
@@ -85,7 +115,10 @@ TEST_CASE("every 1- and 2-byte string and every single-byte change of a payload"
       check_one({static_cast<std::uint8_t>(a), static_cast<std::uint8_t>(c)}, seen);
     }
   }
-  const std::vector<std::uint8_t> good = encode_event(tacit::test::sample_event(3));
+  TeamEvent e = tacit::test::sample_event(3, 3);
+  e.stamp = 2.0;  // small, so that stamp deltas reach negative origin stamps
+  for (SharedRecord& r : e.relays) r.stamp = 1.5;
+  const std::vector<std::uint8_t> good = encode_event(e);
   for (std::size_t i = 0; i < good.size(); ++i) {
     for (int v = 0; v < 256; ++v) {
       std::vector<std::uint8_t> b = good;
@@ -93,5 +126,7 @@ TEST_CASE("every 1- and 2-byte string and every single-byte change of a payload"
       check_one(b, seen);
     }
   }
-  CHECK(seen[DecodeStatus::ok] > 0);
+  CHECK(seen[DecodeStatus::ok] > 1000);
+  CHECK(seen[DecodeStatus::bad_relay] > 100);
+  CHECK(seen[DecodeStatus::out_of_range] > 100);
 }

@@ -36,7 +36,10 @@ TEST_CASE("reason priorities and names") {
   CHECK(priority_of_mask(0) == Priority::normal);
   CHECK(describe_reasons(0) == "none");
   CHECK(describe_reasons(kReasonBallFound | kReasonRecovered) == "ball_found|recovered");
-  CHECK(describe_reasons(1u << 12) == "unknown");
+  CHECK(describe_reasons(kReasonStriker | kReasonRepair) == "striker|repair");
+  CHECK(priority_of(kReasonStriker) == Priority::priority);
+  CHECK(priority_of(kReasonRepair) == Priority::normal);
+  CHECK(describe_reasons(1u << 14) == "unknown");
   CHECK(to_string(Priority::priority) == "priority");
 }
 

@@ -35,52 +35,60 @@ class FailingChannel final : public Channel {
 
 }  // namespace
 
-TEST_CASE("each robot counts its own sends and the teammates' packets it hears") {
+TEST_CASE("without a ledger each robot's shaper counts its own sends only") {
   ShapedTeam team(3, budget_profile(10));
   for (int i = 0; i < 3; ++i) REQUIRE(team.robot(1).publish(payload_of(i)) == TransportStatus::ok);
   for (int i = 0; i < 2; ++i) REQUIRE(team.robot(2).publish(payload_of(i)) == TransportStatus::ok);
   team.pump_all();
-  CHECK(team.robot(1).budget_used() == 5);  // 3 own + 2 heard
-  CHECK(team.robot(2).budget_used() == 5);
-  CHECK(team.robot(3).budget_used() == 5);  // 0 own + 5 heard
-  CHECK(team.robot(3).budget_remaining() == 5);
-  CHECK(team.robot(3).shaper_counters().heard_for_budget == 5);
+  // Hearing a packet is not counting it: the packet path notes it once it has checked it.
+  CHECK(team.robot(1).budget_used() == 3);
+  CHECK(team.robot(2).budget_used() == 2);
+  CHECK(team.robot(3).budget_used() == 0);
+  CHECK(team.robot(3).budget_remaining() == 10);
   CHECK(team.robot(1).budget_limit() == 10);
 
-  // Robot 3 uses up the rest; the next send anywhere is refused and counted, not dropped silently.
-  for (int i = 0; i < 5; ++i) REQUIRE(team.robot(3).publish(payload_of(i)) == TransportStatus::ok);
-  team.pump_all();
-  CHECK(team.robot(3).publish(payload_of(9)) == TransportStatus::over_budget);
+  // Robot 1 uses up its view of the rest; its next send is refused and counted, not dropped.
+  for (int i = 0; i < 7; ++i) REQUIRE(team.robot(1).publish(payload_of(i)) == TransportStatus::ok);
   CHECK(team.robot(1).publish(payload_of(9)) == TransportStatus::over_budget);
   CHECK(team.robot(1).budget_remaining() == 0);
   const ShaperCounters c1 = team.robot(1).shaper_counters();
   CHECK(c1.refused_over_budget == 1);
-  CHECK(c1.sent == 3);
+  CHECK(c1.sent == 10);
   CHECK(team.robot(1).counters().publish_failed == 1);
-  CHECK(team.robot(1).counters().published == 3);
-  // The refused packets never reached anyone.
-  CHECK(team.take(2).size() == 8);  // 3 from robot 1 + 5 from robot 3
+  CHECK(team.robot(1).counters().published == 10);
+  team.pump_all();
+  CHECK(team.take(3).size() == 12);  // 10 from robot 1 + 2 from robot 2; the refused one: none
 }
 
-TEST_CASE("packets of another team are delivered but do not count toward our budget") {
+TEST_CASE("a robot's ledger counts its sends and the teammate packets noted as heard") {
   ManualClock clock;
   InprocBus bus;
   TransportConfig cfg;
   cfg.backend = "inproc";
   auto transport = make_transport(cfg, {&clock, &bus});
-  ChannelConfig ours, theirs;
-  ours.team = 1;
-  ours.sender = 1;
-  theirs.team = 2;
-  theirs.sender = 1;  // same robot number, other team
-  auto a = open_shaped_channel(*transport, ours, budget_profile(100), clock, 1);
-  auto b = open_shaped_channel(*transport, theirs, budget_profile(100), clock, 1);
-  for (int i = 0; i < 4; ++i) REQUIRE(b->publish(payload_of(i)) == TransportStatus::ok);
+  ChannelConfig one, two;
+  one.team = two.team = 1;
+  one.sender = 1;
+  two.sender = 2;
+  TeamBudgetLedger view;  // robot 1's view, as tacitd's ShapedLink keeps it
+  auto a = open_shaped_channel(*transport, one, budget_profile(5), clock, 1, &view);
+  auto b = open_shaped_channel(*transport, two, budget_profile(5), clock, 1);
+  for (int i = 0; i < 3; ++i) REQUIRE(b->publish(payload_of(i)) == TransportStatus::ok);
   std::vector<ReceivedPacket> got;
-  CHECK(a->take(got) == 4);
-  CHECK(a->budget_used() == 0);
-  CHECK(a->shaper_counters().heard_for_budget == 0);
-  CHECK(b->budget_used() == 4);
+  CHECK(a->take(got) == 3);
+  CHECK(a->budget_used() == 0);  // delivered, not yet checked by the packet path
+  for (std::size_t i = 0; i < got.size(); ++i) view.note_heard();
+  CHECK(a->budget_used() == 3);
+  CHECK(view.heard() == 3);
+  REQUIRE(a->publish(payload_of(7)) == TransportStatus::ok);
+  REQUIRE(a->publish(payload_of(8)) == TransportStatus::ok);
+  CHECK(a->publish(payload_of(9)) == TransportStatus::over_budget);
+  CHECK(a->budget_used() == 5);
+  // A refund takes back a send, never a heard packet.
+  CHECK(view.refund());
+  CHECK(view.refund());
+  CHECK_FALSE(view.refund());
+  CHECK(view.used() == 3);
 }
 
 TEST_CASE("lost packets still count because the radio sent them but nobody heard them") {

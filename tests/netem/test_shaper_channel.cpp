@@ -329,7 +329,9 @@ TEST_CASE("without identity the inner channel stamps publish(payload)") {
   CHECK(got[0].packet.team == 3);
   CHECK(got[0].packet.sender == 4);
   CHECK(got[1].packet.sequence == 1);
-  CHECK(dynamic_cast<ShapedChannel&>(*rx).budget_used() == 2);  // unknown team: all heard count
+  CHECK(dynamic_cast<ShapedChannel&>(*tx).budget_used() ==
+        2);  // the sends; hearing is not counting
+  CHECK(dynamic_cast<ShapedChannel&>(*rx).budget_used() == 0);
 }
 
 TEST_CASE("counters_as_list names every counter in a stable order") {
@@ -337,7 +339,7 @@ TEST_CASE("counters_as_list names every counter in a stable order") {
   c.sent = 1;
   c.delivered = 2;
   const auto list = counters_as_list(c);
-  REQUIRE(list.size() == 21);
+  REQUIRE(list.size() == 20);
   CHECK(list.front().first == "sent");
   CHECK(list.front().second == 1);
   CHECK(list.back().first == "delivered");
@@ -346,8 +348,7 @@ TEST_CASE("counters_as_list names every counter in a stable order") {
   for (const auto& [name, value] : list) names.push_back(name);
   for (const char* expected :
        {"refused_over_budget", "refused_too_large", "truncated", "lost_on_send", "lost_on_receive",
-        "partitioned", "delayed", "reordered", "duplicated", "corrupted", "queue_overflow",
-        "heard_for_budget"})
+        "partitioned", "delayed", "reordered", "duplicated", "corrupted", "queue_overflow"})
     CHECK(std::find(names.begin(), names.end(), expected) != names.end());
 }
 

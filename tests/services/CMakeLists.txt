@@ -12,6 +12,10 @@ if(TARGET tacitd AND TARGET tacit-sim-live AND TACIT_WITH_CYCLONEDDS AND TACIT_W
   target_compile_definitions(test_team_up PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
   add_dependencies(test_team_up tacit tacitd tacit-sim-live)
 endif()
+# In-process: one robot's packet path (services/packet_path) on an inproc bus.
+tacit_add_test(test_packet_path SOURCES test_packet_path.cpp LIBS tacit_packet_path)
+# In-process: the repair of a lost event by relays, end to end (TeamAgents, packet paths, shaper).
+tacit_add_test(test_repair SOURCES test_repair.cpp LIBS tacit_packet_path tacit_netem)
 # In-process: the JSON form of a TeamEvent.
 tacit_add_test(test_cli_event_json SOURCES test_cli_event_json.cpp
                LIBS tacit_cli_solve tacit_core_codec)

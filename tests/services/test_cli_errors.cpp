@@ -39,6 +39,7 @@ TEST_CASE("NaN and overflowing numbers are refused") {
   bad("assign", R"({"utility": [[1, NaN]]})", "invalid JSON");
   bad("dbscan", R"({"points": [[0, 0]], "eps": 1e999, "min_pts": 1})", "invalid JSON");
   bad("codec", R"({"op": "encode", "event": {"stamp": -1e400}})", "invalid JSON");
+  bad("codec", R"({"op": "encode", "event": {"sender": 1, "loss": NaN}})", "invalid JSON");
 }
 
 TEST_CASE("unknown command and bad arguments") {
@@ -93,6 +94,11 @@ TEST_CASE("wrong types") {
       "input.event.fallen: expected true or false");
   bad("codec", R"({"op": "encode", "event": {"reasons": 3}})",
       "input.event.reasons: expected an array");
+  bad("codec", R"({"op": "encode", "event": {"loss": "6 %"}})",
+      "input.event.loss: expected a number, got string");
+  bad("codec",
+      R"({"op": "encode", "event": {"sender": 1, "relays": [{"origin": 2, "loss": [0]}]}})",
+      "input.event.relays[0].loss: expected a number, got array");
   bad("codec", R"({"op": "decode", "hex": 1234})", "input.hex: expected a string");
 }
 
@@ -115,26 +121,44 @@ TEST_CASE("values out of range") {
       "unknown reason 'boredom'");
   bad("codec", R"({"op": "encode", "event": {"game_state": "halftime"}})", "unknown game state");
   bad("codec", R"({"op": "encode", "max_bytes": 200, "event": {}})",
-      "input.max_bytes: 200 is not in [38, 128]");
+      "input.max_bytes: 200 is not in [22, 128]");
+  bad("codec", R"({"op": "encode", "event": {"sender": 0}})", "sender 0 not in [1, 31]");
+  bad("codec", R"({"op": "encode", "event": {"sender": 1, "counter": 15}})",
+      "counter 15 not in [0, 14]");
+  bad("codec", R"({"op": "encode", "event": {"sender": 1, "counter": 256}})",
+      "input.event.counter: 256 is not in [0, 255]");
+  bad("codec", R"({"op": "encode", "event": {"sender": 1, "acks": [1, 16]}})",
+      "acks[1] 16 not in [0, 15]");
+  bad("codec", R"({"op": "encode", "event": {"sender": 1, "relays": [{"origin": 1}]}})",
+      "relays[0].origin 1 is the sender");
+  bad("codec", R"({"op": "encode", "event": {"sender": 1, "relays": [{"origin": 2, "x": 1}]}})",
+      "input.event.relays[0]: unknown key 'x'");
+  bad("codec", R"({"op": "encode", "max_bytes": 28, "event": {"sender": 1, "ball_valid": true}})",
+      "need 29 bytes, more than max_bytes 28");
 }
 
 TEST_CASE("codec decode: bad hex and every reject reason reach the user") {
-  const std::string good =
-      "010339300000000003ff00000000000000000000000000000000000000000000000000000000";
+  // The smallest payload (sender 3), and one with a relay (sender 3, relay origin 1 in stream
+  // bits 213..217, from bit 5 of byte 34 = hex digits 68..69; 0x27 -> 0x67 makes it 3).
+  const std::string good = "02033930000000000300000000000080070000000000";
+  const std::string relay =
+      "0203393000000300a33e707e2064200301f58a25605768cc82fe82214fc1f91900f427c817009ccb00808f03"
+      "00187b850c0000fc";
   bad("codec", R"({"op": "decode", "hex": "abc"})", "odd number of hex digits");
   bad("codec", R"({"op": "decode", "hex": "zz"})", "not a hex digit at position 0");
   bad("codec", R"({"op": "decode", "hex": ""})", "payload rejected: truncated");
-  bad("codec", R"({"op": "decode", "hex": ")" + good.substr(0, 74) + "\"}",
+  bad("codec", R"({"op": "decode", "hex": ")" + good.substr(0, 40) + "\"}",
       "payload rejected: truncated");
-  bad("codec", R"({"op": "decode", "hex": "02)" + good.substr(2) + "\"}",
+  bad("codec", R"({"op": "decode", "hex": "01)" + good.substr(2) + "\"}",
       "payload rejected: bad_version");
   bad("codec", R"({"op": "decode", "hex": ")" + good + "00\"}", "payload rejected: trailing_bytes");
-  bad("codec", R"({"op": "decode", "hex": ")" + good.substr(0, 74) + "10\"}",
-      "payload rejected: bad_obstacle_count");
-  bad("codec", R"({"op": "decode", "hex": "01)" + std::string(256, '0') + "\"}",
+  bad("codec", R"({"op": "decode", "hex": "02)" + std::string(256, '0') + "\"}",
       "payload rejected: bad_length");
-  bad("codec", R"({"op": "decode", "hex": ")" + good.substr(0, 16) + "09" + good.substr(18) + "\"}",
+  bad("codec", R"({"op": "decode", "hex": ")" + good.substr(0, 2) + "00" + good.substr(4) + "\"}",
       "payload rejected: out_of_range");
+  bad("codec",
+      R"({"op": "decode", "hex": ")" + relay.substr(0, 68) + "67" + relay.substr(70) + "\"}",
+      "payload rejected: bad_relay");
   bad("codec", R"({"op": "decode", "expected_sender": 4, "hex": ")" + good + "\"}",
       "payload rejected: unexpected_sender");
 }

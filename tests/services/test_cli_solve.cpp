@@ -125,23 +125,41 @@ TEST_CASE("elvd: point sites equal the point Voronoi - an area of interest moves
 TEST_CASE("codec: encode gives the documented bytes as hex / decode gives the event back") {
   const std::string event = R"({"sender": 3, "stamp": 123.45, "reasons": ["periodic", "ball_found"],
     "game_state": "playing", "pose": {"position": [1.25, -0.5], "heading": 1.5707963267948966},
-    "pose_confidence": 0.6, "velocity": [0.25, -0.125], "walk_target": [2, 1], "role": 2,
-    "fallen": false, "penalized": false, "ball_valid": true, "ball_position": [3.5, 0.75],
+    "pose_confidence": 0.6, "velocity": [0.25, -0.15], "walk_target": [2, 1], "role": 2,
+    "fallen": false, "penalized": false, "loss": 0.25, "ball_valid": true,
+    "ball_position": [3.5, 0.75],
     "ball_velocity": [-1, 0.5], "ball_confidence": 0.2, "ball_age": 0.5,
-    "obstacles": [{"position": [-1, 0.25], "heading": 1.5707963267948966, "confidence": 1}]})";
+    "obstacles": [{"position": [-1, 0.25], "heading": 1.5707963267948966, "confidence": 1}],
+    "counter": 4, "acks": [2, 15, 4],
+    "relays": [{"origin": 1, "counter": 2, "stamp": 122.5,
+                "pose": {"position": [-4, 0.5], "heading": 0}, "walk_target": [-4.5, 0],
+                "role": 0, "fallen": false, "penalized": true, "restart": true, "loss": 0.5,
+                "ball_valid": true, "ball_position": [3.5, 0.5], "ball_velocity": [0, 0],
+                "ball_confidence": 1}]})";
+  // 352 stream bits, 52 bytes. The sender's loss 0.25 is q = 4 (3.75 rounded) in stream bits
+  // 70..73; the relay's restart flag is stream bit 300 (origin at 213, then 25 bits of relay
+  // head and 62 of its record), its loss 0.5 is q = 8 (7.5, half away from zero) in 301..304.
   const std::string hex =
-      "0103393000000300030204e2040cfe004099fa0083ffd007e803ac0dee0218fcf40133320001"
-      "18fcfa0040ff";
+      "0203393000000300a33e707e2064200301f58a25605768cc82fe82214fc1f91900f427c817009ccb00808f03"
+      "00187b850c0000fc";
   CHECK(ok("codec", R"({"op": "encode", "event": )" + event + "}") ==
         "{\"hex\":\"" + hex + "\"}\n");
+  // Confidences come back at 1/63: 0.6 as 38/63, 0.2 as 13/63; losses at 1/15: 4/15, 8/15.
   CHECK(ok("codec", R"({"op": "decode", "hex": ")" + hex + "\"}") ==
         "{\"event\":{\"sender\":3,\"stamp\":123.45,\"reasons\":[\"periodic\",\"ball_found\"],"
         "\"game_state\":\"playing\",\"pose\":{\"position\":[1.25,-0.5],"
-        "\"heading\":1.5707963267948966},\"pose_confidence\":0.6,\"velocity\":[0.25,-0.125],"
-        "\"walk_target\":[2.0,1.0],\"role\":2,\"fallen\":false,\"penalized\":false,"
-        "\"ball_valid\":true,\"ball_position\":[3.5,0.75],\"ball_velocity\":[-1.0,0.5],"
-        "\"ball_confidence\":0.2,\"ball_age\":0.5,\"obstacles\":[{\"position\":[-1.0,0.25],"
-        "\"heading\":1.5707963267948966,\"confidence\":1.0}]}}\n");
+        "\"heading\":1.5707963267948966},\"pose_confidence\":0.6031746031746031,"
+        "\"velocity\":[0.25,-0.15],\"walk_target\":[2.0,1.0],\"role\":2,\"fallen\":false,"
+        "\"penalized\":false,\"restart\":false,\"loss\":0.26666666666666666,\"ball_valid\":true,"
+        "\"ball_position\":[3.5,0.75],\"ball_velocity\":[-1.0,0.5],"
+        "\"ball_confidence\":0.20634920634920634,\"ball_age\":0.5,"
+        "\"obstacles\":[{\"position\":[-1.0,0.25],\"heading\":1.5707963267948966,"
+        "\"confidence\":1.0}],\"counter\":4,\"acks\":[2,15,4],\"relays\":[{\"origin\":1,"
+        "\"counter\":2,\"stamp\":122.5,\"pose\":{\"position\":[-4.0,0.5],\"heading\":0.0},"
+        "\"walk_target\":[-4.5,0.0],\"role\":0,\"fallen\":false,\"penalized\":true,"
+        "\"restart\":true,\"loss\":0.5333333333333333,\"ball_valid\":true,"
+        "\"ball_position\":[3.5,0.5],"
+        "\"ball_velocity\":[0.0,0.0],\"ball_confidence\":1.0}]}}\n");
   // Upper-case hex digits are accepted; the expected-sender hook passes for the right sender.
   std::string upper = hex;
   for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -150,29 +168,50 @@ TEST_CASE("codec: encode gives the documented bytes as hex / decode gives the ev
 }
 
 TEST_CASE("codec: omitted event fields take TeamEvent defaults - values are quantised") {
+  // The smallest payload: 22 bytes (role 15 = none in stream bits 63..66, 109 stream bits).
   CHECK(ok("codec", R"({"op": "encode", "event": {"sender": 3, "stamp": 123.45}})") ==
-        "{\"hex\":\"010339300000000003ff00000000000000000000000000000000000000000000000000000000"
-        "\"}\n");
-  const json hex = json::parse(
-      ok("codec", R"({"op": "encode", "event": {"pose": {"position": [1.2344, 100]}}})"));
+        "{\"hex\":\"02033930000000000300000000000080070000000000\"}\n");
+  // restart: stream bit 69 (record offset 62, after penalized and before ball_valid).
+  CHECK(ok("codec",
+           R"({"op": "encode", "event": {"sender": 3, "stamp": 123.45, "restart": true}})") ==
+        "{\"hex\":\"02033930000000000300000000000080270000000000\"}\n");
+  // loss: stream bits 70..73 (record offset 63, after restart and before ball_valid); 0.5 is
+  // q = 8 (7.5, half away from zero), bit 73.
+  CHECK(ok("codec", R"({"op": "encode", "event": {"sender": 3, "stamp": 123.45, "loss": 0.5}})") ==
+        "{\"hex\":\"02033930000000000300000000000080070200000000\"}\n");
+  const json hex = json::parse(ok(
+      "codec", R"({"op": "encode", "event": {"sender": 1, "pose": {"position": [1.2344, 100]}}})"));
   const json back =
       json::parse(ok("codec", R"({"op": "decode", "hex": )" + hex["hex"].dump() + "}"));
-  CHECK(back["event"]["pose"]["position"] == json::parse("[1.234, 32.767]"));
+  CHECK(back["event"]["pose"]["position"] == json::parse("[1.23, 20.47]"));
+  CHECK(back["event"]["loss"] == 0.0);
+  // loss saturates to [0, 1] like the confidences.
+  const json high = json::parse(
+      ok("codec", R"({"op": "encode", "event": {"sender": 1, "loss": 7, "relays": [{"origin": 2,
+                  "loss": -3}]}})"));
+  const json high_back =
+      json::parse(ok("codec", R"({"op": "decode", "hex": )" + high["hex"].dump() + "}"));
+  CHECK(high_back["event"]["loss"] == 1.0);
+  CHECK(high_back["event"]["relays"][0]["loss"] == 0.0);
 }
 
 TEST_CASE("codec: max_bytes keeps the most confident obstacles that fit") {
+  // Sender 1, no ball, no acks: 109 stream bits. max_bytes 33 holds 200: two obstacles of 38
+  // bits (185 bits, a 32-byte payload), the two most confident.
   const std::string obstacles =
       R"([{"position":[1,0],"confidence":0.2},{"position":[2,0],"confidence":0.9},
-          {"position":[3,0],"confidence":0.5}])";
-  const json enc = json::parse(ok(
-      "codec", R"({"op": "encode", "max_bytes": 50, "event": {"obstacles": )" + obstacles + "}}"));
-  CHECK(enc["hex"].get<std::string>().size() == 2 * 50);
+          {"position":[3,0],"confidence":0.5},{"position":[4,0],"confidence":0.1},
+          {"position":[5,0],"confidence":0.7}])";
+  const json enc = json::parse(
+      ok("codec", R"({"op": "encode", "max_bytes": 33, "event": {"sender": 1, "obstacles": )" +
+                      obstacles + "}}"));
+  CHECK(enc["hex"].get<std::string>().size() == 2 * 32);
   const json dec =
       json::parse(ok("codec", R"({"op": "decode", "hex": )" + enc["hex"].dump() + "}"));
   const json& obs = dec["event"]["obstacles"];
   REQUIRE(obs.size() == 2);
   CHECK(obs[0]["position"] == json::parse("[2.0, 0.0]"));
-  CHECK(obs[1]["position"] == json::parse("[3.0, 0.0]"));
+  CHECK(obs[1]["position"] == json::parse("[5.0, 0.0]"));
 }
 
 TEST_CASE("solve reads its input from the file given with --in") {

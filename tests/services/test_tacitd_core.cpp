@@ -39,7 +39,8 @@ struct Robot {
       : config(c),
         link(c, tacit::TransportContext{&clock, &bus}),
         source(c.initial_pose),
-        core(tacit::to_agent_config(c), c.effective_seed(), link.channel(), link, source, sink) {}
+        core(tacit::to_agent_config(c), c.effective_seed(), link.channel(), link, source, sink,
+             link.max_payload(), &link.ledger()) {}
 };
 
 /// Steps the cores in order at 30 Hz, `ticks` ticks from t = 0, advancing the manual clock after
@@ -65,14 +66,14 @@ TEST_CASE("two daemon cores hear each other's events and report roles") {
   // perfect mode sends every tick; the inproc bus delivers synchronously and the built-in SPL
   // profile neither loses nor delays. A core takes its inbox before it sends: r2 (stepping second)
   // hears r1's event of the same round, r1 hears r2's of the round before, so r1 misses the last.
-  CHECK(r1.core.counters().ticks == 30);
+  CHECK(r1.core.ticks() == 30);
   CHECK(r1.core.counters().events_published == 30);
   CHECK(r2.core.counters().events_published == 30);
   CHECK(r1.core.counters().events_decoded == 29);
   CHECK(r2.core.counters().events_decoded == 30);
   CHECK(r1.core.counters().heard_from == std::set<int>{2});
   CHECK(r2.core.counters().heard_from == std::set<int>{1});
-  CHECK(r1.core.counters().decode_rejects.empty());
+  CHECK(r1.core.counters().rejects.empty());
   CHECK(r1.core.agent().counters().events_applied > 0);
   REQUIRE(r1.sink.roles.size() == 30);
   CHECK(r1.sink.roles.back().robot == 1);
@@ -112,7 +113,7 @@ TEST_CASE("garbage and foreign-team and forged packets are counted and not appli
 
   const std::vector<std::uint8_t> garbage = {0x7f, 1, 2, 3};
   REQUIRE(raw->publish(garbage) == tacit::TransportStatus::ok);
-  const std::vector<std::uint8_t> short_one = {1};
+  const std::vector<std::uint8_t> short_one = {2};  // version 2, nothing else
   REQUIRE(raw->publish(short_one) == tacit::TransportStatus::ok);
   tacit::TeamEvent forged;
   forged.sender = 3;  // the packet says robot 2
@@ -125,10 +126,10 @@ TEST_CASE("garbage and foreign-team and forged packets are counted and not appli
   REQUIRE_NOTHROW(r1.core.step(0.0));
   const auto& c = r1.core.counters();
   CHECK(c.packets_taken == 5);
-  CHECK(c.packets_other_team == 1);
-  CHECK(c.decode_rejects.at("bad_version") == 1);
-  CHECK(c.decode_rejects.at("truncated") == 1);
-  CHECK(c.decode_rejects.at("unexpected_sender") == 1);
+  CHECK(c.rejects.at("other_team") == 1);
+  CHECK(c.rejects.at("bad_version") == 1);
+  CHECK(c.rejects.at("truncated") == 1);
+  CHECK(c.rejects.at("sender_mismatch") == 1);  // the payload's sender byte is not the packet's
   CHECK(c.events_decoded == 1);
   CHECK(c.heard_from == std::set<int>{2});
 }
@@ -156,7 +157,7 @@ TEST_CASE("the body state holds between perception frames and the status reports
   SparseSource source;
   CollectSink sink;
   tacit::DaemonCore core(tacit::to_agent_config(c), c.effective_seed(), link.channel(), link,
-                         source, sink);
+                         source, sink, link.max_payload(), &link.ledger());
   Robot mate(robot_config(2), bus, clock);  // so that discovery does not hold robot 1's events
   auto step = [&](double t) {
     core.step(t);
@@ -205,7 +206,7 @@ namespace {
 /// A channel whose reader has not matched one teammate's writer yet: everything that teammate
 /// sends before `until_ns` is lost here, while matched_peers() already counts every peer — the
 /// asymmetric discovery seen between Fast DDS and Cyclone DDS (daemon_core.hpp,
-/// kUnheardTeammateSeconds).
+/// kUnheardTeammateSeconds in packet_path.hpp).
 class LateMatchChannel final : public tacit::Channel {
  public:
   LateMatchChannel(tacit::Channel& inner, const tacit::Clock& clock, std::uint16_t deaf_to,
@@ -245,10 +246,12 @@ class LateMatchChannel final : public tacit::Channel {
   tacit::TimeNs until_ns_;
 };
 
-tacit::DaemonConfig tacit_mode_config(int robot, int team_size) {
+/// Mode event: a robot standing still sends its hello and then nothing (tacit's repair would
+/// make it send again, and its teammates relay what one of them missed).
+tacit::DaemonConfig event_mode_config(int robot, int team_size) {
   return tacit::parse_daemon_config("team: 5\nrobot: " + std::to_string(robot) +
                                         "\nteam_size: " + std::to_string(team_size) +
-                                        "\ntransport: cyclonedds\nmode: tacit\n"
+                                        "\ntransport: cyclonedds\nmode: event\n"
                                         "initial_pose: {x: " +
                                         std::to_string(-1.0 * robot) + ", y: 0.5}\n",
                                     "robot.yaml");
@@ -259,22 +262,23 @@ tacit::DaemonConfig tacit_mode_config(int robot, int team_size) {
 TEST_CASE("a matched teammate never heard from: the daemon asks the team once and hears it") {
   tacit::ManualClock clock;
   tacit::InprocBus bus;
-  // Robot 1's reader misses everything robot 3 sends in the first second.
-  const tacit::DaemonConfig c1 = tacit_mode_config(1, 3);
+  // Robot 1's reader misses everything robot 3 sends in the first 1.5 s (its hello and its role
+  // change).
+  const tacit::DaemonConfig c1 = event_mode_config(1, 3);
   tacit::ShapedLink link1(c1, tacit::TransportContext{&clock, &bus});
-  LateMatchChannel late(link1.channel(), clock, 3, 1'000'000'000);
+  LateMatchChannel late(link1.channel(), clock, 3, 1'500'000'000);
   tacit::StaticPoseSource source1(c1.initial_pose);
   CollectSink sink1;
-  tacit::DaemonCore r1(tacit::to_agent_config(c1), c1.effective_seed(), late, link1, source1,
-                       sink1);
-  Robot r2(tacit_mode_config(2, 3), bus, clock);
-  Robot r3(tacit_mode_config(3, 3), bus, clock);
+  tacit::DaemonCore r1(tacit::to_agent_config(c1), c1.effective_seed(), late, link1, source1, sink1,
+                       link1.max_payload(), &link1.ledger());
+  Robot r2(event_mode_config(2, 3), bus, clock);
+  Robot r3(event_mode_config(3, 3), bus, clock);
   double heard_3_at = -1.0;
   step_team(clock, {&r1, &r2.core, &r3.core}, 6 * 30, [&](double t) {
     if (heard_3_at < 0 && r1.counters().heard_from.count(3) != 0) heard_3_at = t;
   });
   INFO("robot 3's packets lost at robot 1: " << late.lost);
-  REQUIRE(late.lost > 0);  // robot 3 did send in the first second
+  REQUIRE(late.lost > 0);  // robot 3 did send in the first 1.5 s
   CHECK(r1.counters().unheard_hellos == 1);
   CHECK(r1.counters().silence_hellos == 0);
   // Everyone is matched from the first tick: robot 1 asks at 2 s (robot 1: no stagger) and robot
@@ -290,8 +294,8 @@ TEST_CASE("a matched teammate never heard from: the daemon asks the team once an
 TEST_CASE("a teammate that is not matched is not asked for: no hello for a missing robot") {
   tacit::ManualClock clock;
   tacit::InprocBus bus;
-  Robot r1(tacit_mode_config(1, 3), bus, clock);
-  Robot r2(tacit_mode_config(2, 3), bus, clock);  // robot 3 never starts
+  Robot r1(event_mode_config(1, 3), bus, clock);
+  Robot r2(event_mode_config(2, 3), bus, clock);  // robot 3 never starts
   step_team(clock, {&r1.core, &r2.core}, 6 * 30);
   CHECK(r1.core.counters().heard_from == std::set<int>{2});
   CHECK(r1.core.counters().unheard_hellos == 0);

@@ -109,7 +109,7 @@ TEST_CASE("installed package: find_package(tacit) and tacit::core build a consum
   REQUIRE(built == 0);
   REQUIRE(run(q(build / "consumer"), dir.path / "run.log") == 0);
   CHECK(slurp(dir.path / "run.log")
-            .rfind("consumer: 38 bytes, decoded yes, mode event-elvd, role ", 0) == 0);
+            .rfind("consumer: 22 bytes, decoded yes, mode event-elvd, role ", 0) == 0);
 }
 
 TEST_CASE("installed runtime has programs and the unit with rewritten paths and configs and data") {

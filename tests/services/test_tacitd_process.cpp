@@ -172,7 +172,7 @@ void require_all_heard(const std::vector<nlohmann::json>& stats) {
     CHECK(stats[i]["heard_from"].get<std::vector<int>>() == expected);
     CHECK(stats[i]["events_published"].get<int>() > 10);
     CHECK(stats[i]["events_decoded"].get<int>() > 5);
-    CHECK(stats[i]["decode_rejects"].empty());
+    CHECK(stats[i]["packet_rejects"].empty());
     CHECK(stats[i]["agent"]["events_applied"].get<int>() > 0);
     // Its own memory (docs/reliability.md "Memory under sustained input").
     CHECK(stats[i]["memory"]["rss_kb"].get<std::int64_t>() > 1000);
@@ -266,14 +266,15 @@ TEST_CASE("SIGHUP reloads the shaper profile and the log level and a bad file ke
   Daemon d({"--config", cfg, "--stats-file", dir.file("stats.json")}, dir.file("d"));
   REQUIRE(d.wait_for_log("started", 10s));
 
-  dir.write("profile.yaml", "budget:\n  enabled: true\n  packets: 5\n");
+  // A size limit below the smallest event: every send from now on is refused as too large. (The
+  // profile's budget.packets would not do: a daemon's budget is its config's team_budget.)
+  dir.write("profile.yaml", "budget:\n  enabled: false\nsize:\n  limit_bytes: 20\n");
   dir.write("robot.yaml", cfg_text + "log_level: warn\n");
   d.signal(SIGHUP);
   REQUIRE(d.wait_for_log("SIGHUP: reloaded shaper profile " + profile + " and log level warn", 5s));
 
   // Perfect mode sends at every tick (20 Hz) once the discovery hold is over (no teammate ever
-  // shows up here: 3 s after the first tick, docs/tacitd.md): then a second to run into the
-  // new budget.
+  // shows up here: 3 s after the first tick, docs/tacitd.md): then a second of refused sends.
   std::this_thread::sleep_for(4s);
   dir.write("profile.yaml", "budget:\n  packets: many\n");
   d.signal(SIGHUP);
@@ -288,9 +289,8 @@ TEST_CASE("SIGHUP reloads the shaper profile and the log level and a bad file ke
   const auto stats = nlohmann::json::parse(slurp(dir.file("stats.json")));
   CHECK(stats["reloads"] == 1);
   CHECK(stats["reload_errors"] == 1);
-  // The 5-packet budget of the reloaded profile was applied: sends beyond it were refused.
-  CHECK(stats["budget_remaining"] == 0);
-  CHECK(stats["publish_refused"].value("over_budget", 0) > 0);
+  // The reloaded profile's size limit was applied: sends were refused.
+  CHECK(stats["publish_refused"].value("payload_too_large", 0) > 0);
 }
 
 TEST_CASE("three Cyclone DDS daemons of one team hear each other and exit 0 on SIGTERM") {

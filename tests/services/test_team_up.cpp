@@ -125,6 +125,8 @@ TEST_CASE("SIGSTOP and SIGCONT of one daemon: it agrees again within 3 s of SIGC
 // a budget spent into a dead radio (at the SPL rate, 26 packets for 26 s, the robots can spend
 // their shares during the blackout and then have nothing left to resynchronise with).
 TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees afterwards") {
+  // 10 s of blackout (5–15 s), then a clean radio: the last 10 s of the 30-s run start 5 s after
+  // it, time for the relays to repair what each daemon missed and for the commit time to pass.
   tacit::test::ScratchDir dir;
   const std::string profile = (dir.path() / "blackout.yaml").string();
   std::ofstream(profile) << "budget:\n  enabled: true\n  packets: 1200\nloss:\n  model: none\n"
@@ -132,17 +134,18 @@ TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees aft
                             "bernoulli, side: receiver, probability: 1.0}\n  - start_s: 15\n"
                             "    name: clear\n    loss: {model: none}\n";
   const auto j =
-      team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "26", "--domain", "66",
+      team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "30", "--domain", "66",
                "--budget", "200", "--shaper", profile, "--keep", (dir.path() / "run").string()});
   require_clean_team(j);
-  // Every daemon noticed the silence and asked the team for its state once.
+  // Mode tacit asks for no round of answers after the silence: the relays of the next events
+  // repair what each daemon missed during it.
   int hellos = 0;
   for (int r = 1; r <= 3; ++r) {
     const auto stats = nlohmann::json::parse(
         tacit::test::slurp(dir.path() / "run" / ("stats-" + std::to_string(r) + ".json")));
     hellos += stats["silence_hellos"].get<int>();
   }
-  CHECK(hellos >= 1);
+  CHECK(hellos == 0);
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
 }
 

@@ -28,7 +28,7 @@ MatchConfig short_match(double minutes, std::uint64_t seed = 7) {
   MatchConfig c;
   c.sim.game.half_minutes = minutes / 2.0;
   c.seed = seed;
-  c.mode = "fixed-test";
+  c.mode = CoordinationMode::event;  // the test agents ignore it
   return c;
 }
 
@@ -188,17 +188,16 @@ TEST_CASE("matches in parallel give the same results as one after another") {
 }
 
 TEST_CASE("the real TeamAgent plays a short match in every mode") {
-  for (const char* mode : {"fixed", "event", "event-vd", "event-elvd", "perfect", "tacit"}) {
-    INFO(mode);
+  for (const CoordinationMode mode : all_coordination_modes()) {
+    INFO(to_string(mode));
     MatchConfig c = short_match(0.5, 3);
     c.mode = mode;
-    c.unlimited_budget = mode_has_unlimited_budget(mode);
     c.keep_role_trace = true;
     const MatchResult r = run_match(c, team_agent_factory());
     REQUIRE(r.playing_seconds == Approx(30.0).margin(1e-6));
     REQUIRE(r.decode_failures == 0);
     REQUIRE(r.encode_failures == 0);
-    if (!c.unlimited_budget) REQUIRE(r.packets_sent <= 1200);
+    if (traits_of(mode).budgeted()) REQUIRE(r.packets_sent <= 1200);
     // Every own robot held a role at the end of play.
     const RoleTrace& t = *r.trace;
     std::size_t last_playing = 0;
@@ -212,11 +211,10 @@ TEST_CASE("the real TeamAgent plays a short match in every mode") {
     REQUIRE(with_role >= 1);
   }
   MatchConfig c = short_match(0.2);
-  c.mode = "no-such-mode";
-  REQUIRE_THROWS_WITH(run_match(c, team_agent_factory()), Catch::Contains("no-such-mode"));
-  REQUIRE_THROWS_AS(mode_has_unlimited_budget("no-such-mode"), std::invalid_argument);
-  REQUIRE(mode_has_unlimited_budget("perfect"));
-  REQUIRE_FALSE(mode_has_unlimited_budget("event"));
+  c.mode = static_cast<CoordinationMode>(42);
+  REQUIRE_THROWS_WITH(run_match(c, team_agent_factory()), Catch::Contains("unknown mode"));
+  REQUIRE_FALSE(traits_of(CoordinationMode::perfect).budgeted());
+  REQUIRE(traits_of(CoordinationMode::event).budgeted());
 }
 
 namespace {
@@ -224,23 +222,21 @@ namespace {
 /// Counts full ticks and perceive-only ticks (and when they happen).
 class CountingAgent final : public MatchAgent {
  public:
-  explicit CountingAgent(const AgentSetup& setup) { belief_.pose = setup.initial_pose; }
-  void on_event(const TeamEvent&, double) override {}
-  const AgentDecision& tick(double, const PerceptionFrame&, GameState, int) override {
+  explicit CountingAgent(const AgentConfig& config) { belief_.pose = config.initial_pose; }
+  const AgentOutput& tick(double, const PerceptionFrame&, GameState, int) override {
     pattern.push_back('T');
     return decision_;
   }
-  const AgentDecision& perceive(double, const PerceptionFrame&, GameState, int) override {
+  const AgentOutput& perceive(double, const PerceptionFrame&, GameState, int) override {
     pattern.push_back('p');
     return decision_;
   }
-  void on_event_sent(const TeamEvent&, bool, double) override {}
   AgentBelief belief() const override { return belief_; }
   std::string pattern;
 
  private:
   AgentBelief belief_;
-  AgentDecision decision_;
+  AgentOutput decision_;
 };
 
 }  // namespace
@@ -251,7 +247,7 @@ TEST_CASE("cognition runs every cognition_every-th tick for every robot - percei
   REQUIRE(c.sim.cognition_hz == 10.0);
   REQUIRE(c.sim.cognition_every() == 3);
   std::vector<CountingAgent*> made;
-  const AgentFactory f = [&](const AgentSetup& s, std::uint64_t) {
+  const AgentFactory f = [&](const AgentConfig& s, std::uint64_t, Channel&) {
     auto a = std::make_unique<CountingAgent>(s);
     made.push_back(a.get());
     return std::unique_ptr<MatchAgent>(std::move(a));
@@ -311,8 +307,8 @@ TEST_CASE("the tick pool runs every index exactly once per run and rethrows a st
 }
 
 TEST_CASE("the agents of a match in 2 or 3 threads give bit-identical results") {
-  for (const char* mode : {"event-elvd", "tacit"}) {
-    INFO(mode);
+  for (const CoordinationMode mode : {CoordinationMode::event_elvd, CoordinationMode::tacit}) {
+    INFO(to_string(mode));
     MatchConfig c = short_match(0.5, 5);
     c.mode = mode;
     c.keep_role_trace = true;

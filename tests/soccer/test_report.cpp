@@ -84,11 +84,14 @@ TEST_CASE("results.json has exactly the documented schema and parses back") {
   REQUIRE(modes.size() == 2);
   for (const char* name : {"event", "event-elvd"}) {
     const nlohmann::json& m = modes.at(name);
-    REQUIRE(m.size() == 8);
-    for (const char* key : {"matches", "roles", "overlap_total_s_per_min", "packets_per_team",
-                            "agreement", "nearest_is_striker", "goals_for", "goals_against"}) {
+    REQUIRE(m.size() == 10);
+    for (const char* key :
+         {"matches", "roles", "overlap_total_s_per_min", "packets_per_team", "agreement",
+          "nearest_is_striker", "strikers_not_one", "inputs", "goals_for", "goals_against"}) {
       REQUIRE(m.contains(key));
     }
+    REQUIRE(m.at("strikers_not_one").is_number());
+    REQUIRE(m.at("inputs").is_null());  // the test summaries report no inputs digests
     REQUIRE(m.at("packets_per_team").size() == 2);
     REQUIRE(m.at("packets_per_team").at("mean").is_number());
     REQUIRE(m.at("packets_per_team").at("max").is_number_integer());

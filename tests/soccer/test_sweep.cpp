@@ -104,7 +104,7 @@ TEST_CASE("a tiny sweep: budget held at every level - sweep.json schema - sweep.
       for (std::uint64_t k = 0; k < 2; ++k) {
         MatchConfig c;
         c.sim.game.half_minutes = 0.1;
-        c.mode = mode;
+        c.mode = *mode_from_string(mode);
         c.seed = derive_seed(11, k);
         c.team_budget = budget;
         c.shaper = profile;
@@ -120,7 +120,11 @@ TEST_CASE("a tiny sweep: budget held at every level - sweep.json schema - sweep.
         const MatchResult& r = results[m * 2 + k];
         REQUIRE(r.packets_sent <= static_cast<std::uint64_t>(budget));  // never over the budget
         REQUIRE(r.decode_failures == 0);
-        if (level == 0.0) REQUIRE(r.packets_delivered == r.packets_sent * 6);  // 6 teammates
+        if (level == 0.0) {  // every packet reaches the 6 teammates, but those of the last tick
+          REQUIRE(r.packets_delivered % 6 == 0);
+          REQUIRE(r.packets_delivered <= r.packets_sent * 6);
+          REQUIRE(r.packets_delivered + 7 * 6 >= r.packets_sent * 6);
+        }
       }
       p.cells.push_back(summarize_cell(modes[m], std::span(&results[m * 2], 2), true, budget));
     }

@@ -31,7 +31,7 @@ ModeTraits traits_of(CoordinationMode mode) {
   ModeTraits t;
   switch (mode) {
     case CoordinationMode::fixed:
-      t.fixed_rate = true;
+      t.send = SendPolicy::fixed_rate;
       break;
     case CoordinationMode::event:
       break;
@@ -42,14 +42,15 @@ ModeTraits traits_of(CoordinationMode mode) {
       t.generator = PositionGenerator::elvd;
       break;
     case CoordinationMode::perfect:
-      t.every_tick = true;
+      t.send = SendPolicy::every_tick;
       t.generator = PositionGenerator::elvd;
-      t.consistent_inputs = true;  // with every state shared, coordinate on the shared state
+      t.inputs = CoordinationInputs::shared_events;  // every state shared: coordinate on it
       break;
     case CoordinationMode::tacit:
       t.generator = PositionGenerator::elvd;
-      t.consistent_inputs = true;
+      t.inputs = CoordinationInputs::shared_records;
       t.local_targets = true;
+      t.striker_claims = true;
       break;
   }
   return t;

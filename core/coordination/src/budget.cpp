@@ -16,6 +16,8 @@ void validate(const BudgetParams& p) {
     throw std::invalid_argument("BudgetParams: match_duration must be finite and > 0");
   }
   if (p.team_size <= 0) throw std::invalid_argument("BudgetParams: team_size must be > 0");
+  if (p.priority_credit < 0)
+    throw std::invalid_argument("BudgetParams: priority_credit must be >= 0");
   if (p.priority_reserve < 0 || p.priority_reserve > p.normal_reserve ||
       p.normal_reserve >= p.team_budget) {
     throw std::invalid_argument(
@@ -31,6 +33,9 @@ BudgetManager::BudgetManager(const BudgetParams& params, int robot_index)
   validate(params_);
   if (robot_index < 0 || robot_index >= params_.team_size) {
     throw std::invalid_argument("BudgetManager: robot_index must be in [0, team_size)");
+  }
+  if (params_.sharing == BudgetSharing::per_robot) {
+    phase_ = params_.match_duration / paced() * robot_index / params_.team_size;
   }
 }
 
@@ -50,9 +55,18 @@ double BudgetManager::remaining_fraction(double now) const {
   return std::clamp(1.0 - now / params_.match_duration, 0.0, 1.0);
 }
 
+int BudgetManager::paced() const {
+  const int n = params_.team_size;
+  return std::max(1, params_.team_budget / n - normal_reserve());
+}
+
 double BudgetManager::floating_limit(double now) const {
-  const double reserve = normal_reserve();
-  return reserve + (own_quota() - reserve) * remaining_fraction(now);
+  if (params_.sharing == BudgetSharing::team) {
+    const double reserve = normal_reserve();
+    return reserve + (own_quota() - reserve) * remaining_fraction(now);
+  }
+  const double spendable = paced();
+  return (own_quota() - spendable) + spendable * remaining_fraction(now - phase_);
 }
 
 bool BudgetManager::may_send(double now, Priority p, int team_packets_used) const {
@@ -66,7 +80,7 @@ bool BudgetManager::may_send(double now, Priority p, int team_packets_used) cons
   const int remaining = own_quota() - used;
   if (p == Priority::priority) {
     const int floor = params_.sharing == BudgetSharing::team ? params_.priority_reserve : 0;
-    return remaining > floor;
+    return remaining > floor && remaining > floating_limit(now) - params_.priority_credit;
   }
   return remaining > floating_limit(now);
 }

@@ -66,7 +66,7 @@ PersistenceState persistence_from_reported(const DistributedWorldModel& dwm, dou
 TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2> nodes,
                           std::span<const AsymmetricSite> obstacles,
                           const CoordinationParams& params, const PersistenceState& previous,
-                          double now, Method method) {
+                          double now, Method method, std::optional<RobotId> striker) {
   validate(params);
   if (!std::isfinite(now)) throw std::invalid_argument("coordinate: now is not finite");
   if (!is_finite(dwm.ball.position)) {
@@ -134,17 +134,33 @@ TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2
     // cell without W bounds it: W (most of a cell's cost) is applied only to the cells that can
     // still win their column. The assignment is the one of the fully corrected UEM.
     VoronoiCellCorrection correction(rows, out.columns, obstacles, params.utility);
+    // A striker chosen beforehand wins the striker's column (column 0) whatever its utility.
+    std::size_t forced = rows.size();
+    if (striker && !out.columns.empty() && out.columns[0].role == Role::striker) {
+      const auto it = std::find(out.rows.begin(), out.rows.end(), *striker);
+      if (it != out.rows.end()) forced = static_cast<std::size_t>(it - out.rows.begin());
+    }
+    constexpr double kForced = 1e9;
+    const auto is_forced = [&](std::size_t i, std::size_t j) { return j == 0 && i == forced; };
     out.assignment = assign_priority_greedy(
         rows.size(), out.columns.size(),
         [&](std::size_t i, std::size_t j) {
           double& cell = out.uem(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-          cell = correction.corrected(cell, i, j);
-          return cell;
+          cell = correction.corrected(cell, i, j);  // the UEM holds the corrected cell anyway
+          return is_forced(i, j) ? kForced : cell;
         },
         // Column j's bounds are all read before any of its cells is corrected.
         [&](std::size_t i, std::size_t j) {
+          if (is_forced(i, j)) return kForced;
           return out.uem(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
         });
+    if (forced < rows.size()) {  // the total of the cells as they stand, not of kForced
+      out.assignment.total = 0.0;
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const int c = out.assignment.task_of_agent[i];
+        if (c >= 0) out.assignment.total += out.uem(static_cast<Eigen::Index>(i), c);
+      }
+    }
   }
 
   out.persistence.entries.reserve(team.size());

@@ -7,10 +7,10 @@
 namespace tacit {
 namespace {
 
-constexpr EventReason kAllReasons[] = {kReasonPeriodic,  kReasonBallFound,  kReasonBallLost,
-                                       kReasonGameState, kReasonRoleChange, kReasonFallen,
-                                       kReasonPenalized, kReasonModelDrift, kReasonBallMoved,
-                                       kReasonRecovered, kReasonHello,      kReasonAnswer};
+constexpr EventReason kAllReasons[] = {
+    kReasonPeriodic, kReasonBallFound, kReasonBallLost,   kReasonGameState, kReasonRoleChange,
+    kReasonFallen,   kReasonPenalized, kReasonModelDrift, kReasonBallMoved, kReasonRecovered,
+    kReasonHello,    kReasonAnswer,    kReasonStriker,    kReasonRepair};
 
 bool above(double value, double threshold) {
   return value > threshold;
@@ -31,6 +31,7 @@ Priority priority_of(EventReason reason) {
     case kReasonBallFound:
     case kReasonHello:
     case kReasonAnswer:
+    case kReasonStriker:
       return Priority::priority;
     default:
       return Priority::normal;
@@ -72,6 +73,10 @@ std::string_view to_string(EventReason reason) {
       return "hello";
     case kReasonAnswer:
       return "answer";
+    case kReasonStriker:
+      return "striker";
+    case kReasonRepair:
+      return "repair";
   }
   return "unknown";
 }
@@ -144,7 +149,7 @@ EventDecision EventPolicy::update(const EventSnapshot& now) {
     throw std::invalid_argument("EventPolicy: time went backwards");
   }
   const EventSnapshot* prev = previous_ ? &*previous_ : nullptr;
-  pending_ |= detect_events(prev, now, ball_lost_since_, params_);
+  pending_ |= detect_events(prev, now, ball_lost_since_, params_) & ~params_.ignored_reasons;
   // Track since when the ball is lost (the first snapshot without a ball starts the clock).
   if (!now.ball_valid && (!prev || prev->ball_valid)) ball_lost_since_ = now.time;
   if (now.ball_valid) ball_lost_since_ = kNever;

@@ -111,9 +111,10 @@ int main(int argc, char** argv) {
   mc.sim.game.ready_max_s = 3.0;
   mc.sim.game.set_s = 1.0;
   mc.sim.game.half_minutes = duration * speed / 60.0;
-  mc.mode = "remote";
   mc.seed = seed;
-  mc.unlimited_budget = true;  // the sim's own channels are unused: the daemons talk over DDS
+  // The match's own channels are unused (the daemons talk over DDS, each in its configured mode):
+  // no budget on them, and the mode is only what the remote agents are created with.
+  mc.unlimited_budget = true;
   try {
     mc.sim.validate();
   } catch (const std::exception& e) {
@@ -152,7 +153,7 @@ int main(int argc, char** argv) {
       const int number = static_cast<int>(i) + 1;
       const soccer::RobotBody& body = v.world.robot(soccer::Side::own, number);
       const bool alive = board.alive(number, s, role_timeout);
-      const soccer::AgentDecision& d = *v.decisions[i];
+      const AgentOutput& d = *v.outputs[i];
       roles[i] = alive ? d.role : kNoRole;
       on_field_b[i] = body.on_field();
       active_b[i] = alive && body.on_field() && body.status != soccer::BodyStatus::fallen;
@@ -182,7 +183,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < n; ++i) {
         if (!board.alive(static_cast<int>(i) + 1, s, role_timeout)) continue;
         std::string view;
-        for (const auto& [robot, r] : v.decisions[i]->team_roles)
+        for (const auto& [robot, r] : v.outputs[i]->team_roles)
           view += (view.empty() ? "" : " ") + std::to_string(robot) + ":" + role_key(r);
         views[std::to_string(i + 1)] = view;
       }

@@ -98,9 +98,9 @@ local::PerceptionInput to_perception_input(const PerceptionFrame& f, int robot, 
 
 namespace {
 
-LocalModelParams local_params(const soccer::AgentSetup& setup) {
+LocalModelParams local_params(const AgentConfig& config) {
   LocalModelParams p;
-  p.field = setup.field;
+  p.field = config.params.local.field;
   return p;
 }
 
@@ -108,17 +108,13 @@ LocalModelParams local_params(const soccer::AgentSetup& setup) {
 /// the simulated behaviour can walk and kick; the daemon runs its own Ψ for coordination.
 class RemoteAgent final : public soccer::MatchAgent {
  public:
-  RemoteAgent(const soccer::AgentSetup& setup, std::uint64_t seed, const LiveLink& link)
-      : number_(setup.robot),
+  RemoteAgent(const AgentConfig& config, std::uint64_t seed, const LiveLink& link)
+      : number_(config.robot),
         link_(link),
         rng_(seed),
-        estimator_(setup.robot, local_params(setup), setup.initial_pose, rng_) {}
+        estimator_(config.robot, local_params(config), config.initial_pose, rng_) {}
 
-  void on_event(const TeamEvent&, double) override {}
-  void on_event_sent(const TeamEvent&, bool, double) override {}
-
-  const soccer::AgentDecision& tick(double now, const PerceptionFrame& frame, GameState state,
-                                    int) override {
+  const AgentOutput& tick(double now, const PerceptionFrame& frame, GameState state, int) override {
     estimator_.update(frame, rng_);
     const double steady = (*link_.steady)();
     link_.board->poll(steady);
@@ -155,15 +151,16 @@ class RemoteAgent final : public soccer::MatchAgent {
   LiveLink link_;
   Rng rng_;
   LocalModelEstimator estimator_;
-  soccer::AgentDecision decision_;
+  AgentOutput decision_;
   std::uint64_t publish_failures_ = 0;
 };
 
 }  // namespace
 
 soccer::AgentFactory remote_agent_factory(const LiveLink& link) {
-  return [link](const soccer::AgentSetup& setup, std::uint64_t seed) {
-    return std::make_unique<RemoteAgent>(setup, seed, link);
+  // The robot's team channel is unused here: its daemon talks to the team over DDS.
+  return [link](const AgentConfig& config, std::uint64_t seed, Channel&) {
+    return std::make_unique<RemoteAgent>(config, seed, link);
   };
 }
 

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "tacit/core/codec.hpp"
 #include "tacit/core/roles.hpp"
 #include "tacit/netem/shaper.hpp"
 #include "tacit/soccer/behaviour.hpp"
@@ -45,7 +44,7 @@ SnapshotScene MatchAgent::scene(const FieldDimensions& field) const {
 
 void MatchConfig::validate() const {
   sim.validate();
-  if (mode.empty()) throw std::invalid_argument("MatchConfig.mode: must not be empty");
+  if (to_string(mode) == "invalid") throw std::invalid_argument("MatchConfig.mode: unknown mode");
   if (team_budget < 0) throw std::invalid_argument("MatchConfig.team_budget: must be >= 0");
   if (trace_every < 1) throw std::invalid_argument("MatchConfig.trace_every: must be >= 1");
   if (agent_threads < 1 || agent_threads > kMaxPlayers) {
@@ -75,7 +74,8 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
   std::unique_ptr<Transport> transport = make_inproc_transport(tc, ctx);
   TeamBudgetLedger ledger;
   ShaperProfile profile = config.shaper ? *config.shaper : ShaperProfile{};
-  if (config.unlimited_budget) profile.budget.enabled = false;
+  if (config.unlimited_budget || !traits_of(config.mode).budgeted()) profile.budget.enabled = false;
+  // One budget value: the agents' BudgetManager and the shaper's ledger both read team_budget.
   if (profile.budget.enabled)
     profile.budget.packets = static_cast<std::uint64_t>(config.team_budget);
   std::vector<std::unique_ptr<ShapedChannel>> channels;
@@ -89,16 +89,17 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     cc.sender = static_cast<std::uint16_t>(r);
     channels.push_back(open_shaped_channel(*transport, cc, profile, clock,
                                            derive_seed(config.seed, 100 + r), &ledger));
-    AgentSetup setup;
-    setup.robot = r;
-    setup.team_size = n;
-    setup.team = config.team;
-    setup.mode = config.mode;
-    setup.match_duration = sp.match_playing_seconds();
-    setup.team_budget = config.team_budget;
-    setup.initial_pose = world.robot(Side::own, r).pose;
-    setup.field = sp.field;
-    agents.push_back(factory(setup, derive_seed(config.seed, 200 + r)));
+    AgentConfig agent;
+    agent.robot = r;
+    agent.team_size = n;
+    agent.team = config.team;
+    agent.mode = config.mode;
+    agent.match_duration = sp.match_playing_seconds();
+    agent.team_budget = config.team_budget;
+    agent.initial_pose = world.robot(Side::own, r).pose;
+    agent.params.local.field = sp.field;
+    agent.params.coordination.field = sp.field;
+    agents.push_back(factory(agent, derive_seed(config.seed, 200 + r), *channels.back()));
     if (!agents.back()) throw std::invalid_argument("run_match: the factory returned no agent");
     perception.emplace_back(sp, r, derive_seed(config.seed, 300 + r));
   }
@@ -107,7 +108,7 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
   if (!config.trace_path.empty()) trace.emplace(config.trace_path);
 
   MatchResult result;
-  result.mode = config.mode;
+  result.mode = std::string(to_string(config.mode));
   result.seed = config.seed;
   RoleTrace roles(n);
   const double dt = sp.dt();
@@ -116,15 +117,12 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
       dt));
 
   std::vector<RobotCommand> own_cmd(un), opp_cmd(static_cast<std::size_t>(sp.opponent_players));
-  std::vector<const AgentDecision*> decisions(un, nullptr);
+  std::vector<const AgentOutput*> decisions(un, nullptr);
   std::vector<std::optional<double>> head_target(un);
-  std::vector<ReceivedPacket> inbox;
-  inbox.reserve(64);
   std::array<RoleId, kMaxPlayers> tick_roles{};
   std::array<bool, kMaxPlayers> on_field{}, active{};
   std::vector<RoleId> assignments(un * un, kNoRole);
   std::vector<TraceRobot> trace_robots(un);
-  DecodeOptions decode_options;
   std::size_t tick_index = 0;
   const auto cognition_every = static_cast<std::size_t>(sp.cognition_every());
   int used = 0;
@@ -161,22 +159,9 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     const GameState state = world.game_state();
     clock.set(to_ns(now));
 
-    // 1. Radio: senders first, then every robot takes what reached it.
+    // 1. Radio: senders first, then every robot's packet path takes what reached it.
     for (auto& ch : channels) ch->pump();
-    for (std::size_t i = 0; i < un; ++i) {
-      inbox.clear();
-      channels[i]->take(inbox);
-      for (const ReceivedPacket& p : inbox) {
-        decode_options.expected_sender = static_cast<RobotId>(p.packet.sender);
-        DecodeResult d = decode_event(p.packet.payload, decode_options);
-        if (!d.ok()) {
-          ++result.decode_failures;
-          continue;
-        }
-        ++result.packets_delivered;
-        agents[i]->on_event(d.event, now);
-      }
-    }
+    for (std::size_t i = 0; i < un; ++i) agents[i]->receive(now);
 
     // 2.-3. Perceive, coordinate, behave (robot i touches only robot i's state: see tick_pool).
     used = static_cast<int>(std::min<std::uint64_t>(ledger.used(), 1u << 30));
@@ -189,28 +174,14 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
       for (std::size_t i = 0; i < un; ++i) step(i);
     }
 
-    // 4. Publish the events.
-    for (std::size_t i = 0; i < un; ++i) {
-      const std::optional<TeamEvent>& ev = decisions[i]->event_to_send;
-      if (!ev) continue;
-      bool accepted = false;
-      TeamEvent as_sent = *ev;  // what the teammates decode (the codec's resolution)
-      try {
-        const std::vector<std::uint8_t> payload = encode_event(*ev);
-        DecodeResult decoded = decode_event(payload);
-        if (!decoded) throw CodecError("own payload does not decode");
-        as_sent = std::move(decoded.event);
-        accepted = channels[i]->publish(payload) == TransportStatus::ok;
-      } catch (const CodecError&) {
-        ++result.encode_failures;
-      }
-      if (!accepted) ++result.packets_refused;
-      agents[i]->on_event_sent(as_sent, accepted, now);
-    }
+    // 4. Every robot's packet path sends the event its agent wants to send.
+    for (std::size_t i = 0; i < un; ++i) agents[i]->send(now);
 
     // 5. Record.
     int nearest = 0;  // the active field player truly nearest to the ball (the goalie excluded)
     double nearest_d2 = 0.0;
+    std::optional<std::uint64_t> first_digest;
+    std::optional<bool> inputs_agree;
     for (std::size_t i = 0; i < un; ++i) {
       const int number = static_cast<int>(i) + 1;
       const RobotBody& body = world.robot(Side::own, number);
@@ -222,6 +193,14 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
         const double d2 = (body.pose.position - world.ball().position).squared_norm();
         if (nearest == 0 || d2 < nearest_d2) nearest = number, nearest_d2 = d2;
       }
+      if (const std::optional<std::uint64_t> d = agents[i]->inputs_digest(); d && active[i]) {
+        if (!first_digest) {
+          first_digest = d;
+          inputs_agree = true;
+        } else if (*d != *first_digest) {
+          inputs_agree = false;
+        }
+      }
       for (std::size_t j = 0; j < un; ++j) assignments[i * un + j] = kNoRole;
       for (const auto& [robot, r] : decisions[i]->team_roles) {
         if (robot >= 1 && robot <= n && role_from_id(r)) {
@@ -231,7 +210,7 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     }
     roles.add_tick(dt, state == GameState::playing, std::span(tick_roles.data(), un),
                    std::span<const bool>(on_field.data(), un),
-                   std::span<const bool>(active.data(), un), assignments, nearest);
+                   std::span<const bool>(active.data(), un), assignments, nearest, inputs_agree);
     if (trace && tick_index % static_cast<std::size_t>(config.trace_every) == 0) {
       const Vec2 ball = world.ball().position;
       for (std::size_t i = 0; i < un; ++i) {
@@ -262,6 +241,15 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
 
   result.roles = compute_role_metrics(roles);
   result.packets_sent = ledger.used();
+  for (const std::unique_ptr<MatchAgent>& a : agents) {
+    const PacketPathCounters* c = a->packet_counters();
+    if (!c) continue;
+    result.packets_delivered += c->events_decoded;
+    for (const auto& [cause, k] : c->rejects) result.decode_failures += k;
+    result.encode_failures += c->encode_errors;
+    for (const auto& [status, k] : c->publish_refused) result.packets_refused += k;
+    result.packets_refused += c->sends_held_for_discovery + c->encode_errors;
+  }
   result.goals_for = world.score(Side::own);
   result.goals_against = world.score(Side::opponent);
   result.sim_seconds = world.time();

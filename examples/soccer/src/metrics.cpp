@@ -24,11 +24,13 @@ void RoleTrace::reserve(std::size_t ticks) {
   active_.reserve(ticks * n);
   assignments_.reserve(ticks * n * n);
   nearest_.reserve(ticks);
+  inputs_.reserve(ticks);
 }
 
 void RoleTrace::add_tick(double dt, bool playing, std::span<const RoleId> roles,
                          std::span<const bool> on_field, std::span<const bool> active,
-                         std::span<const RoleId> assignments, int nearest_to_ball) {
+                         std::span<const RoleId> assignments, int nearest_to_ball,
+                         std::optional<bool> inputs_agree) {
   const std::size_t n = static_cast<std::size_t>(n_);
   if (!std::isfinite(dt) || dt <= 0.0) throw std::invalid_argument("RoleTrace: dt must be > 0");
   if (nearest_to_ball < 0 || nearest_to_ball > n_) {
@@ -54,6 +56,13 @@ void RoleTrace::add_tick(double dt, bool playing, std::span<const RoleId> roles,
   }
   for (RoleId r : assignments) assignments_.push_back(static_cast<std::int8_t>(r));
   nearest_.push_back(static_cast<std::int8_t>(nearest_to_ball));
+  inputs_.push_back(static_cast<std::int8_t>(inputs_agree ? (*inputs_agree ? 1 : 0) : -1));
+}
+
+std::optional<bool> RoleTrace::inputs_agree(std::size_t tick) const {
+  if (tick >= dt_.size()) throw std::out_of_range("RoleTrace: tick out of range");
+  if (inputs_[tick] < 0) return std::nullopt;
+  return inputs_[tick] != 0;
 }
 
 int RoleTrace::nearest_to_ball(std::size_t tick) const {
@@ -98,6 +107,7 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
     for (std::size_t k = 0; k < kRoleCount; ++k) {
       if (holders[k] >= 2) m.overlap_seconds[k] += dt;
     }
+    if (holders[static_cast<std::size_t>(Role::striker)] != 1) m.strikers_not_one_seconds += dt;
     int first = 0;
     bool agree = true;
     for (int r = 1; r <= n && agree; ++r) {
@@ -114,12 +124,21 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
       }
     }
     if (agree) m.agreement_seconds += dt;
+    if (const std::optional<bool> inputs = trace.inputs_agree(t)) {
+      m.inputs_known_seconds += dt;
+      if (!*inputs) m.inputs_differ_seconds += dt;
+      if (!agree) (*inputs ? m.split_when_agree_seconds : m.split_when_differ_seconds) += dt;
+    }
     if (const int near = trace.nearest_to_ball(t); near != 0) {
       m.nearest_seconds += dt;
       if (trace.role(t, near) == to_role_id(Role::striker)) m.nearest_striker_seconds += dt;
     }
   }
   if (m.nearest_seconds > 0.0) m.nearest_is_striker = m.nearest_striker_seconds / m.nearest_seconds;
+  if (m.inputs_known_seconds > 0.0)
+    m.inputs_differ = m.inputs_differ_seconds / m.inputs_known_seconds;
+  if (m.inputs_differ_seconds > 0.0)
+    m.split_given_differ = m.split_when_differ_seconds / m.inputs_differ_seconds;
   if (m.playing_seconds > 0.0) {
     const double minutes = m.playing_seconds / 60.0;
     for (std::size_t k = 0; k < kRoleCount; ++k) {
@@ -127,6 +146,7 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
       m.overlap_total_s_per_min += m.overlap_s_per_min[k];
     }
     m.agreement = m.agreement_seconds / m.playing_seconds;
+    m.strikers_not_one = m.strikers_not_one_seconds / m.playing_seconds;
   } else {
     m.agreement = 1.0;
   }

@@ -50,8 +50,13 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   }
   for (std::size_t i = 0; i < results.size(); ++i) v[i] = results[i].roles.overlap_total_s_per_min;
   s.overlap_total = mean_ci95(v);
-  double packets = 0.0, agreement = 0.0, nearest = 0.0, gf = 0.0, ga = 0.0;
+  double packets = 0.0, agreement = 0.0, nearest = 0.0, gf = 0.0, ga = 0.0, not_one = 0.0,
+         differ = 0.0, split = 0.0;
   for (const MatchResult& r : results) {
+    not_one += r.roles.strikers_not_one;
+    if (r.roles.inputs_known_seconds > 0.0) s.has_inputs = true;
+    differ += r.roles.inputs_differ;
+    split += r.roles.split_given_differ;
     packets += static_cast<double>(r.packets_sent);
     s.packets_max = std::max(s.packets_max, r.packets_sent);
     agreement += r.roles.agreement;
@@ -63,6 +68,9 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   s.packets_mean = packets / k;
   s.agreement = agreement / k;
   s.nearest_is_striker = nearest / k;
+  s.strikers_not_one = not_one / k;
+  s.inputs_differ = differ / k;
+  s.split_given_differ = split / k;
   s.goals_for = gf / k;
   s.goals_against = ga / k;
   return s;
@@ -97,6 +105,15 @@ nlohmann::ordered_json results_json(const nlohmann::json& config,
     mode["packets_per_team"] = packets;
     mode["agreement"] = s.agreement;
     mode["nearest_is_striker"] = s.nearest_is_striker;
+    mode["strikers_not_one"] = s.strikers_not_one;
+    if (s.has_inputs) {
+      ojson inputs;
+      inputs["differ"] = s.inputs_differ;
+      inputs["split_given_differ"] = s.split_given_differ;
+      mode["inputs"] = inputs;
+    } else {
+      mode["inputs"] = nullptr;
+    }
     mode["goals_for"] = s.goals_for;
     mode["goals_against"] = s.goals_against;
     m[s.mode] = mode;
@@ -144,6 +161,11 @@ std::string results_markdown(std::span<const ModeSummary> modes, const std::stri
   });
   row("agreement", [](const ModeSummary& s) { return fixed(s.agreement, 3); });
   row("nearest is striker", [](const ModeSummary& s) { return fixed(s.nearest_is_striker, 3); });
+  row("strikers ≠ 1", [](const ModeSummary& s) { return fixed(s.strikers_not_one, 3); });
+  row("inputs differ / split when they differ", [](const ModeSummary& s) {
+    return s.has_inputs ? fixed(s.inputs_differ, 3) + " / " + fixed(s.split_given_differ, 3)
+                        : std::string("–");
+  });
   row("goals for / against (per match)", [](const ModeSummary& s) {
     return fixed(s.goals_for, 2) + " / " + fixed(s.goals_against, 2);
   });

@@ -29,16 +29,22 @@ SimParams sim_params(const CommonOptions& c) {
   return p;
 }
 
+/// The mode called `name`; std::invalid_argument (the CLI's exit 2) for an unknown one.
+CoordinationMode parse_mode(const std::string& name) {
+  const std::optional<CoordinationMode> m = mode_from_string(name);
+  if (!m) throw std::invalid_argument("unknown coordination mode '" + name + "'");
+  return *m;
+}
+
 MatchConfig base_config(const CommonOptions& c, const std::string& mode, std::uint64_t seed) {
   MatchConfig m;
   m.sim = sim_params(c);
-  m.mode = mode;
+  m.mode = parse_mode(mode);
   m.seed = seed;
   m.team_budget = c.budget;
   if (!c.shaper_path.empty()) {
     m.shaper = std::make_shared<const ShaperProfile>(load_shaper_profile(c.shaper_path));
   }
-  m.unlimited_budget = mode_has_unlimited_budget(mode);
   m.agent_threads = c.agent_threads > 0 ? c.agent_threads : 1;  // 0: set by the command
   m.validate();
   return m;
@@ -205,7 +211,7 @@ int run_sweep_command(const SweepCommandOptions& o) {
       p.loss_percent = levels[li];
       p.loss = losses[li];
       for (const std::string& mode : o.modes) {
-        const bool budgeted = !mode_has_unlimited_budget(mode);
+        const bool budgeted = traits_of(parse_mode(mode)).budgeted();
         p.cells.push_back(
             summarize_cell(mode, std::span(&results[at], static_cast<std::size_t>(o.matches)),
                            budgeted, o.common.budget));

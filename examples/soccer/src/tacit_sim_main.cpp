@@ -4,13 +4,18 @@
 //   tacit-sim snapshot --mode event-elvd --seed 1 --at 120 --robot 3 --out field.svg
 //   tacit-sim sweep --modes event,tacit --loss 0,20,40,60,80,95 [--burst r=0.25] --matches 3
 //     --out sweep/
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
+
 #include <thread>
 
 #include "sim_cli.hpp"
 
 int main(int argc, char** argv) {
   using namespace tacit::soccer;
+  // The robots' packet paths log their hellos at info level, as a daemon's journal wants; here
+  // stderr carries the progress lines, so only warnings and errors of the packet path show.
+  spdlog::set_level(spdlog::level::warn);
   CLI::App app{"tacit-sim: 2-D SPL soccer simulator for tacit's coordination experiment"};
   app.require_subcommand(1);
 

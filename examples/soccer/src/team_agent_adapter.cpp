@@ -8,42 +8,45 @@
 namespace tacit::soccer {
 namespace {
 
-CoordinationMode parse_mode(const std::string& mode) {
-  const std::optional<CoordinationMode> m = mode_from_string(mode);
-  if (!m) throw std::invalid_argument("unknown coordination mode '" + mode + "'");
-  return *m;
-}
-
 std::string role_label(RoleId id) {
   const auto r = role_from_id(id);
   return r ? std::string(tacit::to_string(*r)) : std::string("-");
 }
 
+/// A TeamAgent behind its packet path: the same code a tacitd runs per tick (DaemonCore).
 class TeamAgentAdapter final : public MatchAgent {
  public:
-  TeamAgentAdapter(const AgentConfig& config, std::uint64_t seed) : agent_(config, seed) {}
+  TeamAgentAdapter(const AgentConfig& config, std::uint64_t seed, Channel& channel)
+      : agent_(config, seed),
+        endpoint_(agent_),
+        path_(PacketPathConfig::for_agent(config, kEventMaxBytes), channel, endpoint_) {}
 
-  void on_event(const TeamEvent& event, double /*now*/) override { agent_.on_event(event); }
+  void receive(double now) override { path_.receive(now); }
 
-  const AgentDecision& tick(double now, const PerceptionFrame& frame, GameState state,
-                            int team_packets_used) override {
-    AgentOutput out = agent_.tick(now, frame, state, team_packets_used);
-    decision_.role = out.role;
-    decision_.target = out.target;
-    decision_.event_to_send = std::move(out.event_to_send);
-    decision_.team_roles = std::move(out.team_roles);
-    return decision_;
+  const AgentOutput& tick(double now, const PerceptionFrame& frame, GameState state,
+                          int team_packets_used) override {
+    output_ = agent_.tick(now, frame, state, team_packets_used);
+    return output_;
   }
 
-  const AgentDecision& perceive(double /*now*/, const PerceptionFrame& frame, GameState /*state*/,
-                                int /*team_packets_used*/) override {
+  const AgentOutput& perceive(double /*now*/, const PerceptionFrame& frame, GameState /*state*/,
+                              int /*team_packets_used*/) override {
     agent_.perceive(frame);
-    decision_.event_to_send.reset();  // role, target and team roles: as the last tick left them
-    return decision_;
+    output_.event_to_send.reset();  // role, target and team roles: as the last tick left them
+    return output_;
   }
 
-  void on_event_sent(const TeamEvent& event, bool accepted, double now) override {
-    agent_.on_event_sent(event, accepted, now);
+  void send(double now) override {
+    if (output_.event_to_send) path_.send(*output_.event_to_send, now);
+    output_.event_to_send.reset();
+  }
+
+  const PacketPathCounters* packet_counters() const override { return &path_.counters(); }
+
+  std::optional<std::uint64_t> inputs_digest() const override {
+    if (traits_of(agent_.config().mode).inputs != CoordinationInputs::shared_records)
+      return std::nullopt;
+    return agent_.shared_inputs_digest();
   }
 
   AgentBelief belief() const override {
@@ -111,26 +114,21 @@ class TeamAgentAdapter final : public MatchAgent {
 
  private:
   TeamAgent agent_;
-  AgentDecision decision_;
+  AgentEndpoint endpoint_;
+  PacketPath path_;
+  AgentOutput output_;
 };
 
 }  // namespace
 
 AgentFactory team_agent_factory(const AgentParams& params, BudgetSharing sharing) {
-  return [params, sharing](const AgentSetup& setup, std::uint64_t seed) {
-    AgentConfig c;
-    c.robot = setup.robot;
-    c.team = setup.team;
-    c.team_size = setup.team_size;
-    c.mode = parse_mode(setup.mode);
-    c.match_duration = setup.match_duration;
-    c.team_budget = setup.team_budget;
+  return [params, sharing](const AgentConfig& config, std::uint64_t seed, Channel& channel) {
+    AgentConfig c = config;
     c.budget_sharing = sharing;
-    c.initial_pose = setup.initial_pose;
     c.params = params;
-    c.params.local.field = setup.field;
-    c.params.coordination.field = setup.field;
-    return std::unique_ptr<MatchAgent>(new TeamAgentAdapter(c, seed));
+    c.params.local.field = config.params.local.field;
+    c.params.coordination.field = config.params.coordination.field;
+    return std::unique_ptr<MatchAgent>(new TeamAgentAdapter(c, seed, channel));
   };
 }
 
@@ -142,10 +140,6 @@ AgentFactory team_agent_factory_for_pictures() {
   AgentParams params;
   params.trace_bisectors = true;
   return team_agent_factory(params, BudgetSharing::per_robot);
-}
-
-bool mode_has_unlimited_budget(const std::string& mode) {
-  return traits_of(parse_mode(mode)).every_tick;
 }
 
 const TeamAgent* as_team_agent(const MatchAgent& agent) {

@@ -1,4 +1,4 @@
-// tacit solve codec: the 128-byte team event codec, hex in / hex out.
+// tacit solve codec: the 128-byte team event codec (version 2), hex in / hex out.
 #include <string>
 #include <vector>
 
@@ -55,7 +55,7 @@ nlohmann::ordered_json solve_codec(const nlohmann::json& input) {
     std::size_t max_bytes = kEventMaxBytes;
     if (const nlohmann::json* m = r.optional("max_bytes")) {
       max_bytes = static_cast<std::size_t>(
-          as_integer(*m, r.path_of("max_bytes"), kEventHeaderBytes, kEventMaxBytes));
+          as_integer(*m, r.path_of("max_bytes"), kEventMinBytes, kEventMaxBytes));
     }
     r.finish();
     try {

@@ -72,8 +72,9 @@ std::string status_line(const DaemonStatus& s) {
 nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
                           const ShapedLink& link, const RunCounters& run, double now,
                           const std::string& shaper_path) {
-  const DaemonCounters& c = core.counters();
+  const PacketPathCounters& c = core.counters();
   const AgentCounters& a = core.agent().counters();
+  const TeamTableCounters& t = core.agent().table().counters();
   nlohmann::json j;
   j["team"] = config.team;
   j["robot"] = config.robot;
@@ -82,11 +83,12 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   j["mode"] = std::string(to_string(config.mode));
   j["match_time"] = now;
   j["role"] = role_name(core.role());
-  j["ticks"] = c.ticks;
+  j["ticks"] = core.ticks();
   j["packets_taken"] = c.packets_taken;
-  j["packets_other_team"] = c.packets_other_team;
+  j["packet_rejects"] = c.rejects;
+  j["relay_rejects"] = c.relay_rejects;
   j["events_decoded"] = c.events_decoded;
-  j["decode_rejects"] = c.decode_rejects;
+  j["budget_heard"] = c.budget_heard;
   j["encode_errors"] = c.encode_errors;
   j["events_published"] = c.events_published;
   j["publish_refused"] = c.publish_refused;
@@ -100,13 +102,16 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
                 {"sends_accepted", a.sends_accepted},
                 {"sends_refused", a.sends_refused},
                 {"coordination_errors", a.coordination_errors}};
+  j["table"] = {{"direct_applied", t.direct_applied}, {"direct_stale", t.direct_stale},
+                {"direct_same", t.direct_same},       {"relays_applied", t.relays_applied},
+                {"relays_same", t.relays_same},       {"relays_stale", t.relays_stale},
+                {"relays_invalid", t.relays_invalid}};
   nlohmann::json shaper;
   for (const auto& [name, value] : link.shaper_counters()) shaper[name] = value;
   j["shaper"] = shaper;
   nlohmann::json auth = nlohmann::json::object();
   for (const auto& [name, value] : link.auth_counters()) auth[name] = value;
   j["auth"] = auth;
-  j["packets_duplicate"] = c.packets_duplicate;
   j["sender_restarts"] = c.sender_restarts;
   j["shaper_profile"] = shaper_path;
   j["budget_used"] = link.used();
@@ -218,9 +223,9 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
                                            link->transport().backend_name());
   std::unique_ptr<DaemonCore> core;
   try {
-    core =
-        std::make_unique<DaemonCore>(to_agent_config(config), config.effective_seed(),
-                                     link->channel(), *link, *source, *sink, link->max_payload());
+    core = std::make_unique<DaemonCore>(to_agent_config(config), config.effective_seed(),
+                                        link->channel(), *link, *source, *sink, link->max_payload(),
+                                        &link->ledger());
     core->set_discovery_settle(kDiscoverySettleSeconds);  // DDS: matches are not symmetric
   } catch (const std::exception& e) {
     spdlog::error("cannot start the agent: {}", e.what());
@@ -391,7 +396,7 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
   link->close();
   local->close();
   spdlog::info("stopped at t={:.2f}: {} ticks, sent {}, heard {} from {} robots, role {}",
-               match_time, core->counters().ticks, core->counters().events_published,
+               match_time, core->ticks(), core->counters().events_published,
                core->counters().events_decoded, core->counters().heard_from.size(),
                role_name(core->role()));
   if (!stats_file.empty()) {

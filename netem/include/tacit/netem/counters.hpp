@@ -24,7 +24,6 @@ struct ShaperCounters {
   std::uint64_t received = 0;                ///< packets taken from the inner channel
   std::uint64_t partitioned = 0;             ///< dropped: the sender is unreachable from here
   std::uint64_t lost_on_receive = 0;         ///< lost by the loss model, side: receiver
-  std::uint64_t heard_for_budget = 0;        ///< teammates' packets heard (count toward the budget)
   std::uint64_t duplicated = 0;              ///< extra copies made
   std::uint64_t corrupted = 0;               ///< copies with one bit flipped
   std::uint64_t delayed = 0;                 ///< copies held with a delay > 0

@@ -20,8 +20,7 @@ namespace tacit {
 
 /// Who this shaper belongs to, and the optional shared budget authority.
 struct ShapedChannelOptions {
-  /// Own team id. Known: only packets of this team count as "heard" for the budget. Unknown:
-  /// every packet heard on the channel counts (a channel is one team's topic).
+  /// Own team id (stamped on own packets, with `sender`).
   std::optional<std::uint16_t> team;
   /// Own robot id. Known (together with team): publish(payload) is stamped by the shaper (team,
   /// sender, sequence, send time at publish) and sent with publish_packet(); the profile's
@@ -29,8 +28,10 @@ struct ShapedChannelOptions {
   /// inner channel stamps it); profiles with partitions or oversize: truncate are refused because
   /// they need the id (ShaperProfileError).
   std::optional<std::uint16_t> sender;
-  /// Shared GameController-style count of every send of the team (lockstep simulator). Not
-  /// owned; must outlive the channel. When given it is the budget authority.
+  /// The count the budget stage checks and adds own sends to: the simulator's GameController
+  /// (shared by every robot of the team), or a robot's own view that its packet path adds the
+  /// valid teammate packets to (budget_ledger.hpp). Not owned; must outlive the channel. Null:
+  /// the shaper's own ledger, which counts this channel's sends only.
   TeamBudgetLedger* ledger = nullptr;
 };
 
@@ -83,8 +84,8 @@ class ShapedChannel final : public Channel {
   /// Whether a packet from `from_sender` arriving now would pass the partition stage.
   bool is_reachable(std::uint16_t from_sender) const;
 
-  /// Budget packets counted: the ledger's count if one was given, else own sends plus heard
-  /// teammates' packets (refused sends are not counted).
+  /// Budget packets counted by the ledger (ShapedChannelOptions::ledger; refused sends are not
+  /// counted).
   std::uint64_t budget_used() const;
   /// budget_limit() − budget_used(), 0 when used up; TeamBudgetLedger::kUnlimited when the
   /// budget is disabled.

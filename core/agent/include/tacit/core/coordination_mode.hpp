@@ -21,20 +21,46 @@ enum class CoordinationMode : int {
 /// Which position generator V a mode uses.
 enum class PositionGenerator : int { none = 0, point_voronoi = 1, elvd = 2 };
 
+/// When a robot sends a team event.
+enum class SendPolicy : int {
+  fixed_rate = 0,  ///< FixedRatePolicy: every T seconds, T chosen so the budget lasts the match
+  events = 1,      ///< EventPolicy + BudgetManager: when teammates would notice a change
+  every_tick = 2,  ///< every cognition tick, no budget (perfect communication)
+};
+
+/// What a robot coordinates on (the inputs of its auction).
+enum class CoordinationInputs : int {
+  /// The paper's scheme: its own LM for itself, teammates predicted toward the targets this
+  /// robot computes for them, its own persistence state. Robots solve different auctions.
+  private_models = 0,
+  /// Every robot as its teammates decode its events (self as seen, teammates predicted from
+  /// their own events alone, persistence from reported roles): the same auction on every robot
+  /// that heard the same events. A lost event is not repaired.
+  shared_events = 1,
+  /// As shared_events, but on the team table (team_table.hpp): each robot's newest record,
+  /// direct or relayed by a teammate, so a lost event is repaired by the next packet that
+  /// relays it. The records carry no obstacles: V and W do not enter the auction, they place
+  /// the robot (local_targets).
+  shared_records = 2,
+};
+
 /// What a mode switches on.
 struct ModeTraits {
-  bool fixed_rate = false;  ///< FixedRatePolicy instead of EventPolicy
-  bool every_tick = false;  ///< send every tick, no budget (perfect)
+  SendPolicy send = SendPolicy::events;
   PositionGenerator generator = PositionGenerator::none;
   Method method = Method::greedy;  ///< Φ
-  /// Coordinate on the inputs every teammate has: own state as teammates model it (self-as-seen)
-  /// instead of the private LM, and persistence from the roles reported in events.
-  bool consistent_inputs = false;
-  /// With consistent inputs: Φ on the shared inputs decides the role (so every robot computes
-  /// the same assignment), but the robot walks to its task's target computed on its private
-  /// DWM (its fresh LM merged with the teammates' models): the shared state is as old as the
-  /// last events, and a defender placed by a seconds-old ball stands in the wrong place.
+  CoordinationInputs inputs = CoordinationInputs::private_models;
+  /// With shared inputs: Φ on the shared inputs decides the role (so every robot computes the
+  /// same assignment), but the robot walks to its task's target computed on its private DWM
+  /// (its fresh LM merged with the teammates' models), refined toward V's nearest node of the
+  /// private DWM: the shared state is as old as the last events, and a defender placed by a
+  /// seconds-old ball stands in the wrong place.
   bool local_targets = false;
+  /// The robot truly at the ball claims the striker role (striker.hpp); with shared inputs only.
+  bool striker_claims = false;
+
+  bool shared() const { return inputs != CoordinationInputs::private_models; }
+  bool budgeted() const { return send != SendPolicy::every_tick; }
 };
 
 /// "fixed", "event", "event-vd", "event-elvd", "perfect", "tacit".

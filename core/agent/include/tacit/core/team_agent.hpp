@@ -1,6 +1,7 @@
 #pragma once
 // TeamAgent: the whole per-robot pipeline of the paper in one pure object, run every tick by the
-// simulator (examples/soccer) and by the daemon (services/tacitd) alike:
+// simulator (examples/soccer) and by the daemon (services/tacitd) alike, both through the same
+// packet path (services/packet_path):
 //
 //   LM_t    = Ψ(LM_{t−1}, I)                 LocalModelEstimator::update
 //   TLM_j,t = δ(TLM_j,t−1, e)                update_teammate_model (every teammate, every tick)
@@ -13,18 +14,26 @@
 // the seed. The caller moves bytes: it decodes received packets into on_event(), and encodes and
 // publishes AgentOutput::event_to_send, reporting the outcome with on_event_sent().
 //
-// Consistent inputs (modes tacit and perfect): every robot coordinates on what *all* robots know:
-//  - itself as the teammates model it (δ applied to its own sent events: pose, ball, obstacles)
-//    instead of its private LM;
-//  - every teammate predicted from that teammate's own events alone (toward the walk target it
-//    reported), not toward the target this robot computes for it;
-//  - persistence from the roles reported in events.
-// Robots that heard the same events then compute bit-identical DWMs and the same assignment.
+// What the auction runs on depends on the mode's CoordinationInputs (coordination_mode.hpp):
+//  - private_models (the paper's modes): the own LM for itself, teammates predicted toward the
+//    targets this robot computes for them, its own persistence;
+//  - shared_events (perfect): itself as the teammates model it (δ applied to its own sent
+//    events), every teammate predicted from its own events alone, persistence from the roles
+//    reported in events — robots that heard the same events compute bit-identical DWMs;
+//  - shared_records (tacit): the same on the team table (team_table.hpp): every robot's newest
+//    record, heard directly or through a teammate's relay, each predicted from its stamp in one
+//    closed-form step, so the DWM is a function of the table and the time alone. Own events
+//    carry acks (which record of each robot this one holds) and relays (the records teammates
+//    are known or likely to lack). V and W do not enter this auction (records carry no
+//    obstacles); V places the robot instead (below).
 // Its own behaviour (how it walks, the ball it plays) still uses its LM; the event policy keeps
-// the shared model within thresholds of the LM. Where it walks: in mode perfect the target of
-// its task in the shared DWM; in mode tacit (ModeTraits::local_targets) the target of the same
-// task computed on its private DWM (LM merged with the teammate models), moved by the same
-// refinement offset toward V's node — the role is shared, the place is fresh.
+// the shared model within thresholds of the LM. Where it walks: in mode perfect the target of its
+// task in the shared DWM; in mode tacit (ModeTraits::local_targets) the target of the same task
+// computed on its private DWM (LM merged with the teammate models), moved toward the nearest
+// node of V on that private DWM — the role is shared, the place is fresh.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -40,6 +49,8 @@
 #include "tacit/core/local_model.hpp"
 #include "tacit/core/point_voronoi.hpp"
 #include "tacit/core/rng.hpp"
+#include "tacit/core/striker.hpp"
+#include "tacit/core/team_table.hpp"
 #include "tacit/core/teammate_model.hpp"
 #include "tacit/core/world_merge.hpp"
 
@@ -59,6 +70,36 @@ struct AgentParams {
   double min_site_confidence = 0.2;
   /// Trace ELVD bisectors (for pictures; the nodes do not depend on it).
   bool trace_bisectors = false;
+  /// Mode tacit: who plays the ball (striker.hpp).
+  StrikerParams striker;
+  /// Mode tacit: s between two own striker events (claims or releases), >= 0.
+  double striker_min_interval = 1.0;
+  /// Mode tacit sends whenever its fresh state would change the team's decision (check_outcome);
+  /// its drift thresholds (these replace events.pose_drift_threshold / ball_drift_threshold) only
+  /// keep the team's picture roughly right, and a record older than max_record_age (s) is
+  /// renewed so the robot does not fall inactive in its teammates' models while standing still.
+  double records_pose_drift = 1.0;  ///< m
+  double records_ball_drift = 1.0;  ///< m
+  double max_record_age = 10.0;     ///< s, > 0
+  /// Mode tacit: after this long (s, > 0) without any team packet, while a teammate may lack a
+  /// record this robot holds, it sends one (kReasonRepair) so the relays reach it; robot k of
+  /// the order "oldest own record first" waits k·repair_stagger more (s, >= 0), so one robot
+  /// sends and the others hear it. Budget-paced like every normal event.
+  double repair_after = 1.0;
+  double repair_stagger = 0.1;
+  /// Mode tacit: the auction at time t runs on the team table's records committed at t − D
+  /// (TeamTable::committed): the relays get D seconds to repair a lost event before any robot
+  /// acts on it, at the price of coordinating on news D later. D grows with the channel's loss
+  /// L, the mean receive loss the team's records report (SharedRecord::loss; taken from the
+  /// records committed at the largest D, so every robot computes the same D):
+  ///   D = commit_delay + commit_delay_per_loss · L       (roles)
+  ///   D_s = striker_commit_delay + striker_commit_delay_per_loss · L   (who plays the ball)
+  /// All >= 0. (2.5 / 0.6 s on a clean radio, about 3.3 / 1.1 s at the SPL's 6 %, 7.3 / 3.8 s at
+  /// 40 % loss: docs/coordination.md, "Mode tacit".)
+  double commit_delay = 2.5;
+  double commit_delay_per_loss = 12.0;
+  double striker_commit_delay = 0.6;
+  double striker_commit_delay_per_loss = 8.0;
   /// Untraced ELVD: complete the seeds' nodes with the parity certificate (ElvdOptions::
   /// certify_nodes). The seeds alone miss 5-25 % of the nodes on dense scenes; certified, about 1
   /// in 1000, at 1.1-1.5x the seeds' cost for up to 20 opponents (docs/geometry.md).
@@ -100,6 +141,9 @@ struct AgentCounters {
   std::uint64_t sends_accepted = 0;       ///< on_event_sent(accepted = true)
   std::uint64_t sends_refused = 0;        ///< on_event_sent(accepted = false)
   std::uint64_t coordination_errors = 0;  ///< coordinate() threw (kept the previous assignment)
+  std::uint64_t striker_events = 0;       ///< striker claims and releases raised (mode tacit)
+  /// Accepted sends whose reasons held bit k (EventReason 1 << k), per bit.
+  std::array<std::uint64_t, 16> sent_by_reason{};
 };
 
 class TeamAgent {
@@ -134,12 +178,23 @@ class TeamAgent {
 
   /// The robot may have missed teammates' events (e.g. its radio was silent for seconds): its
   /// next event carries kReasonHello and every teammate that has not sent since answers with its
-  /// state. No effect in the fixed-rate and every-tick modes.
+  /// state. No effect in the fixed-rate and every-tick modes, nor in mode tacit, where every
+  /// event relays what its teammates lack (a round of answers would spend N packets at once).
   void request_team_state() {
     if (exchanges_hellos()) event_policy_.raise(kReasonHello);
   }
-  /// Whether this mode exchanges hellos (event-based modes): request_team_state() has an effect.
-  bool exchanges_hellos() const { return !traits_.every_tick && !traits_.fixed_rate; }
+  /// Whether this mode exchanges hellos (the paper's event-based modes): request_team_state()
+  /// has an effect and a teammate's hello is answered.
+  bool exchanges_hellos() const {
+    return traits_.send == SendPolicy::events &&
+           traits_.inputs != CoordinationInputs::shared_records;
+  }
+
+  /// The fraction of teammates' packets this robot lost lately (its packet path's estimate, in
+  /// [0, 1]); its events report it (SharedRecord::loss). NaN counts as 0.
+  void set_receive_loss(double loss) {
+    receive_loss_ = std::isfinite(loss) ? std::clamp(loss, 0.0, 1.0) : 0.0;
+  }
 
   /// After a restart mid-match: the packets this robot had already sent (BudgetManager::resume).
   void resume_own_sends(int own_sent) { budget_.resume(own_sent); }
@@ -149,21 +204,68 @@ class TeamAgent {
   const DistributedWorldModel& world() const { return dwm_; }
   const TeamAssignment& assignment() const { return assignment_; }
   std::span<const TeammateModel> teammates() const { return teammates_; }
-  const TeammateModel& self_as_seen() const { return self_as_seen_.model(); }
+  /// This robot as its teammates model it (the shared modes' input for itself).
+  const TeammateModel& self_as_seen() const;
+  /// The team table (mode tacit; empty in the other modes).
+  const TeamTable& table() const { return table_; }
+  /// Mode tacit: TeamTable::digest at the commit time of the last tick (what the auction ran on).
+  std::uint64_t shared_inputs_digest() const { return table_.digest(commit_time_); }
+  /// Mode tacit: the channel's loss L of the last tick and the commit delays it gave (s).
+  double team_loss() const { return team_loss_; }
+  double commit_delay() const;
+  double striker_commit_delay() const;
+  /// The models of the teammates the auction ran on in the last tick: the shared ones of mode
+  /// tacit (from the table), otherwise teammates().
+  std::span<const TeammateModel> auction_teammates() const;
   /// V's output of the last tick (empty for modes without V).
   std::span<const Vec2> nodes() const { return nodes_; }
   std::span<const AsymmetricSite> sites() const { return sites_; }
   const PointVoronoi& point_voronoi_diagram() const { return pvd_; }
   const Elvd& elvd_diagram() const { return elvd_; }
   const AgentCounters& counters() const { return counters_; }
+  /// Seconds of play so far (ticks in GameState::playing): the clock the budget and the fixed
+  /// rate are paced on (the match time goes on between a goal and the next kick-off).
+  double played_seconds() const { return played_; }
   const PerceptionRejects& perception_rejects() const { return estimator_.rejects(); }
 
  private:
   TeammatePrediction hint_for(RobotId robot) const;
+  /// δ for the private models: the events received since the last tick, then prediction.
+  void update_teammates(double now);
+  /// The shared models of mode tacit, each from its table record predicted to `now` in one step.
+  void update_shared_models(double now);
+  /// f on the mode's inputs (dwm_); returns this robot's model of itself as teammates see it.
+  const TeammateModel& merge_inputs(const LocalModel& lm, double now);
+  /// V on `dwm` (sites_, nodes_ and the diagram).
   void update_position_generator(const DistributedWorldModel& dwm);
+  /// context, tasks, UEM, W, Φ on dwm_ (keeps the previous assignment if coordinate() throws).
+  void coordinate_team(double now);
+  /// The striker rule's candidates: the available field players of `models` (teammates) and
+  /// `self` (this robot), all timed to `team_ball` (their own ball when it is invalid).
+  std::vector<StrikerCandidate> striker_candidates(std::span<const TeammateModel> models,
+                                                   const TeammateModel& self,
+                                                   const BallBelief& team_ball) const;
+  /// The striker rule (striker.hpp) on these models and the ball f merges from them; `favoured`
+  /// gets StrikerParams::event_margin.
+  std::optional<RobotId> striker_of(const TeammateModel& self,
+                                    std::span<const TeammateModel> teammates, double now,
+                                    std::optional<RobotId> favoured) const;
+  /// Mode tacit: raises kReasonStriker when this robot's fresh state would change who plays the
+  /// ball once the team has committed what was sent — a claim, or a release — "send when a
+  /// teammate would notice a change", in terms of the team's decision.
+  void check_striker_claim(double now, const LocalModel& lm);
+  /// Mode tacit: renews a record older than max_record_age, says it is back when its record
+  /// holds it fallen or penalised, and raises kReasonRepair after a team silence while a
+  /// teammate may lack a record (AgentParams::repair_after).
+  void check_repair(double now, const LocalModel& lm);
+  /// The event to send this tick, if any (policy and budget).
+  std::optional<TeamEvent> decide_send(double now, GameState game_state, int team_packets_used,
+                                       const LocalModel& lm, const TeammateModel& as_seen);
   /// local_targets: the target of `mine`'s task on the private DWM (see the file comment).
   Vec2 local_target(const LocalModel& lm, const AgentAssignment& mine) const;
   TeamEvent make_event(double now, GameState game_state, std::uint16_t reasons) const;
+  /// The slot of teammate `robot` in teammates_ / pending_ / shared_.
+  std::size_t slot_of(RobotId robot) const;
 
   AgentConfig config_;
   ModeTraits traits_;
@@ -171,7 +273,15 @@ class TeamAgent {
   LocalModelEstimator estimator_;
   std::vector<TeammateModel> teammates_;         ///< robots 1..N except self, ascending
   std::vector<std::vector<TeamEvent>> pending_;  ///< per teammate slot
-  SelfAsSeen self_as_seen_;
+  SelfAsSeen self_as_seen_;                      ///< private and shared_events modes
+  TeamTable table_;                              ///< shared_records: the team table
+  std::vector<TeammateModel> shared_;            ///< shared_records: from the table, per slot
+  TeammateModel self_shared_;    ///< shared_records: own committed record, predicted to now
+  TeammateModel self_latest_;    ///< shared_records: own newest record, predicted (event policy)
+  double commit_time_ = kNever;  ///< shared_records: the last tick's now − commit_delay
+  double last_striker_event_ = kNever;  ///< when this robot last raised kReasonStriker
+  /// The role a pending striker event announces (its claim or release), or kNoRole.
+  RoleId announced_role_ = kNoRole;
   DistributedWorldModel dwm_;
   std::vector<AsymmetricSite> sites_;
   std::vector<Vec2> nodes_;
@@ -187,6 +297,11 @@ class TeamAgent {
   Vec2 target_;
   bool have_assignment_ = false;
   double last_accepted_send_ = kNever;  ///< match time of the last event the network took
+  std::uint32_t own_events_ = 0;        ///< events the network took (numbers the records)
+  double last_tick_ = kNever;           ///< `now` of the last tick
+  double receive_loss_ = 0.0;           ///< set_receive_loss
+  double team_loss_ = 0.0;  ///< shared_records: L of the last tick (AgentParams::commit_delay)
+  double played_ = 0.0;     ///< s of playing time so far: the clock the budget is paced on
 };
 
 }  // namespace tacit

@@ -8,9 +8,11 @@
 // Sharing::team (B-Human's floating limit on the team count). b = B − u, with u the team's usage
 // as this robot knows it (own sends + heard; at least its own sends):
 //   normal   allowed iff b > L(t) = R_n + (B − R_n)·r(t)   ("1200·r + 30·(1 − r)")
-//   priority allowed iff b > R_p
+//   priority allowed iff b > R_p and b > L(t) − C
 // The floating limit spreads the budget evenly over the match and keeps R_n packets, of which
-// R_n − R_p may be spent by priority events only. Guarantees:
+// R_n − R_p may be spent by priority events only; priority events may run at most C packets
+// (priority_credit) ahead of the floating limit, so a burst of them (claims, falls) borrows from
+// the next normal sends instead of emptying the budget for the rest of the match. Guarantees:
 //   - exact view, decisions one after another (u = the true count at each decision): the team
 //     never exceeds B − R_p;
 //   - exact view, all N robots deciding from the same count in the same instant: at most N
@@ -20,10 +22,19 @@
 //     has spent less than it has, and the team overspends by roughly the packets it did not hear.
 //
 // Sharing::per_robot (default). Robot i owns the integer share q_i = ⌊B/N⌋ + [i < B mod N]
-// (Σ q_i = B) and applies the floating limit to its own count s_i, with the per-robot normal
-// reserve ρ_n = ⌈R_n / N⌉ and no priority reserve (its own count is exact):
-//   normal   allowed iff q_i − s_i > ρ_n + (q_i − ρ_n)·r(t)
-//   priority allowed iff q_i − s_i > 0
+// (Σ q_i = B) and paces its own count s_i, with the per-robot normal reserve ρ_n = ⌈R_n / N⌉
+// and no priority reserve (its own count is exact). Every robot spends at the same pace, S =
+// ⌊B/N⌋ − ρ_n packets over the match, with its own phase φ_i = (i / N)·D / S:
+//   L_i(t) = (q_i − S) + S·r(t − φ_i)
+//   normal   allowed iff q_i − s_i > L_i(t)
+//   priority allowed iff q_i − s_i > 0 and q_i − s_i > L_i(t) − C
+// (L_i runs from q_i at the start down to q_i − S >= ρ_n at the end). Robots that always have
+// something to say send whenever their limit lets them: robot i at φ_i + k·D/S. Without the
+// phase every robot's limit opened at the same instant, and the team sent N packets in one tick
+// and then nothing for D/S seconds — a loss then waited that long for a repair; with different
+// paces (shares of 172 and 171) the robots drift past each other. With one pace and the phases
+// the team's sends are spread evenly, one every D/(N·S). A robot whose share is larger than
+// ⌊B/N⌋ keeps the extra packet in its reserve (for priority events, or the end of the match).
 // In both modes nothing is allowed once the known team usage u >= B.
 // Guarantee: s_i <= q_i always, hence Σ s_i <= B whatever the robots hear (lag, loss, or no
 // network at all). The price: a quiet robot's share is not used by the others.
@@ -45,6 +56,9 @@ struct BudgetParams {
   int team_size = 7;               ///< N
   int normal_reserve = 30;         ///< R_n (B-Human)
   int priority_reserve = 15;       ///< R_p (B-Human), <= R_n
+  /// C: packets priority sends may run ahead of the floating limit, >= 0. (B-Human's rule is
+  /// C = B: priority events only stop at the reserve.)
+  int priority_credit = 1200;
   BudgetSharing sharing = BudgetSharing::per_robot;
 };
 
@@ -79,12 +93,18 @@ class BudgetManager {
   double remaining_fraction(double now) const;
   /// The floating limit L(t) of the active mode (remaining packets normal sends must stay above).
   double floating_limit(double now) const;
+  /// φ_i of per_robot sharing (s, see the file comment: its limit lags the team's by this);
+  /// 0 with team sharing.
+  double phase() const { return phase_; }
+  /// S of per_robot sharing: the packets every robot's floating limit releases over the match.
+  int paced() const;
   const BudgetParams& params() const { return params_; }
   int robot_index() const { return robot_index_; }
 
  private:
   BudgetParams params_;
   int robot_index_;
+  double phase_ = 0.0;
   int own_sent_ = 0;
 };
 

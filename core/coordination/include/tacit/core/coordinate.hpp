@@ -95,13 +95,15 @@ struct TeamAssignment {
 /// The whole coordination step (file comment). `nodes` are V's nodes (point Voronoi or ELVD,
 /// may be empty: then the N highest-priority roles are used), `obstacles` the asymmetric sites
 /// for W (may be empty: no correction). `previous` gives the persistence (roles held and since
-/// when); `now` is match time.
+/// when); `now` is match time. `striker`: a robot chosen to play the ball beforehand (mode tacit,
+/// striker.hpp); if it is a UEM row and the first column is the striker's, Φ gives it that column
+/// and auctions the others among the rest (Method::greedy only; ignored by Method::optimal).
 /// Throws std::invalid_argument on invalid params, duplicate robot ids, a non-finite pose of an
 /// available agent, a non-finite ball position, node or obstacle, or a non-finite `now`.
 TeamAssignment coordinate(const DistributedWorldModel& dwm, std::span<const Vec2> nodes,
                           std::span<const AsymmetricSite> obstacles,
                           const CoordinationParams& params, const PersistenceState& previous,
-                          double now, Method method);
+                          double now, Method method, std::optional<RobotId> striker = std::nullopt);
 
 /// Persistence state taken from the roles the DWM reports for each agent (AgentState::role as
 /// RoleId), all with `since` = `since`. For the first step, or for an agent restarting.

@@ -10,10 +10,11 @@
 //
 // Reason priorities (priority_of):
 //   priority: game state change (whistle), fallen, penalised, recovered, ball found after being
-//             lost for at least T — they change what the team should do, so they bypass the
-//             debounce and may use the budget's priority reserve (budget.hpp);
+//             lost for at least T, hello, answer, striker claim/release — they change what the
+//             team should do, so they bypass the debounce and may use the budget's priority
+//             reserve (budget.hpp);
 //   normal:   periodic, ball lost, own role change / teammates' role for me wrong, model drift
-//             (pose), ball prediction drift.
+//             (pose), ball prediction drift, repair (teammates lack records this robot holds).
 // Whether the budget allows the send is the BudgetManager's decision (budget.hpp), not this one.
 #include <cstdint>
 #include <optional>
@@ -46,6 +47,9 @@ struct EventParams {
   double ball_found_after = 3.0;       ///< T (s): the ball must have been lost this long
   double pose_drift_threshold = 0.3;   ///< m: teammates' model of my pose off by more (B-Human)
   double ball_drift_threshold = 0.5;   ///< m: teammates' ball prediction off by more
+  /// Reasons detect_events() results are not latched for (EventReason bits; raise() still
+  /// latches them): a mode that learns of these changes another way, or does not need them.
+  std::uint16_t ignored_reasons = kReasonNone;
 };
 
 /// Throws std::invalid_argument for negative or non-finite values.

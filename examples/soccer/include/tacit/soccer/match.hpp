@@ -1,15 +1,16 @@
 #pragma once
 // One match of our team (tacit agents) against the scripted opponents, in lockstep over
-// simulated time. Per tick (dt = 1 / tick_hz), for every own robot, in robot order:
-//   1. the shaped channels are pumped (senders first) and every robot takes the team packets
-//      that reached it; each is decoded (tacit::decode_event) and given to its agent;
+// simulated time. Per tick (dt = 1 / tick_hz):
+//   1. the shaped channels are pumped (senders first); every robot, in robot order, receives:
+//      its agent's packet path (services/packet_path, the code tacitd runs) takes what reached
+//      it, checks and decodes it and hands the events to the agent;
 //   2. its PerceptionFrame is built from the true world; agent.tick(now, frame, game state,
 //      team packets used so far (the shared ledger, as the GameController reports it)) on a
 //      cognition tick (every SimParams::cognition_every()-th tick, the first one included),
 //      agent.perceive(...) on the others;
 //   3. its behaviour turns role + target + beliefs into a walk / kick command;
-//   4. the event it wants to send is encoded (tacit::encode_event) and published on its shaped
-//      channel; the agent is told whether the shaper took it;
+//   4. every robot, in robot order, sends: its packet path encodes and publishes the event the
+//      agent wants to send on its shaped channel and tells the agent the outcome;
 //   5. the roles are recorded (RoleTrace), the optional trace line written;
 // then the opponents decide and the world steps. Events published in tick k are received in
 // tick k+1 at the earliest (plus the shaper's delay), whatever the robot order.
@@ -25,39 +26,23 @@
 #include <utility>
 #include <vector>
 
+#include "tacit/core/coordination_mode.hpp"
 #include "tacit/core/perception.hpp"
+#include "tacit/core/team_agent.hpp"
 #include "tacit/core/world_types.hpp"
+#include "tacit/packet_path/packet_path.hpp"
 #include "tacit/soccer/metrics.hpp"
 #include "tacit/soccer/opponents.hpp"
 #include "tacit/soccer/sim_params.hpp"
 #include "tacit/soccer/snapshot_svg.hpp"
 #include "tacit/soccer/world.hpp"
+#include "tacit/transport/channel.hpp"
 
 namespace tacit {
-struct ShaperProfile;  // tacit/netem/profile.hpp (kept out of this header, see MatchConfig)
+struct ShaperProfile;  // tacit/netem/profile.hpp (held by pointer, see MatchConfig)
 }
 
 namespace tacit::soccer {
-
-/// What an agent is told when it is created.
-struct AgentSetup {
-  RobotId robot = 1;
-  int team_size = 7;
-  std::uint16_t team = 5;
-  std::string mode;              ///< coordination mode name (e.g. "event-elvd")
-  double match_duration = 1200;  ///< s of playing time
-  int team_budget = 1200;        ///< packets per team per match
-  Pose2 initial_pose;            ///< the robot's true start pose (its kick-off spot)
-  FieldDimensions field;
-};
-
-/// An agent's answer for one tick (mirrors tacit::AgentOutput).
-struct AgentDecision {
-  RoleId role = kNoRole;
-  Vec2 target;
-  std::optional<TeamEvent> event_to_send;
-  std::vector<std::pair<RobotId, RoleId>> team_roles;  ///< what it computed for everyone
-};
 
 /// The agent's own beliefs the behaviour acts on (and the trace compares with the truth).
 struct AgentBelief {
@@ -66,45 +51,55 @@ struct AgentBelief {
   Vec2 ball;
 };
 
-/// The coordination agent as the match runner drives it. The real one is TeamAgent
-/// (team_agent_adapter.hpp); tests may plug in trivial agents.
+/// The coordination agent of one robot as the match runner drives it: a TeamAgent behind its
+/// packet path (team_agent_adapter.hpp), a daemon elsewhere (the live simulator's remote
+/// agents), or a test double.
 class MatchAgent {
  public:
   virtual ~MatchAgent() = default;
-  /// A decoded team packet from a teammate, received at `now`.
-  virtual void on_event(const TeamEvent& event, double now) = 0;
-  /// One tick. The reference stays valid until the next call.
-  virtual const AgentDecision& tick(double now, const PerceptionFrame& frame, GameState state,
-                                    int team_packets_used) = 0;
-  /// A tick between two cognition steps (SimParams::cognition_hz below tick_hz): integrate the
-  /// perception frame, keep the last role, target and team assignment. The reference stays valid
-  /// until the next call. Default: a full tick() (agents without a cheaper path).
-  virtual const AgentDecision& perceive(double now, const PerceptionFrame& frame, GameState state,
-                                        int team_packets_used) {
+  /// Step 1: takes and applies the team packets that reached this robot. Default: nothing.
+  virtual void receive(double now) { (void)now; }
+  /// Step 2 on a cognition tick. The reference stays valid until the next call.
+  virtual const AgentOutput& tick(double now, const PerceptionFrame& frame, GameState state,
+                                  int team_packets_used) = 0;
+  /// Step 2 between two cognition steps (SimParams::cognition_hz below tick_hz): integrate the
+  /// perception frame, keep the last role, target and team assignment, send nothing. The
+  /// reference stays valid until the next call. Default: a full tick() (agents without a cheaper
+  /// path).
+  virtual const AgentOutput& perceive(double now, const PerceptionFrame& frame, GameState state,
+                                      int team_packets_used) {
     return tick(now, frame, state, team_packets_used);
   }
-  /// Whether the shaper accepted the event returned by the last tick.
-  virtual void on_event_sent(const TeamEvent& event, bool accepted, double now) = 0;
+  /// Step 4: publishes the event the last tick() wants to send. Default: nothing.
+  virtual void send(double now) { (void)now; }
   /// Beliefs after the last tick.
   virtual AgentBelief belief() const = 0;
   /// The world as this agent believes it, for snapshot_svg (default: itself and the ball).
   virtual SnapshotScene scene(const FieldDimensions& field) const;
+  /// Its packet path's counters, if it has one here (remote agents have theirs elsewhere).
+  virtual const PacketPathCounters* packet_counters() const { return nullptr; }
+  /// A digest of the shared inputs its auction runs on (the team table), if it has any: robots
+  /// with equal digests coordinated on the same inputs (RoleTrace's inputs_agree).
+  virtual std::optional<std::uint64_t> inputs_digest() const { return std::nullopt; }
 };
 
-/// Creates the agent of one robot. Throws std::invalid_argument for an unknown mode.
-using AgentFactory =
-    std::function<std::unique_ptr<MatchAgent>(const AgentSetup& setup, std::uint64_t seed)>;
+/// Creates the agent of one robot. `config` is complete (robot, team, team size, mode, match
+/// duration, budget, start pose, the field in its params); `team_channel` is the robot's shaped
+/// team channel (it outlives the agent). Throws std::invalid_argument for a config it refuses.
+using AgentFactory = std::function<std::unique_ptr<MatchAgent>(
+    const AgentConfig& config, std::uint64_t seed, Channel& team_channel)>;
 
 struct MatchConfig {
   SimParams sim;
-  std::string mode = "event-elvd";
+  CoordinationMode mode = CoordinationMode::event_elvd;
   std::uint64_t seed = 1;
   int team_budget = 1200;  ///< copied into shaper.budget.packets (when the budget is enabled)
   std::uint16_t team = 5;  ///< our team number (SPL team messages: UDP port 10000 + team)
   /// Per-robot radio (tacit/netem/profile.hpp); nullptr: the default profile (clean channel,
   /// SPL limits). Held by pointer so this header does not pull in netem's names.
   std::shared_ptr<const ShaperProfile> shaper;
-  /// Run without a packet budget (the perfect-communication mode): budget.enabled = false.
+  /// Run without a packet budget: budget.enabled = false. Modes that send every tick (perfect)
+  /// always run without one.
   bool unlimited_budget = false;
   std::string trace_path;        ///< JSON-lines trace file (trace.hpp); empty: none
   int trace_every = 1;           ///< write every n-th tick (>= 1)
@@ -121,9 +116,9 @@ struct MatchResult {
   std::uint64_t seed = 0;
   RoleMetrics roles;
   std::uint64_t packets_sent = 0;       ///< counted by the team ledger (GameController)
-  std::uint64_t packets_refused = 0;    ///< publish() refused (budget, size, queue)
-  std::uint64_t packets_delivered = 0;  ///< team packets taken by receivers
-  std::uint64_t decode_failures = 0;
+  std::uint64_t packets_refused = 0;    ///< sends refused (budget, size, queue, discovery hold)
+  std::uint64_t packets_delivered = 0;  ///< team events accepted by receivers' packet paths
+  std::uint64_t decode_failures = 0;    ///< packets the receivers' packet paths rejected
   std::uint64_t encode_failures = 0;
   int goals_for = 0;
   int goals_against = 0;
@@ -141,7 +136,7 @@ struct MatchResult {
 struct TickView {
   const SoccerWorld& world;
   std::span<const std::unique_ptr<MatchAgent>> agents;  ///< index = robot - 1
-  std::span<const AgentDecision* const> decisions;      ///< index = robot - 1
+  std::span<const AgentOutput* const> outputs;          ///< index = robot - 1
   std::span<const OpponentIntent> opponent_intents;
 };
 

@@ -15,9 +15,17 @@
 // during which that robot held the striker role itself. It measures whether the team's one
 // striker is the right one, which overlap does not: a team that always agrees on the wrong
 // robot has no overlap and a low value here. 0 when no tick had a nearest player.
+// Strikers ≠ 1: fraction of playing time in which no robot on the field, or several, held the
+// striker role (the ball unplayed, or contested by teammates).
+// Shared inputs (modes whose agents report an inputs digest, MatchAgent::inputs_digest): the
+// fraction of playing time in which the active agents' digests differed (they coordinated on
+// different team tables, e.g. while a lost event was not yet repaired), and how often the
+// assignment split (no agreement) while they differed and while they were equal. Ticks without
+// digests are not counted.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -39,9 +47,11 @@ class RoleTrace {
   /// else std::invalid_argument. `nearest_to_ball` is the robot (1..n) truly nearest to the
   /// ball among the active field players, 0 if none or unknown (std::invalid_argument outside
   /// 0..n).
+  /// `inputs_agree`: whether the active agents' inputs digests were equal (nullopt: no digests).
   void add_tick(double dt, bool playing, std::span<const RoleId> roles,
                 std::span<const bool> on_field, std::span<const bool> active,
-                std::span<const RoleId> assignments, int nearest_to_ball = 0);
+                std::span<const RoleId> assignments, int nearest_to_ball = 0,
+                std::optional<bool> inputs_agree = std::nullopt);
 
   int team_size() const { return n_; }
   std::size_t ticks() const { return dt_.size(); }
@@ -54,6 +64,8 @@ class RoleTrace {
   RoleId assigned(std::size_t tick, int robot, int of) const;
   /// The nearest field player recorded at `tick` (0: none).
   int nearest_to_ball(std::size_t tick) const;
+  /// Whether the active agents' inputs agreed at `tick` (nullopt: not recorded).
+  std::optional<bool> inputs_agree(std::size_t tick) const;
   void reserve(std::size_t ticks);
 
  private:
@@ -66,6 +78,7 @@ class RoleTrace {
   std::vector<std::uint8_t> active_;
   std::vector<std::int8_t> assignments_;
   std::vector<std::int8_t> nearest_;
+  std::vector<std::int8_t> inputs_;  ///< −1 unknown, 0 differ, 1 agree
 };
 
 struct RoleMetrics {
@@ -76,8 +89,16 @@ struct RoleMetrics {
   double agreement_seconds = 0.0;
   double agreement = 0.0;        ///< agreement_seconds / playing_seconds; 1 when nothing was played
   double nearest_seconds = 0.0;  ///< playing time with a nearest field player
-  double nearest_striker_seconds = 0.0;  ///< ... during which it held the striker role
-  double nearest_is_striker = 0.0;       ///< their ratio; 0 when nearest_seconds is 0
+  double nearest_striker_seconds = 0.0;    ///< ... during which it held the striker role
+  double nearest_is_striker = 0.0;         ///< their ratio; 0 when nearest_seconds is 0
+  double strikers_not_one_seconds = 0.0;   ///< playing time with no striker or several
+  double strikers_not_one = 0.0;           ///< ... / playing_seconds (0 when nothing was played)
+  double inputs_known_seconds = 0.0;       ///< playing time with inputs digests
+  double inputs_differ_seconds = 0.0;      ///< ... during which they differed
+  double split_when_differ_seconds = 0.0;  ///< ... and the assignment split too
+  double split_when_agree_seconds = 0.0;   ///< inputs equal, assignment split (should be 0)
+  double inputs_differ = 0.0;       ///< inputs_differ_seconds / inputs_known_seconds (0 if none)
+  double split_given_differ = 0.0;  ///< split_when_differ / inputs_differ_seconds (0 if none)
 };
 
 /// Computes the metrics defined in the file comment. Never fails.

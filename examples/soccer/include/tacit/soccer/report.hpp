@@ -7,11 +7,14 @@
 //                            "overlap_total_s_per_min": x,
 //                            "packets_per_team": {"mean": m, "max": M},
 //                            "agreement": f, "nearest_is_striker": s,
+//                            "strikers_not_one": z,
+//                            "inputs": null | {"differ": d, "split_given_differ": p},
 //                            "goals_for": g, "goals_against": a}}}
 //    role keys are tacit::to_string(Role) (striker, defender1, jolly, defender2, libero,
 //    supporter, goalie); means are over the K matches; goals_for / goals_against are means per
-//    match; agreement and nearest_is_striker are the means of the per-match fractions
-//    (metrics.hpp).
+//    match; agreement, nearest_is_striker, strikers_not_one and the inputs fractions are the
+//    means of the per-match fractions (metrics.hpp); "inputs" is null for modes whose agents
+//    report no inputs digest (all but tacit).
 //    ci95 is the half-width of the 95 % confidence interval of the mean with Student's t:
 //    t(0.975, K-1) * s / sqrt(K), s the sample standard deviation; 0 for K = 1.
 //  - results.md: one row per role, one column per mode ("mean ± ci95"), then the totals.
@@ -48,6 +51,10 @@ struct ModeSummary {
   std::uint64_t packets_max = 0;
   double agreement = 0.0;
   double nearest_is_striker = 0.0;  ///< mean of the per-match fractions (metrics.hpp)
+  double strikers_not_one = 0.0;    ///< mean of the per-match fractions
+  bool has_inputs = false;          ///< the agents reported inputs digests
+  double inputs_differ = 0.0;       ///< mean of the per-match fractions
+  double split_given_differ = 0.0;  ///< mean of the per-match fractions
   double goals_for = 0.0;           ///< mean per match
   double goals_against = 0.0;       ///< mean per match
 };

@@ -18,11 +18,8 @@
 
 namespace tacit {
 
-// Defined in tacit/netem/profile.hpp. Only declared here: that header and core's team_agent.hpp
-// cannot be included in one translation unit (both define tacit::BudgetParams), so the daemon
-// keeps netem types and agent types in separate files.
-struct ShaperProfile;
-struct TeamKey;  // tacit/transport/team_key.hpp
+struct ShaperProfile;  // tacit/netem/profile.hpp (held by pointer: a config is cheap to copy)
+struct TeamKey;        // tacit/transport/team_key.hpp
 
 /// A config that cannot be used. what() = "<origin>:<line>:<column>: <key>: <reason>" (line and
 /// column 1-based; 0 when no position applies, e.g. a file that cannot be opened).

@@ -1,7 +1,6 @@
 #pragma once
 // The daemon's team link: the transport (one DDS participant) and the team channel wrapped in
-// the netem shaper. Opaque on purpose: netem's headers cannot share a translation unit with
-// core's team_agent.hpp (see config.hpp), so only this file's source includes them.
+// the netem shaper (and the team key's authentication), with the robot's view of the team budget.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -10,6 +9,7 @@
 
 #include "tacit/daemon/budget_view.hpp"
 #include "tacit/daemon/config.hpp"
+#include "tacit/netem/budget_ledger.hpp"
 #include "tacit/transport/channel.hpp"
 #include "tacit/transport/transport.hpp"
 
@@ -35,12 +35,16 @@ class ShapedLink final : public BudgetView {
   std::vector<std::pair<std::string, std::uint64_t>> auth_counters() const;
   /// The transport (its DDS participant) the channel is on: the local topics open here too.
   Transport& transport();
-  /// Budget packets counted by the shaper (own sends + heard teammates).
+  /// The team's packets as this robot knows them: its sends (counted by the shaper) and the
+  /// valid teammate packets its packet path heard (noted in ledger()).
   std::uint64_t used() const override;
+  /// The ledger behind used(): give it to the packet path (PacketPath's heard_ledger).
+  TeamBudgetLedger& ledger();
   /// What is left of the profile's budget (huge when the budget is disabled).
   std::uint64_t remaining() const override;
-  /// Live reload (SIGHUP). Throws std::runtime_error (ShaperProfileError) and keeps the old
-  /// profile when `profile` is invalid.
+  /// Live reload (SIGHUP); the profile's budget.packets is replaced by the config's team_budget,
+  /// as at start. Throws std::runtime_error (ShaperProfileError) and keeps the old profile when
+  /// `profile` is invalid.
   void set_profile(const ShaperProfile& profile);
   /// The shaper's counters by name (counters_as_list).
   std::vector<std::pair<std::string, std::uint64_t>> shaper_counters() const;
