@@ -232,16 +232,35 @@ TEST_CASE("tacit keeps the shared place when its private DWM has no ball") {
 }
 
 TEST_CASE("the striker is the field player nearest to the ball") {
+  // The robots walk to their targets, as their teammates' models predict: after 20 s the one the
+  // team made striker stands at the ball and is the nearest field player by far.
   auto team = make_team(CoordinationMode::tacit);
   const Vec2 ball{-0.5, 2.0};
-  const auto out = run(team, 10.0, ball);
+  TestWorld world(ball);
+  const double dt = 1.0 / 30.0;
+  std::vector<AgentOutput> out(team.size());
+  for (int tick = 0; tick * dt <= 20.0; ++tick) {
+    const double t = tick * dt;
+    std::vector<TeamEvent> sent;
+    for (std::size_t i = 0; i < team.size(); ++i) {
+      out[i] = team[i].tick(t, world.frame_for(i, t), GameState::playing, 0);
+      if (!out[i].event_to_send) continue;
+      team[i].on_event_sent(*out[i].event_to_send, true, t);
+      sent.push_back(*out[i].event_to_send);
+    }
+    for (std::size_t i = 0; i < team.size(); ++i) world.walk(i, out[i].target, dt);
+    for (const TeamEvent& e : sent)
+      for (std::size_t i = 0; i < team.size(); ++i)
+        if (static_cast<RobotId>(i + 1) != e.sender) team[i].on_event(e);
+  }
   RobotId best = 0;
   double best_d = 1e9;
   for (RobotId r = 2; r <= kTeam; ++r) {
-    const double d = distance(start_pose(r).position, ball);
+    const double d = distance(world.poses[static_cast<std::size_t>(r - 1)].position, ball);
     if (d < best_d) best_d = d, best = r;
   }
   CHECK(out[static_cast<std::size_t>(best - 1)].role == 1);  // Role::striker
+  CHECK(best_d < 0.5);
 }
 
 TEST_CASE("event mode sends rarely / fixed rate on schedule / perfect every tick") {
@@ -347,9 +366,10 @@ TEST_CASE("tacit: a restarted agent's restart record - no answers - the team agr
   CHECK(run.hello_seen);        // its first event voids its old records everywhere
   CHECK(run.answered.empty());  // the relays bring it the team's records, no round of answers
   REQUIRE(run.agreed_again_after > 0);
-  // Its restart record is used once committed (AgentParams::commit_delay on a lossless radio),
-  // after its discovery-free first send; a second more at most.
-  CHECK(run.agreed_again_after <= AgentParams{}.commit_delay + 1.0);
+  // Its restart record is used once committed (AgentParams::commit_delay on a lossless radio).
+  // The relays bring it only the newest record of each teammate: until that one is committed too
+  // (up to the commit delay after it was sent) the others still use an older one it never saw.
+  CHECK(run.agreed_again_after <= AgentParams{}.commit_delay + 2.0);
 }
 
 TEST_CASE("agents started together send one hello each and no answers") {

@@ -150,18 +150,19 @@ TEST_CASE("time_to_ball: the turn to face the ball at turn_speed (shortest way r
 }
 
 TEST_CASE("time_to_ball: no ball penalty / stay bonus / bonus") {
-  const StrikerParams p;  // no_ball_penalty 3, stay_bonus 1.5
+  StrikerParams p;  // no_ball_penalty 3 (the default), stay_bonus 1.5
+  p.stay_bonus = 1.5;
   // Robot at the ball's height, the kick pose (1.5, 0) exactly 1.5 m ahead: 6 s.
   StrikerCandidate c = candidate(2, {0.0, 0.0}, 0.0, {1.75, 0.0});
   const Vec2 goal{2.75, 0.0};  // 1 m beyond the ball: the kick pose is exact
   REQUIRE(time_to_ball(c, goal, p) == 6.0);
   c.sees_ball = false;
   CHECK(time_to_ball(c, goal, p) == 9.0);
-  c.holds_striker = true;
-  CHECK(time_to_ball(c, goal, p) == 7.5);
+  c.holds_striker = true;  // a striker that lost the ball keeps no bonus
+  CHECK(time_to_ball(c, goal, p) == 9.0);
   c.bonus = 0.5;
-  CHECK(time_to_ball(c, goal, p) == 7.0);
-  c.sees_ball = true;
+  CHECK(time_to_ball(c, goal, p) == 8.5);
+  c.sees_ball = true;  // one that sees it does
   CHECK(time_to_ball(c, goal, p) == 4.0);
   StrikerParams q;
   q.no_ball_penalty = 0.0;
@@ -194,7 +195,8 @@ TEST_CASE("choose_striker: equal times go to the lower robot id") {
 }
 
 TEST_CASE("choose_striker: the stay bonus and the no-ball penalty move the choice") {
-  const StrikerParams p;
+  StrikerParams p;
+  p.stay_bonus = 1.5;
   const Vec2 ball{2.0, 0.0};
   StrikerCandidate near = candidate(2, {1.0, 0.0}, 0.0, ball);  // 3 s
   StrikerCandidate far = candidate(3, {0.5, 0.0}, 0.0, ball);   // 5 s

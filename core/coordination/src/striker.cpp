@@ -30,7 +30,7 @@ double time_to_ball(const StrikerCandidate& c, Vec2 opponent_goal, const Striker
                           : 0.0;
   double t = distance(kick_pose, c.pose.position) / p.walk_speed + turn / p.turn_speed;
   if (!c.sees_ball) t += p.no_ball_penalty;
-  if (c.holds_striker) t -= p.stay_bonus;
+  if (c.holds_striker && c.sees_ball) t -= p.stay_bonus;
   return t - c.bonus;
 }
 

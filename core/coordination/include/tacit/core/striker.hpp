@@ -6,7 +6,8 @@
 // one f merges from the same shared state, so as fresh as its freshest sighting):
 //   time_to_ball = |t − p| / walk_speed + |angle from its heading to the ball| / turn_speed
 //                  + no_ball_penalty      if it reported no ball (it has to find it first)
-//                  − stay_bonus           if it holds the striker role (its record says so)
+//                  − stay_bonus           if it holds the striker role (its record says so) and
+//                                         sees the ball (a striker that lost it is not kept)
 //                  − bonus                (a caller's extra margin, see below)
 // with t = the ball moved back by `behind` toward the own goal's side (the striker's kick pose:
 // behind the ball, facing the opponent goal). The striker is the candidate with the least time;
@@ -28,7 +29,7 @@ struct StrikerParams {
   double walk_speed = 0.25;      ///< m/s, the same for every robot (the shared rule's NAO)
   double turn_speed = 1.0;       ///< rad/s
   double behind = 0.25;          ///< m: the kick pose behind the ball (TaskParams::striker_behind)
-  double stay_bonus = 1.5;       ///< s off the time of the robot that holds the role
+  double stay_bonus = 4.0;       ///< s off the time of the robot that holds the role
   double no_ball_penalty = 3.0;  ///< s added for a robot that reports no ball
   double event_margin = 2.0;     ///< s: how much a claim or release must win by (file comment)
   /// Throws std::invalid_argument naming the first bad field (speeds > 0, the rest >= 0).
