@@ -109,6 +109,63 @@ TEST_CASE("unusable perception samples are rejected and counted by cause") {
   REQUIRE(f->obstacles[0].facing.has_value());
 }
 
+TEST_CASE("one sample with a far match time is rejected - the clock does not jump") {
+  LocalBus b;
+  auto out = b.open(kLocalPerception, 0);
+  auto in = b.open(0, kLocalPerception);
+  LocalPerceptionSource source(*in, 1);
+  // 30 Hz samples on the match clock, one of them stamped 1e9 s (a broken or forged frame).
+  double t = 10.0;
+  for (int k = 0; k < 60; ++k, t += 1.0 / 30) {
+    REQUIRE(out->publish(sample(1, k == 20 ? 1e9 : t)) == TransportStatus::ok);
+    source.poll(t);  // steady time runs with the match time
+  }
+  const auto r = source.rejects();
+  CHECK(r.at("perception.time_jump") == 1);
+  CHECK(r.count("perception.time_went_backwards") == 0);
+  CHECK(r.count("perception.time_base_adopted") == 0);
+  CHECK(source.frames_used() == 59);  // every genuine one
+  REQUIRE(source.clock_reference());
+  CHECK(source.clock_reference()->match_time == Approx(t - 1.0 / 30));
+}
+
+TEST_CASE("a sustained new time base is adopted after 10 samples over a second") {
+  LocalBus b;
+  auto out = b.open(kLocalPerception, 0);
+  auto in = b.open(0, kLocalPerception);
+  LocalPerceptionSource source(*in, 1);
+  for (int k = 0; k < 10; ++k) {
+    REQUIRE(out->publish(sample(1, 100.0 + k * 0.1)) == TransportStatus::ok);
+    source.poll(k * 0.1);
+  }
+  // From steady 1.0 s on the samples say 500 s and go on from there (a new GameController).
+  int adopted_after = -1;
+  for (int k = 0; k < 20 && adopted_after < 0; ++k) {
+    REQUIRE(out->publish(sample(1, 500.0 + k * 0.12)) == TransportStatus::ok);
+    source.poll(1.0 + k * 0.12);
+    if (source.clock_reference()->match_time >= 500.0) adopted_after = k;
+  }
+  // Samples 0..8 are rejected; the 10th of the new base, 1.08 s after the first, is adopted.
+  CHECK(adopted_after == 9);
+  const auto r = source.rejects();
+  CHECK(r.at("perception.time_jump") == 9);
+  CHECK(r.at("perception.time_base_adopted") == 1);
+}
+
+TEST_CASE("samples for other robots dropped by the channel filter are counted") {
+  LocalBus b;
+  auto out = b.open(kLocalPerception, 0);
+  LocalChannelConfig c;
+  c.subscribe = kLocalPerception;
+  c.perception_robot = 1;
+  auto in = b.transport->open_local(c);
+  LocalPerceptionSource source(*in, 1);
+  for (int k = 0; k < 500; ++k) REQUIRE(out->publish(sample(999, 1.0)) == TransportStatus::ok);
+  source.poll(0.0);
+  CHECK(source.rejects().at("perception.other_robot") == 500);
+  CHECK(source.frames_used() == 0);
+}
+
 TEST_CASE("role and status go out on the local topics with the team view and its digest") {
   LocalBus b;
   auto daemon_side = b.open(kLocalRole | kLocalStatus, 0);

@@ -56,7 +56,8 @@ PacketPath::PacketPath(const PacketPathConfig& config, Channel& channel, PacketE
       endpoint_(endpoint),
       heard_ledger_(heard_ledger),
       duplicates_(filter_options(config)),
-      next_sequence_(static_cast<std::size_t>(config_.team_size) + 1, 0) {}
+      next_sequence_(static_cast<std::size_t>(config_.team_size) + 1, 0),
+      last_counted_(static_cast<std::size_t>(config_.team_size) + 1, kNever) {}
 
 void PacketPath::note_sequence(const TeamPacket& packet, SequenceDecision decision) {
   std::uint32_t& next = next_sequence_[packet.sender];
@@ -117,10 +118,14 @@ bool PacketPath::accept(ReceivedPacket& p, double now) {
   });
   counters_.relay_rejects += relays - e.relays.size();
   ++counters_.events_decoded;
-  if (heard_ledger_) {
+  // For the budget, each genuine event counts once: without a key an old packet replayed is
+  // accepted as a restart of its sender, but it is not newer than what was counted.
+  double& counted = last_counted_[packet.sender];
+  if (heard_ledger_ && e.stamp > counted) {
     heard_ledger_->note_heard();
     ++counters_.budget_heard;
   }
+  counted = std::max(counted, e.stamp);
   note_heard(e, now);
   spdlog::debug("t={:.3f} heard robot {}'s event stamped {:.2f}, reasons {:#06x}, role {}", now,
                 e.sender, e.stamp, e.reasons, e.role);

@@ -96,6 +96,7 @@ void LocalPerceptionSource::poll(double steady_seconds) {
       spdlog::debug("perception sample rejected: {}", cause);
       continue;
     }
+    if (!fits_clock(f->time, steady_seconds)) continue;
     if (f->time < last_match_time_) {
       ++rejects_["perception.time_went_backwards"];
       continue;
@@ -117,6 +118,48 @@ void LocalPerceptionSource::poll(double steady_seconds) {
     pending_->odometry = motion;
     pending_->external_pose = pose;
   }
+}
+
+bool LocalPerceptionSource::fits_clock(double t, double steady) {
+  if (!reference_) return true;  // the first sample sets the clock
+  const double expected = reference_->match_time + (steady - reference_->steady_seconds);
+  if (std::abs(t - expected) <= kMaxPerceptionTimeJump) {
+    candidate_.reset();
+    candidate_samples_ = 0;
+    return true;
+  }
+  // A jump: a new time base only once enough samples in a row agree on it.
+  const bool same_candidate =
+      candidate_ &&
+      std::abs(t - (candidate_->match_time + (steady - candidate_->steady_seconds))) <=
+          kMaxPerceptionTimeJump;
+  if (!same_candidate) {
+    candidate_ = MatchClockReference{t, steady};
+    candidate_samples_ = 0;
+  }
+  ++candidate_samples_;
+  if (candidate_samples_ >= kAdoptTimeBaseSamples &&
+      steady - candidate_->steady_seconds >= kAdoptTimeBaseSeconds) {
+    spdlog::warn(
+        "perception: adopting a new match time base ({:.2f} s instead of {:.2f} s), {} "
+        "samples agreed over {:.1f} s",
+        t, expected, candidate_samples_, steady - candidate_->steady_seconds);
+    ++rejects_["perception.time_base_adopted"];
+    last_match_time_ = -1.0;  // the new base may be behind the old one
+    candidate_.reset();
+    candidate_samples_ = 0;
+    return true;
+  }
+  ++rejects_["perception.time_jump"];
+  return false;
+}
+
+std::map<std::string, std::uint64_t> LocalPerceptionSource::rejects() const {
+  std::map<std::string, std::uint64_t> r = rejects_;
+  // The channel's robot filter drops other robots' samples before they reach poll().
+  if (const std::uint64_t n = channel_.counters().perception_other_robot; n > 0)
+    r["perception.other_robot"] += n;
+  return r;
 }
 
 std::optional<PerceptionFrame> LocalPerceptionSource::latest(double now) {

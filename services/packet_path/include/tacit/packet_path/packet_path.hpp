@@ -15,7 +15,8 @@
 //     stamp_window       the event's stamp is implausible for our match clock: more than
 //                        max_lead_s ahead of now, or more than max_lag_s behind it;
 //   a valid event counts for the budget (the optional ledger: the team's packets as this robot
-//   knows them — valid packets of its own robots only, after the MAC when there is a key), its
+//   knows them — valid packets of its own robots only, after the MAC when there is a key, each
+//   once: an event not newer than the sender's newest counted one, a replay, is not), its
 //   relays of records whose stamp is more than max_lead_s ahead, or whose origin is not a
 //   robot of the team, are removed (relay_rejects), and the endpoint gets it (on_event);
 //   then the hellos: after a radio silence, or when a matched teammate was never heard, the
@@ -193,8 +194,9 @@ class PacketPath {
   PacketPathCounters counters_;
   std::vector<ReceivedPacket> inbox_;
   std::vector<std::uint32_t> next_sequence_;  ///< per robot: the sequence expected next, 0 unknown
-  double lost_ = 0.0;      ///< packets lost, forgotten geometrically (receive_loss)
-  double expected_ = 0.0;  ///< packets expected, forgotten geometrically
+  std::vector<double> last_counted_;  ///< per robot: stamp of the newest event counted for budget
+  double lost_ = 0.0;                 ///< packets lost, forgotten geometrically (receive_loss)
+  double expected_ = 0.0;             ///< packets expected, forgotten geometrically
   double first_tick_ = -1.0;
   double last_event_heard_ = -1.0;
   double last_hello_asked_ = -1e9;   ///< when this robot last asked (silence or unheard)

@@ -24,8 +24,18 @@ std::optional<PerceptionFrame> to_perception_frame(const local::PerceptionInput&
 /// Composes two odometry steps (`second` measured in the robot frame after `first`).
 Odometry compose_odometry(const Odometry& first, const Odometry& second);
 
+/// A perception sample whose match time is more than this far (s) from the match clock (the
+/// last sample's time plus the time since it arrived) is rejected (perception.time_jump): one
+/// broken or forged sample must not move the robot's clock.
+inline constexpr double kMaxPerceptionTimeJump = 2.0;
+/// ... unless kAdoptTimeBaseSamples samples in a row, over at least kAdoptTimeBaseSeconds, agree
+/// on the new time base (a restarted simulator, a new GameController): then it is adopted and
+/// logged (perception.time_base_adopted).
+inline constexpr int kAdoptTimeBaseSamples = 10;
+inline constexpr double kAdoptTimeBaseSeconds = 1.0;
+
 /// Perception from the local topic (only the samples of `robot`; the channel's robot filter
-/// should be set as well).
+/// should be set as well, and what it drops is counted here too as perception.other_robot).
 class LocalPerceptionSource final : public PerceptionSource {
  public:
   /// `channel` must subscribe kLocalPerception and outlive the source.
@@ -37,7 +47,7 @@ class LocalPerceptionSource final : public PerceptionSource {
   bool needs_input() const override { return true; }
   std::optional<GameState> game_state() const override { return game_state_; }
   std::optional<int> team_packets_used() const override { return team_packets_used_; }
-  std::map<std::string, std::uint64_t> rejects() const override { return rejects_; }
+  std::map<std::string, std::uint64_t> rejects() const override;
 
   std::uint64_t frames_used() const { return frames_used_; }
 
@@ -52,6 +62,12 @@ class LocalPerceptionSource final : public PerceptionSource {
   std::map<std::string, std::uint64_t> rejects_;
   double last_match_time_ = -1.0;
   std::uint64_t frames_used_ = 0;
+  /// A time base the samples jumped to (the first sample of it), and how many agreed since.
+  std::optional<MatchClockReference> candidate_;
+  int candidate_samples_ = 0;
+  /// Whether the sample of match time `t` arriving at `steady` fits the clock; adopts a new time
+  /// base when enough samples agree on it (see kAdoptTimeBaseSamples).
+  bool fits_clock(double t, double steady);
 };
 
 /// Publishes the role after every tick and the status when asked (about once a second), and
