@@ -1,6 +1,8 @@
 // tacit-sim sweep: --loss / --burst parsing, the loss of each level, and the sweep.json schema
 // and sweep.svg of a tiny sweep (real TeamAgents, real shaper, 12 s of play per match).
 #include <catch2/catch.hpp>
+
+#include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -180,5 +182,19 @@ TEST_CASE("a tiny sweep: budget held at every level - sweep.json schema - sweep.
   REQUIRE(svg.find("fill=\"none\" fill=") == std::string::npos);  // no attribute twice
   REQUIRE(svg.find("agreement") != std::string::npos);
   REQUIRE_THROWS_AS(sweep_svg({}, "x"), std::invalid_argument);
+  // sweep.md: five tables, a row per level and a column per mode, the cells as in sweep.json.
+  const std::string md = sweep_markdown(points, "tiny sweep");
+  REQUIRE(md.rfind("# tiny sweep\n", 0) == 0);
+  std::size_t tables = 0;
+  for (std::size_t at = md.find("| loss % |"); at != std::string::npos;
+       at = md.find("| loss % |", at + 1))
+    ++tables;
+  REQUIRE(tables == 5);
+  const SweepCell& c = points[1].cells[0];
+  char agreement[64];
+  std::snprintf(agreement, sizeof agreement, "| 60 | %.3f ± %.3f |", c.agreement.mean,
+                c.agreement.ci95);
+  REQUIRE(md.find(agreement) != std::string::npos);
+  REQUIRE_THROWS_AS(sweep_markdown({}, "x"), std::invalid_argument);
   REQUIRE_THROWS_AS(sweep_json(config, {}, budget), std::invalid_argument);
 }

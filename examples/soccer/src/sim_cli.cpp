@@ -238,7 +238,8 @@ int run_sweep_command(const SweepCommandOptions& o) {
                               std::to_string(o.common.budget) +
                               ", K = " + std::to_string(o.matches);
     write_text_file((out / "sweep.svg").string(), sweep_svg(points, title));
-    std::cerr << "tacit-sim: wrote " << (out / "sweep.json").string() << ", sweep.svg\n";
+    write_text_file((out / "sweep.md").string(), sweep_markdown(points, title));
+    std::cerr << "tacit-sim: wrote " << (out / "sweep.json").string() << ", sweep.svg, sweep.md\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "tacit-sim sweep: " << e.what() << "\n";

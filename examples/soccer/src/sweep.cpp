@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <set>
 #include <stdexcept>
@@ -298,6 +299,52 @@ std::string sweep_svg(std::span<const SweepPoint> points, const std::string& tit
   svg.text(width - 15, ly + 16, "bars: 95 % CI of the mean (Student t)", 11, "end",
            R"(fill="#555555")");
   return svg.finish();
+}
+
+namespace {
+
+std::string decimals(double v, int n) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", n, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string sweep_markdown(std::span<const SweepPoint> points, const std::string& title) {
+  if (points.empty()) throw std::invalid_argument("sweep_markdown: no points");
+  std::string md = "# " + title + "\n";
+  const auto table = [&](const std::string& heading, auto cell) {
+    md += "\n" + heading + "\n\n| loss % |";
+    for (const SweepCell& c : points[0].cells) md += " " + c.summary.mode + " |";
+    md += "\n|---:|";
+    for (std::size_t m = 0; m < points[0].cells.size(); ++m) md += "---:|";
+    md += "\n";
+    for (const SweepPoint& p : points) {
+      md += "| " + decimals(p.loss_percent, 0) + " |";
+      for (const SweepCell& c : p.cells) md += " " + cell(c) + " |";
+      md += "\n";
+    }
+  };
+  const auto striker = static_cast<std::size_t>(Role::striker);
+  table("Striker overlap (s per minute of play, mean ± 95 % CI):", [&](const SweepCell& c) {
+    const MeanCi& m = c.summary.overlap[striker];
+    return decimals(m.mean, 3) + " ± " + decimals(m.ci95, 3);
+  });
+  table("Total overlap (s per minute of play):", [](const SweepCell& c) {
+    return decimals(c.summary.overlap_total.mean, 2) + " ± " +
+           decimals(c.summary.overlap_total.ci95, 2);
+  });
+  table("Agreement (fraction of playing time):", [](const SweepCell& c) {
+    return decimals(c.agreement.mean, 3) + " ± " + decimals(c.agreement.ci95, 3);
+  });
+  table("Packets per team, mean / max (and delivered per match):", [](const SweepCell& c) {
+    return decimals(c.summary.packets_mean, 0) + " / " + std::to_string(c.summary.packets_max) +
+           " (" + decimals(c.packets_delivered_mean, 0) + ")";
+  });
+  table("Goals against per match:",
+        [](const SweepCell& c) { return decimals(c.summary.goals_against, 2); });
+  return md;
 }
 
 }  // namespace tacit::soccer

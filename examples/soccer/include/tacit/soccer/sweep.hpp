@@ -32,6 +32,9 @@
 //   results.json (Student t over the K matches).
 // sweep.svg: two panels, x = loss %, y = striker overlap (s per minute of play), resp. agreement;
 // one line per mode with 95 % CI bars.
+// sweep.md: the tables of docs/results.md's loss sweep, one row per level, one column per mode:
+// striker overlap, total overlap, agreement (mean ± ci95), packets per team (mean / max and
+// delivered per match), goals against per match.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -91,5 +94,8 @@ nlohmann::ordered_json sweep_json(const nlohmann::json& config, std::span<const 
 
 /// sweep.svg. Throws std::invalid_argument on an empty sweep.
 std::string sweep_svg(std::span<const SweepPoint> points, const std::string& title);
+
+/// sweep.md (file comment). Throws std::invalid_argument on an empty sweep.
+std::string sweep_markdown(std::span<const SweepPoint> points, const std::string& title);
 
 }  // namespace tacit::soccer
