@@ -14,7 +14,10 @@
 //
 // Counting: LocalCounters::received counts samples kept in an inbox; samples of another robot
 // on a filtered perception reader count in perception_other_robot only; samples beyond
-// inbox_capacity count in inbox_overflow only. A channel never receives its own writes.
+// inbox_capacity count in inbox_overflow only. A channel never receives its own writes. Samples
+// the vendor could not deserialize never reach the inbox: the DDS backends count them in
+// deserialize_failed_counter() (LocalCounters::deserialize_failed; inproc: never).
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -183,6 +186,7 @@ class LocalChannelBase : public LocalChannel {
       c.publish_failed = publish_failed_;
     }
     inbox_.fill_counters(c);
+    c.deserialize_failed = deserialize_failed_.load(std::memory_order_relaxed);
     return c;
   }
 
@@ -198,6 +202,9 @@ class LocalChannelBase : public LocalChannel {
 
   const LocalChannelConfig& config() const { return config_; }
   LocalInbox& inbox() { return inbox_; }
+  /// LocalCounters::deserialize_failed: incremented by the vendor backend (from any thread) for
+  /// every sample of a subscribed topic its vendor could not deserialize.
+  std::atomic<std::uint64_t>& deserialize_failed_counter() { return deserialize_failed_; }
 
  private:
   template <class T>
@@ -226,6 +233,7 @@ class LocalChannelBase : public LocalChannel {
   bool closed_ = false;
   std::uint64_t published_ = 0;
   std::uint64_t publish_failed_ = 0;
+  std::atomic<std::uint64_t> deserialize_failed_{0};
 };
 
 }  // namespace tacit::detail

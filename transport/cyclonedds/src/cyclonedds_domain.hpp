@@ -4,6 +4,7 @@
 // a channel, and the factory of local channels. Includes dds/dds.h: only for the backend's TUs.
 #include <dds/dds.h>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -20,6 +21,7 @@ inline std::string cyclone_rc_text(dds_return_t rc) {
 struct CycloneDomain {
   dds_entity_t domain = 0;
   dds_entity_t participant = 0;
+  std::uint32_t domain_id = 0;  ///< TransportConfig::domain_id (for CycloneDeserializeWatch)
   CycloneDomain() = default;
   CycloneDomain(const CycloneDomain&) = delete;
   CycloneDomain& operator=(const CycloneDomain&) = delete;

@@ -5,16 +5,20 @@
 // cyclonedds_config_xml(), or the user's vendor_xml) + one participant. A channel = a topic, a
 // writer and a reader with a data-available listener that drains the reader into the bounded
 // ReceiveQueue. Entities shared by the transport and its channels live in a shared_ptr, so the
-// transport may be destroyed before its channels. Local channels: local_cyclonedds.cpp.
+// transport may be destroyed before its channels. Local channels: local_cyclonedds.cpp. Samples
+// Cyclone cannot deserialize for the reader are counted from its log (cyclonedds_log_sink.hpp).
 #include <dds/dds.h>
 
 #include <algorithm>
+#include <atomic>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "backends.hpp"
 #include "cyclonedds_domain.hpp"
+#include "cyclonedds_log_sink.hpp"
 #include "local_base.hpp"
 #include "tacit/transport/cyclonedds_config.hpp"
 #include "tacit_team.h"
@@ -51,6 +55,9 @@ class CycloneChannel final : public Channel {
       dds_delete(topic_);
       throw TransportError(who + "dds_create_writer failed: " + rc_text(rc));
     }
+    // Before the reader exists, so that no failed sample of it is missed (or printed).
+    watch_.emplace(domain_->domain_id, config_.topic, tacit_wire_TeamPacket_desc.m_typename,
+                   deserialize_failed_);
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &CycloneChannel::on_data_available);
     reader_ = dds_create_reader(domain_->participant, topic_, qos.q, listener);
@@ -135,6 +142,7 @@ class CycloneChannel final : public Channel {
     dds_delete(reader_);
     dds_delete(writer_);
     dds_delete(topic_);
+    watch_.reset();  // after the reader: its failed samples stay off stderr to the end
   }
 
   ChannelCounters counters() const override {
@@ -144,6 +152,7 @@ class CycloneChannel final : public Channel {
       c = counters_;
     }
     queue_.fill_counters(c);
+    c.deserialize_failed = deserialize_failed_.load(std::memory_order_relaxed);
     return c;
   }
 
@@ -207,6 +216,8 @@ class CycloneChannel final : public Channel {
   bool closed_ = false;
   std::uint32_t next_sequence_ = 0;
   ChannelCounters counters_;
+  std::atomic<std::uint64_t> deserialize_failed_{0};  // counted by watch_, on Cyclone's threads
+  std::optional<CycloneDeserializeWatch> watch_;      // from before the reader to after it
 };
 
 class CycloneTransport final : public Transport {
@@ -242,6 +253,7 @@ std::unique_ptr<Transport> make_cyclonedds_transport(const TransportConfig& conf
   const auto domain_id = static_cast<dds_domainid_t>(config.domain_id);
 
   auto domain = std::make_shared<CycloneDomain>();
+  domain->domain_id = config.domain_id;
   domain->domain = dds_create_domain(domain_id, xml.c_str());
   if (domain->domain < 0) {
     const dds_entity_t rc = domain->domain;

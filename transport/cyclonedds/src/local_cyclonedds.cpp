@@ -2,13 +2,16 @@
 // publish | subscribe: one topic entity, a writer if published, a reader with a data-available
 // listener if subscribed; QoS reliable, keep-last history_depth, volatile, XCDR1. The listener
 // deep-copies each loaned sample into the plain struct and files it in the LocalInbox; samples
-// of this channel's own writer (same participant) are skipped by publication handle.
+// of this channel's own writer (same participant) are skipped by publication handle. Samples
+// Cyclone cannot deserialize for a reader are counted from its log (cyclonedds_log_sink.hpp).
 #include <algorithm>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cyclonedds_domain.hpp"
+#include "cyclonedds_log_sink.hpp"
 #include "local_base.hpp"
 #include "tacit_local.h"
 
@@ -218,6 +221,7 @@ struct Endpoint {
   dds_entity_t writer = 0;
   dds_entity_t reader = 0;
   dds_instance_handle_t own_writer = 0;
+  std::optional<CycloneDeserializeWatch> watch;  // while the reader exists (and just around it)
 };
 
 class CycloneLocalChannel final : public LocalChannelBase {
@@ -286,6 +290,7 @@ class CycloneLocalChannel final : public LocalChannelBase {
       dds_get_instance_handle(e.writer, &e.own_writer);
     }
     if (sub) {
+      e.watch.emplace(domain_->domain_id, name, desc->m_typename, deserialize_failed_counter());
       dds_listener_t* listener = dds_create_listener(&e);
       dds_lset_data_available(listener, &CycloneLocalChannel::on_data_available);
       e.reader = dds_create_reader(domain_->participant, e.topic, qos.q, listener);
@@ -305,6 +310,7 @@ class CycloneLocalChannel final : public LocalChannelBase {
       if (e->writer > 0) dds_delete(e->writer);
       if (e->topic > 0) dds_delete(e->topic);
       e->reader = e->writer = e->topic = 0;
+      e->watch.reset();
     }
   }
 

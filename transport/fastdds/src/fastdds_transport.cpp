@@ -7,7 +7,7 @@
 // a writer and a reader (data sharing off unless shared_memory) on a topic shared per name; the
 // reader's listener drains into the bounded ReceiveQueue. Local channels: local_fastdds.cpp. The
 // participant (fastdds_participant.hpp) lives in a shared_ptr held by the transport and its
-// channels.
+// channels. Samples that do not deserialize: CheckedType and DeserializeScope there.
 #include <fastdds/rtps/common/PortParameters.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -34,6 +34,7 @@
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <mutex>
 #include <regex>
@@ -50,9 +51,37 @@ namespace tacit::detail {
 
 namespace dds = eprosima::fastdds::dds;
 
+namespace {
+
+/// The counter of the innermost DeserializeScope of this thread (fastdds_participant.hpp).
+thread_local std::atomic<std::uint64_t>* t_deserialize_failed = nullptr;
+
+/// The IDL bound the generated deserializer does not check.
+bool within_bounds(const tacit::wire::TeamPacket& s) {
+  return s.payload().size() <= kMaxTeamPayload;
+}
+
+using CheckedTeamPacketType =
+    CheckedType<tacit::wire::TeamPacketPubSubType, tacit::wire::TeamPacket, &within_bounds>;
+
+}  // namespace
+
+DeserializeScope::DeserializeScope(std::atomic<std::uint64_t>& counter)
+    : previous_(t_deserialize_failed) {
+  t_deserialize_failed = &counter;
+}
+
+DeserializeScope::~DeserializeScope() {
+  t_deserialize_failed = previous_;
+}
+
+void count_deserialize_failure() {
+  if (t_deserialize_failed != nullptr) t_deserialize_failed->fetch_add(1, std::memory_order_relaxed);
+}
+
 FastParticipant::FastParticipant(dds::DomainParticipant* participant) : participant_(participant) {
   using eprosima::fastrtps::types::ReturnCode_t;
-  dds::TypeSupport type(new tacit::wire::TeamPacketPubSubType());
+  dds::TypeSupport type(new CheckedTeamPacketType());
   type_name_ = type.get_type_name();
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     destroy();
@@ -183,9 +212,13 @@ class MatchTracker {
 
 class ReaderListener final : public dds::DataReaderListener {
  public:
-  ReaderListener(ReceiveQueue& queue, MatchTracker& writers) : queue_(queue), writers_(writers) {}
+  ReaderListener(ReceiveQueue& queue, MatchTracker& writers,
+                 std::atomic<std::uint64_t>& deserialize_failed)
+      : queue_(queue), writers_(writers), deserialize_failed_(deserialize_failed) {}
 
   void on_data_available(dds::DataReader* reader) override {
+    // Samples that do not deserialize are dropped inside take_next_sample, counted here.
+    const DeserializeScope scope(deserialize_failed_);
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -208,6 +241,7 @@ class ReaderListener final : public dds::DataReaderListener {
  private:
   ReceiveQueue& queue_;
   MatchTracker& writers_;
+  std::atomic<std::uint64_t>& deserialize_failed_;
   tacit::wire::TeamPacket sample_;  // only touched by the listener thread
 };
 
@@ -231,7 +265,7 @@ class FastChannel final : public Channel {
         clock_(clock),
         config_(std::move(config)),
         queue_(clock, config_.team, config_.sender, config_.qos.inbox_capacity),
-        reader_listener_(queue_, matched_writers_),
+        reader_listener_(queue_, matched_writers_, deserialize_failed_),
         writer_listener_(matched_readers_) {
     const std::string who = std::string(kBackend) + " channel '" + config_.topic + "': ";
     dds::Topic* topic = participant_->topic(config_.topic);
@@ -245,6 +279,7 @@ class FastChannel final : public Channel {
 
     dds::DataReaderQos rqos;
     apply_channel_qos(rqos, config_.qos, shared_memory);
+    accept_any_sample_size(rqos);
     reader_ = participant_->subscriber()->create_datareader(topic, rqos, &reader_listener_);
     if (reader_ == nullptr) {
       participant_->publisher()->delete_datawriter(writer_);
@@ -321,6 +356,7 @@ class FastChannel final : public Channel {
       c = counters_;
     }
     queue_.fill_counters(c);
+    c.deserialize_failed = deserialize_failed_.load(std::memory_order_relaxed);
     return c;
   }
 
@@ -331,6 +367,7 @@ class FastChannel final : public Channel {
   const Clock& clock_;
   const ChannelConfig config_;
   ReceiveQueue queue_;
+  std::atomic<std::uint64_t> deserialize_failed_{0};  // before reader_listener_, which uses it
   MatchTracker matched_readers_;
   MatchTracker matched_writers_;
   ReaderListener reader_listener_;

@@ -3,12 +3,16 @@
 // reader with a listener if subscribed; QoS reliable, keep-last history_depth, volatile, data
 // sharing only with shared_memory (apply_channel_qos, as the team channels). The listener copies
 // each sample into the plain struct and files it in the LocalInbox; samples of this channel's
-// own writer are skipped by publication handle.
+// own writer are skipped by publication handle. The types are registered as CheckedType (IDL
+// sequence bounds; fastdds_participant.hpp): samples that do not deserialize are counted in
+// LocalCounters::deserialize_failed. Bounded strings Fast DDS cuts to their bound itself
+// (fixed_string), so a longer one is not refused.
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <atomic>
 #include <string>
 
 #include "fastdds_participant.hpp"
@@ -125,6 +129,24 @@ void to_wire(const local::RobotStatus& r, w::RobotStatus& s) {
   s.backend() = r.backend;
 }
 
+// --- IDL bounds the generated deserializers do not check (the sequences of local_types.hpp)
+
+bool within_bounds(const w::PerceptionInput& s) {
+  return s.balls().size() <= local::kMaxBalls && s.obstacles().size() <= local::kMaxObstacles &&
+         s.landmarks().size() <= local::kMaxLandmarks;
+}
+
+bool within_bounds(const w::RoleOutput& s) {
+  return s.team().size() <= local::kMaxTeamMembers;
+}
+
+bool within_bounds(const w::RobotStatus& s) {
+  return s.teammates().size() <= local::kMaxTeamMembers && s.rejects().size() <= local::kMaxCauses;
+}
+
+template <class PubSub, class Wire>
+using Checked = CheckedType<PubSub, Wire, &within_bounds>;
+
 // --- wire -> plain
 
 local::PerceptionInput from_wire(const w::PerceptionInput& s) {
@@ -196,10 +218,13 @@ local::RobotStatus from_wire(const w::RobotStatus& s) {
 template <class Wire>
 class LocalReaderListener final : public dds::DataReaderListener {
  public:
-  explicit LocalReaderListener(LocalInbox& inbox) : inbox_(inbox) {}
+  LocalReaderListener(LocalInbox& inbox, std::atomic<std::uint64_t>& deserialize_failed)
+      : inbox_(inbox), deserialize_failed_(deserialize_failed) {}
   rtps::InstanceHandle_t own_writer;
 
   void on_data_available(dds::DataReader* reader) override {
+    // Samples that do not deserialize are dropped inside take_next_sample, counted here.
+    const DeserializeScope scope(deserialize_failed_);
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -210,12 +235,14 @@ class LocalReaderListener final : public dds::DataReaderListener {
 
  private:
   LocalInbox& inbox_;
+  std::atomic<std::uint64_t>& deserialize_failed_;
   Wire sample_;  // only touched by the listener thread
 };
 
 template <class Wire, class PubSub>
 struct Endpoint {
-  explicit Endpoint(LocalInbox& inbox) : listener(inbox) {}
+  Endpoint(LocalInbox& inbox, std::atomic<std::uint64_t>& deserialize_failed)
+      : listener(inbox, deserialize_failed) {}
   dds::DataWriter* writer = nullptr;
   dds::DataReader* reader = nullptr;
   LocalReaderListener<Wire> listener;
@@ -229,13 +256,15 @@ class FastLocalChannel final : public LocalChannelBase {
       : LocalChannelBase(config),
         participant_(std::move(participant)),
         shared_memory_(shared_memory),
-        perception_(inbox()),
-        role_(inbox()),
-        status_(inbox()) {
+        perception_(inbox(), deserialize_failed_counter()),
+        role_(inbox(), deserialize_failed_counter()),
+        status_(inbox(), deserialize_failed_counter()) {
     try {
-      open<w::PerceptionInputPubSubType>(perception_, kLocalPerception, kLocalPerceptionTopic);
-      open<w::RoleOutputPubSubType>(role_, kLocalRole, kLocalRoleTopic);
-      open<w::RobotStatusPubSubType>(status_, kLocalStatus, kLocalStatusTopic);
+      open<Checked<w::PerceptionInputPubSubType, w::PerceptionInput>>(perception_, kLocalPerception,
+                                                                       kLocalPerceptionTopic);
+      open<Checked<w::RoleOutputPubSubType, w::RoleOutput>>(role_, kLocalRole, kLocalRoleTopic);
+      open<Checked<w::RobotStatusPubSubType, w::RobotStatus>>(status_, kLocalStatus,
+                                                              kLocalStatusTopic);
     } catch (...) {
       delete_endpoints();
       throw;
@@ -279,6 +308,7 @@ class FastLocalChannel final : public LocalChannelBase {
     if (sub) {
       dds::DataReaderQos rqos;
       apply_channel_qos(rqos, cq, shared_memory_);
+      accept_any_sample_size(rqos);
       e.reader = participant_->subscriber()->create_datareader(topic, rqos, &e.listener);
       if (e.reader == nullptr) throw TransportError(who + "create_datareader failed");
     }

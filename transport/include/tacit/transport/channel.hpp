@@ -24,6 +24,11 @@ struct ChannelCounters {
   std::uint64_t bytes_published = 0;    ///< payload bytes
   std::uint64_t bytes_received = 0;
   std::uint64_t oversize_dropped = 0;   ///< received samples over kMaxTeamPayload: dropped
+  /// Samples the vendor received for our reader but could not deserialize as a TeamPacket
+  /// (malformed, or written with a wider type of the same name: payload over kMaxTeamPayload);
+  /// dropped by the vendor, never delivered. DDS backends only (inproc: always 0); see
+  /// docs/dds-interop.md, "Samples that do not deserialize".
+  std::uint64_t deserialize_failed = 0;
 };
 
 /// Quality of service of a channel. Team traffic is best-effort keep-last: lost is lost, the
