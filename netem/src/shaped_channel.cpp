@@ -463,6 +463,7 @@ ChannelCounters ShapedChannel::counters() const {
   const ChannelCounters in = impl_->inner->counters();
   c.own_samples_ignored = in.own_samples_ignored;
   c.inbox_overflow = in.inbox_overflow;
+  c.deserialize_failed = in.deserialize_failed;  // dropped by the vendor, before the shaper
   return c;
 }
 

@@ -317,3 +317,52 @@ TEST_CASE(
   CHECK(r2.core.counters().sends_held_for_discovery == 0);
   CHECK(r2.core.counters().events_published == 60);
 }
+
+namespace {
+
+/// The daemon's team channel with `deserialize_failed` samples the DDS vendor could not
+/// deserialize (the inproc bus has none); everything else is the wrapped channel's.
+class UndeserializableChannel final : public tacit::Channel {
+ public:
+  explicit UndeserializableChannel(tacit::Channel& inner) : inner_(inner) {}
+  tacit::TransportStatus publish(std::span<const std::uint8_t> payload) override {
+    return inner_.publish(payload);
+  }
+  tacit::TransportStatus publish_packet(const tacit::TeamPacket& packet) override {
+    return inner_.publish_packet(packet);
+  }
+  std::size_t take(std::vector<tacit::ReceivedPacket>& out, std::size_t max) override {
+    return inner_.take(out, max);
+  }
+  bool wait(std::chrono::nanoseconds timeout) override { return inner_.wait(timeout); }
+  int matched_peers() const override { return inner_.matched_peers(); }
+  void close() override { inner_.close(); }
+  tacit::ChannelCounters counters() const override {
+    tacit::ChannelCounters c = inner_.counters();
+    c.deserialize_failed = deserialize_failed;
+    return c;
+  }
+  std::string backend_name() const override { return inner_.backend_name(); }
+  std::uint64_t deserialize_failed = 0;
+
+ private:
+  tacit::Channel& inner_;
+};
+
+}  // namespace
+
+TEST_CASE("team samples that did not deserialize are a packet reject in the status") {
+  tacit::ManualClock clock;
+  tacit::InprocBus bus;
+  const tacit::DaemonConfig c = robot_config(1);
+  tacit::ShapedLink link(c, tacit::TransportContext{&clock, &bus});
+  UndeserializableChannel channel(link.channel());
+  tacit::StaticPoseSource source(c.initial_pose);
+  CollectSink sink;
+  tacit::DaemonCore core(tacit::to_agent_config(c), c.effective_seed(), channel, link, source, sink,
+                         link.max_payload(), &link.ledger());
+  core.step(0.0);
+  CHECK(core.status(0.0).rejects.count("packet.deserialize_failed") == 0);  // non-zero only
+  channel.deserialize_failed = 1165;
+  CHECK(core.status(0.1).rejects.at("packet.deserialize_failed") == 1165);
+}

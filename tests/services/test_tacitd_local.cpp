@@ -292,3 +292,48 @@ TEST_CASE("with a team key, forged and replayed packets never reach the agent an
   CHECK(auth["rejected_bad_mac"] == 2);
   unlink(tmpl);
 }
+
+namespace {
+
+/// A local channel with `n` perception samples the DDS vendor could not deserialize (the inproc
+/// bus has none); everything else is the wrapped channel's.
+class UndeserializableLocalChannel final : public LocalChannel {
+ public:
+  UndeserializableLocalChannel(LocalChannel& inner, std::uint64_t n) : inner_(inner), n_(n) {}
+  TransportStatus publish(const local::PerceptionInput& s) override { return inner_.publish(s); }
+  TransportStatus publish(const local::RoleOutput& s) override { return inner_.publish(s); }
+  TransportStatus publish(const local::RobotStatus& s) override { return inner_.publish(s); }
+  std::size_t take(std::vector<local::PerceptionInput>& out, std::size_t max) override {
+    return inner_.take(out, max);
+  }
+  std::size_t take(std::vector<local::RoleOutput>& out, std::size_t max) override {
+    return inner_.take(out, max);
+  }
+  std::size_t take(std::vector<local::RobotStatus>& out, std::size_t max) override {
+    return inner_.take(out, max);
+  }
+  bool wait(std::chrono::nanoseconds timeout) override { return inner_.wait(timeout); }
+  void close() override { inner_.close(); }
+  LocalCounters counters() const override {
+    LocalCounters c = inner_.counters();
+    c.deserialize_failed = n_;
+    return c;
+  }
+  std::string backend_name() const override { return inner_.backend_name(); }
+
+ private:
+  LocalChannel& inner_;
+  std::uint64_t n_;
+};
+
+}  // namespace
+
+TEST_CASE("perception samples that did not deserialize are counted as a perception reject") {
+  LocalBus b;
+  auto in = b.open(0, kLocalPerception);
+  CHECK(in->counters().deserialize_failed == 0);  // inproc: never
+  UndeserializableLocalChannel channel(*in, 42);
+  LocalPerceptionSource source(channel, 1);
+  source.poll(0.0);
+  CHECK(source.rejects().at("perception.deserialize_failed") == 42);
+}

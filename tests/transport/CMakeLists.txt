@@ -67,6 +67,23 @@ if(TACIT_WITH_CYCLONEDDS)
   add_dependencies(test_local_dds foreign-perception-publisher)
 endif()
 
+# Samples that do not deserialize (docs/dds-interop.md): writers of wider types with tacit's type
+# names (wide/: one per vendor, no tacit library) against tacit channels of every vendor.
+add_subdirectory(wide)
+tacit_add_test(test_dds_deserialize SOURCES test_dds_deserialize.cpp
+               LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+               LABELS dds)
+target_include_directories(test_dds_deserialize PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(test_dds_deserialize PRIVATE ${_tacit_dds_test_defs})
+foreach(_v cyclonedds fastdds)
+  if(TARGET tacit-wide-publisher-${_v})
+    string(TOUPPER ${_v} _V)
+    target_compile_definitions(test_dds_deserialize PRIVATE
+      TACIT_WIDE_PUBLISHER_${_V}="$<TARGET_FILE:tacit-wide-publisher-${_v}>")
+    add_dependencies(test_dds_deserialize tacit-wide-publisher-${_v})
+  endif()
+endforeach()
+
 # DDS Security through vendor_xml (docs/reliability.md, "DDS Security"): certificates made with
 # the openssl CLI in a temporary directory. Debian installs Cyclone's security plugins outside
 # the loader's path (libddsc0debian/), so the test gives their full path.

@@ -95,3 +95,57 @@ TEST_CASE("auth over the shaper rejects every duplicated copy and the budget cou
     CHECK(dave_shaper->shaper_counters().refused_too_large == 0);
   }
 }
+
+namespace {
+
+/// An inner channel whose vendor dropped `n` samples that did not deserialize (what a DDS
+/// backend counts; the inproc backend never has any). Everything else is the wrapped channel's.
+class UndeserializableChannel final : public Channel {
+ public:
+  UndeserializableChannel(std::unique_ptr<Channel> inner, std::uint64_t n)
+      : inner_(std::move(inner)), n_(n) {}
+  TransportStatus publish(std::span<const std::uint8_t> payload) override {
+    return inner_->publish(payload);
+  }
+  TransportStatus publish_packet(const TeamPacket& packet) override {
+    return inner_->publish_packet(packet);
+  }
+  std::size_t take(std::vector<ReceivedPacket>& out, std::size_t max) override {
+    return inner_->take(out, max);
+  }
+  bool wait(std::chrono::nanoseconds timeout) override { return inner_->wait(timeout); }
+  int matched_peers() const override { return inner_->matched_peers(); }
+  void close() override { inner_->close(); }
+  ChannelCounters counters() const override {
+    ChannelCounters c = inner_->counters();
+    c.deserialize_failed = n_;
+    return c;
+  }
+  std::string backend_name() const override { return inner_->backend_name(); }
+
+ private:
+  std::unique_ptr<Channel> inner_;
+  std::uint64_t n_;
+};
+
+}  // namespace
+
+TEST_CASE("the vendor's deserialize_failed passes through the shaper and the authentication") {
+  Stack s;
+  ChannelConfig c;
+  c.team = kTeam;
+  c.sender = 1;
+  auto inner = std::make_unique<UndeserializableChannel>(s.transport->open_channel(c), 7);
+  ShapedChannelOptions so;
+  so.team = kTeam;
+  so.sender = 1;
+  auto shaped = std::make_unique<ShapedChannel>(std::move(inner), ShaperProfile{}, s.clock, 1, so);
+  CHECK(shaped->counters().deserialize_failed == 7);
+  AuthChannelOptions ao;
+  ao.team = kTeam;
+  ao.sender = 1;
+  AuthenticatedChannel auth(std::move(shaped), key(), s.clock, ao);
+  CHECK(auth.counters().deserialize_failed == 7);
+  // The inproc backend has nothing to deserialize.
+  CHECK(s.transport->open_channel(c)->counters().deserialize_failed == 0);
+}

@@ -234,6 +234,7 @@ ChannelCounters AuthenticatedChannel::counters() const {
   ChannelCounters c = app_counters_;
   c.own_samples_ignored = inner.own_samples_ignored;
   c.inbox_overflow = inner.inbox_overflow;
+  c.deserialize_failed = inner.deserialize_failed;  // dropped by the vendor, before the MAC check
   return c;
 }
 

@@ -68,8 +68,10 @@ class ReceiveQueue {
         ++own_samples_ignored_;
         return;
       }
-      // The IDL bound, enforced here: Fast DDS 2.9's generated deserializer does not (a
-      // foreign writer can send 60 000 bytes); such a sample never reaches the application.
+      // The IDL bound, enforced here too: Fast DDS 2.9's generated deserializer does not (a
+      // foreign writer can send 60 000 bytes). Both backends' readers refuse such samples
+      // before (deserialize_failed: Cyclone's deserializer, Fast DDS's CheckedType); this is
+      // the contract's last check: such a sample never reaches the application.
       if (packet.payload.size() > kMaxTeamPayload) {
         ++oversize_dropped_;
         return;

@@ -71,6 +71,9 @@ DaemonStatus DaemonCore::status(double now) const {
     if (n > 0) s.rejects[cause] += n;
   };
   for (const auto& [cause, n] : c.rejects) add("packet." + cause, n);
+  // Samples of the team topic the vendor dropped because they did not deserialize (a writer of a
+  // wider type of the same name, or malformed data): they never reach the packet path.
+  add("packet.deserialize_failed", channel_.counters().deserialize_failed);
   add("packet.relay", c.relay_rejects);
   add("packet.invalid_event", agent_.counters().events_invalid);
   add("packet.stale_event", agent_.counters().events_stale);

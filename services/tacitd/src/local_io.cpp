@@ -157,8 +157,11 @@ bool LocalPerceptionSource::fits_clock(double t, double steady) {
 std::map<std::string, std::uint64_t> LocalPerceptionSource::rejects() const {
   std::map<std::string, std::uint64_t> r = rejects_;
   // The channel's robot filter drops other robots' samples before they reach poll().
-  if (const std::uint64_t n = channel_.counters().perception_other_robot; n > 0)
-    r["perception.other_robot"] += n;
+  const LocalCounters c = channel_.counters();
+  if (c.perception_other_robot > 0) r["perception.other_robot"] += c.perception_other_robot;
+  // Samples the vendor could not deserialize (the daemon's local channel subscribes to
+  // perception only): dropped before poll() too.
+  if (c.deserialize_failed > 0) r["perception.deserialize_failed"] += c.deserialize_failed;
   return r;
 }
 

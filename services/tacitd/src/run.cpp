@@ -13,6 +13,8 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "tacit/daemon/agent_config.hpp"
 #include "tacit/daemon/domain_ports.hpp"
@@ -62,6 +64,39 @@ class SignalFd {
 
 /// While running, the statistics file is rewritten every this many status periods (1 s each).
 constexpr std::uint64_t kStatsRewriteSeconds = 10;
+
+/// At most one log line per channel in this period about samples that did not deserialize.
+constexpr std::chrono::seconds kDeserializeLogPeriod{10};
+
+/// Logs, rate-limited, that the vendor dropped samples of a topic because they did not
+/// deserialize as tacit's type (a writer of a wider type of the same name, or malformed data).
+/// The transport only counts them (ChannelCounters / LocalCounters::deserialize_failed; it does
+/// not log, and the Cyclone backend keeps Cyclone's own line per sample off stderr); the status
+/// and the statistics file carry the count as packet.deserialize_failed and
+/// perception.deserialize_failed.
+class DeserializeFailureLog {
+ public:
+  /// `topic`: how the line names it, e.g. "team topic tacit_team".
+  explicit DeserializeFailureLog(std::string topic) : topic_(std::move(topic)) {}
+
+  /// `total`: the channel's count now. Logs the samples since the last line, with the total, if
+  /// there are any and no line was logged in the last kDeserializeLogPeriod.
+  void update(std::uint64_t total, std::chrono::steady_clock::time_point now) {
+    if (total <= logged_) return;
+    if (last_ && now - *last_ < kDeserializeLogPeriod) return;
+    spdlog::warn(
+        "{} samples of the {} did not deserialize ({} so far): dropped by the DDS vendor (a "
+        "writer with a wider type of the same name, or malformed data)",
+        total - logged_, topic_, total);
+    logged_ = total;
+    last_ = now;
+  }
+
+ private:
+  std::string topic_;
+  std::uint64_t logged_ = 0;
+  std::optional<std::chrono::steady_clock::time_point> last_;
+};
 
 std::string status_line(const DaemonStatus& s) {
   return "role " + role_name(s.role) + ", budget left " + std::to_string(s.budget_remaining) +
@@ -267,6 +302,8 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
     spdlog::info("watchdog: ping every {} ms", notifier.watchdog_period()->count() / 1000);
 
   RunCounters run;
+  DeserializeFailureLog team_deserialize("team topic " + config.topic);
+  DeserializeFailureLog local_deserialize(std::string("local topic ") + kLocalPerceptionTopic);
   const auto start = Clock::now();
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / config.tick_rate));
@@ -334,6 +371,8 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
         if (name.rfind("rejected_", 0) == 0 && n > 0)
           s.rejects["packet.auth_" + name.substr(9)] += n;
       s.waiting_for_input = source->needs_input() && !source->clock_reference();
+      team_deserialize.update(link->channel().counters().deserialize_failed, now);
+      local_deserialize.update(local->counters().deserialize_failed, now);
       sink->publish_status(s);
       notifier.status(status_line(s));
       next_status = now + std::chrono::seconds(1);
@@ -395,6 +434,8 @@ int run_daemon(const DaemonConfig& config, const RunOptions& options) {
   notifier.stopping();
   link->close();
   local->close();
+  team_deserialize.update(link->channel().counters().deserialize_failed, Clock::now());
+  local_deserialize.update(local->counters().deserialize_failed, Clock::now());
   spdlog::info("stopped at t={:.2f}: {} ticks, sent {}, heard {} from {} robots, role {}",
                match_time, core->ticks(), core->counters().events_published,
                core->counters().events_decoded, core->counters().heard_from.size(),

@@ -76,7 +76,8 @@ DeserializeScope::~DeserializeScope() {
 }
 
 void count_deserialize_failure() {
-  if (t_deserialize_failed != nullptr) t_deserialize_failed->fetch_add(1, std::memory_order_relaxed);
+  if (t_deserialize_failed != nullptr)
+    t_deserialize_failed->fetch_add(1, std::memory_order_relaxed);
 }
 
 FastParticipant::FastParticipant(dds::DomainParticipant* participant) : participant_(participant) {

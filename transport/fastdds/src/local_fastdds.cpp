@@ -261,7 +261,7 @@ class FastLocalChannel final : public LocalChannelBase {
         status_(inbox(), deserialize_failed_counter()) {
     try {
       open<Checked<w::PerceptionInputPubSubType, w::PerceptionInput>>(perception_, kLocalPerception,
-                                                                       kLocalPerceptionTopic);
+                                                                      kLocalPerceptionTopic);
       open<Checked<w::RoleOutputPubSubType, w::RoleOutput>>(role_, kLocalRole, kLocalRoleTopic);
       open<Checked<w::RobotStatusPubSubType, w::RobotStatus>>(status_, kLocalStatus,
                                                               kLocalStatusTopic);

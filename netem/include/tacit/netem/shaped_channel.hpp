@@ -64,7 +64,8 @@ class ShapedChannel final : public Channel {
   /// (counted dropped_at_close); already released ones can still be taken.
   void close() override;
   /// The application's view: published/publish_failed = publish() results, received/bytes =
-  /// packets delivered by take(); own_samples_ignored and inbox_overflow from the inner channel.
+  /// packets delivered by take(); own_samples_ignored, inbox_overflow and deserialize_failed from
+  /// the inner channel.
   ChannelCounters counters() const override;
   /// "netem(<inner>)".
   std::string backend_name() const override;

@@ -105,8 +105,8 @@ class AuthenticatedChannel final : public Channel {
   int matched_peers() const override;
   void close() override;
   /// The application's view: published/publish_failed = publish() results, bytes without the
-  /// trailer, received/bytes_received = accepted packets; own_samples_ignored and
-  /// inbox_overflow from the inner channel.
+  /// trailer, received/bytes_received = accepted packets; own_samples_ignored, inbox_overflow
+  /// and deserialize_failed from the inner channel.
   ChannelCounters counters() const override;
   /// "auth(<inner>)".
   std::string backend_name() const override;

@@ -42,8 +42,8 @@ struct LocalCounters {
   std::uint64_t perception_other_robot = 0;
   std::uint64_t inbox_overflow = 0;
   /// Samples of a subscribed topic the vendor received but could not deserialize as its type
-  /// (malformed, or written with a wider type of the same name, e.g. more than local::kMaxBalls balls);
-  /// dropped by the vendor, never delivered. DDS backends only (inproc: always 0); see
+  /// (malformed, or written with a wider type of the same name, e.g. more than local::kMaxBalls
+  /// balls); dropped by the vendor, never delivered. DDS backends only (inproc: always 0); see
   /// docs/dds-interop.md, "Samples that do not deserialize".
   std::uint64_t deserialize_failed = 0;
 };
