@@ -287,3 +287,51 @@ TEST_CASE("budget phase: validate refuses priority_credit < 0") {
   CHECK(validate_message(p) == "");
   CHECK_NOTHROW(BudgetManager(p, 0));
 }
+
+TEST_CASE("budget phase: start packets leave the first paced send where it was") {
+  // N = 5, B = 60 (a one-minute demo): q = 12, ρ_n = ⌈1/5⌉ = 1, S = 11, D/S = 5.45 s.
+  BudgetParams p = team_of(5, 60);
+  p.match_duration = 60.0;
+  p.normal_reserve = 1;
+  p.priority_reserve = 0;
+  for (int start : {0, 1, 3}) {
+    INFO("start_packets " << start);
+    p.start_packets = start;
+    std::vector<BudgetManager> robots = robots_of(p);
+    for (BudgetManager& m : robots) {
+      CHECK(m.start_packets() == std::min(start, 1));  // at most ρ_n
+      // The first record at t = 0 is a priority send (credit 1 by default here: B).
+      REQUIRE(m.may_send(0.0, Priority::priority, 0));
+      m.on_sent(0.0);
+    }
+    // Robot i's next normal send: without start packets one period after its phase, with them
+    // right after its phase.
+    for (BudgetManager& m : robots) {
+      const double due = m.phase() + (start == 0 ? period(m) : 0.0);
+      CHECK_FALSE(m.may_send(due - kTick, Priority::normal, 0));
+      CHECK(m.may_send(due + kTick, Priority::normal, 0));
+    }
+  }
+}
+
+TEST_CASE("budget phase: start packets come out of the reserve, never out of the share") {
+  for (int budget : {5, 10, 60, 1200}) {
+    INFO("B " << budget);
+    BudgetParams p = team_of(5, budget);
+    p.normal_reserve = std::max(0, budget * 30 / 1200);
+    p.priority_reserve = 0;
+    p.start_packets = 1;
+    std::vector<BudgetManager> robots = robots_of(p);
+    saturate(robots, Priority::normal);
+    int total = 0;
+    for (const BudgetManager& m : robots) {
+      CHECK(m.own_sent() <= m.own_quota());
+      CHECK(m.own_sent() == std::min(m.own_quota(), m.paced() + m.start_packets()));
+      total += m.own_sent();
+    }
+    CHECK(total <= budget);
+  }
+  BudgetParams bad = team_of(5);
+  bad.start_packets = -1;
+  CHECK(validate_message(bad).find("start_packets") != std::string::npos);
+}

@@ -85,6 +85,8 @@ BudgetParams budget_params(const AgentConfig& c) {
   b.priority_reserve = std::max(0, c.team_budget * 15 / 1200);
   // Priority events borrow at most a few packets from the robot's pace (budget.hpp).
   b.priority_credit = std::max(1, b.priority_reserve / 3);
+  // The first record, sent when the match starts, does not delay the first paced send.
+  b.start_packets = 1;
   b.sharing = c.budget_sharing;
   return b;
 }

@@ -18,6 +18,7 @@ void validate(const BudgetParams& p) {
   if (p.team_size <= 0) throw std::invalid_argument("BudgetParams: team_size must be > 0");
   if (p.priority_credit < 0)
     throw std::invalid_argument("BudgetParams: priority_credit must be >= 0");
+  if (p.start_packets < 0) throw std::invalid_argument("BudgetParams: start_packets must be >= 0");
   if (p.priority_reserve < 0 || p.priority_reserve > p.normal_reserve ||
       p.normal_reserve >= p.team_budget) {
     throw std::invalid_argument(
@@ -60,13 +61,19 @@ int BudgetManager::paced() const {
   return std::max(1, params_.team_budget / n - normal_reserve());
 }
 
+int BudgetManager::start_packets() const {
+  if (params_.sharing == BudgetSharing::team) return 0;
+  return std::min(params_.start_packets, normal_reserve());
+}
+
 double BudgetManager::floating_limit(double now) const {
   if (params_.sharing == BudgetSharing::team) {
     const double reserve = normal_reserve();
     return reserve + (own_quota() - reserve) * remaining_fraction(now);
   }
   const double spendable = paced();
-  return (own_quota() - spendable) + spendable * remaining_fraction(now - phase_);
+  return (own_quota() - spendable - start_packets()) +
+         spendable * remaining_fraction(now - phase_);
 }
 
 bool BudgetManager::may_send(double now, Priority p, int team_packets_used) const {
@@ -82,7 +89,8 @@ bool BudgetManager::may_send(double now, Priority p, int team_packets_used) cons
     const int floor = params_.sharing == BudgetSharing::team ? params_.priority_reserve : 0;
     return remaining > floor && remaining > floating_limit(now) - params_.priority_credit;
   }
-  return remaining > floating_limit(now);
+  // remaining > 0 as well: with a share of 1 or 2 packets the limit can drop below 0.
+  return remaining > 0 && remaining > floating_limit(now);
 }
 
 void BudgetManager::on_sent(double /*now*/) {

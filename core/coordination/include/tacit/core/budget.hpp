@@ -25,16 +25,21 @@
 // (Σ q_i = B) and paces its own count s_i, with the per-robot normal reserve ρ_n = ⌈R_n / N⌉
 // and no priority reserve (its own count is exact). Every robot spends at the same pace, S =
 // ⌊B/N⌋ − ρ_n packets over the match, with its own phase φ_i = (i / N)·D / S:
-//   L_i(t) = (q_i − S) + S·r(t − φ_i)
+//   L_i(t) = (q_i − S − A) + S·r(t − φ_i)
 //   normal   allowed iff q_i − s_i > L_i(t)
 //   priority allowed iff q_i − s_i > 0 and q_i − s_i > L_i(t) − C
-// (L_i runs from q_i at the start down to q_i − S >= ρ_n at the end). Robots that always have
+// (L_i runs from q_i − A at the start down to q_i − S − A >= ρ_n − A >= 0 at the end). Robots that always have
 // something to say send whenever their limit lets them: robot i at φ_i + k·D/S. Without the
 // phase every robot's limit opened at the same instant, and the team sent N packets in one tick
 // and then nothing for D/S seconds — a loss then waited that long for a repair; with different
 // paces (shares of 172 and 171) the robots drift past each other. With one pace and the phases
 // the team's sends are spread evenly, one every D/(N·S). A robot whose share is larger than
 // ⌊B/N⌋ keeps the extra packet in its reserve (for priority events, or the end of the match).
+// Start packets A = min(start_packets, ρ_n) come out of the reserve: L_i(t) is lowered by A, so
+// the events every robot sends when the match starts (its first record) do not push its first
+// paced send a whole period D/S later — without them the team sent N packets at the start and
+// then nothing for D/S seconds, and a start packet lost to one robot waited that long for a
+// repair.
 // In both modes nothing is allowed once the known team usage u >= B.
 // Guarantee: s_i <= q_i always, hence Σ s_i <= B whatever the robots hear (lag, loss, or no
 // network at all). The price: a quiet robot's share is not used by the others.
@@ -60,6 +65,9 @@ struct BudgetParams {
   /// C = B: priority events only stop at the reserve.)
   int priority_credit = 1200;
   BudgetSharing sharing = BudgetSharing::per_robot;
+  /// A: per_robot sharing only, packets of a robot's reserve it may send at the start of the
+  /// match on top of its pace (file comment), >= 0; at most ρ_n are used.
+  int start_packets = 0;
 };
 
 /// Throws std::invalid_argument unless B > 0, D > 0 (finite), N > 0, 0 <= R_p <= R_n < B.
@@ -98,6 +106,8 @@ class BudgetManager {
   double phase() const { return phase_; }
   /// S of per_robot sharing: the packets every robot's floating limit releases over the match.
   int paced() const;
+  /// A of per_robot sharing (min(start_packets, ρ_n)); 0 with team sharing.
+  int start_packets() const;
   const BudgetParams& params() const { return params_; }
   int robot_index() const { return robot_index_; }
 
