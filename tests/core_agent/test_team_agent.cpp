@@ -91,10 +91,6 @@ RunResult run_world(std::vector<TeamAgent>& team, double seconds, Vec2 ball, boo
   return {out, counted ? static_cast<double>(agreed) / counted : 0.0};
 }
 
-std::vector<AgentOutput> run(std::vector<TeamAgent>& team, double seconds, Vec2 ball) {
-  return run_world(team, seconds, ball, false).last;
-}
-
 }  // namespace
 
 TEST_CASE("mode names round-trip and unknown names are refused") {
