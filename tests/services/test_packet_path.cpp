@@ -294,6 +294,49 @@ TEST_CASE(
   CHECK(tight.rejects("stamp_window") == 2);
 }
 
+TEST_CASE("packet path: rejected packets move neither the duplicate window nor the loss estimate") {
+  Rig rig;
+  // Robot 2's genuine packets 100..109, then its packet 105 replayed: a duplicate.
+  for (std::uint32_t k = 0; k < 10; ++k)
+    rig.publish_numbered(2, 100 + k, payload(event_from(2, 10.0 + 0.1 * k)));
+  rig.path->receive(11.0);
+  REQUIRE(rig.endpoint.events.size() == 10);
+  CHECK(rig.path->receive_loss() == 0.0);
+  // Garbage with robot 2's id and far-away sequence numbers (each would be "ahead" by
+  // thousands, or "behind" the window: a restart), an event of robot 2 stamped far in the
+  // future, and one whose sender byte is robot 3's.
+  std::vector<std::uint8_t> garbage(40, 0xFF);
+  for (std::uint32_t k = 0; k < 20; ++k) rig.publish_numbered(2, 5000 + 977 * k, garbage);
+  rig.publish_numbered(2, 90000, payload(event_from(2, 500.0)));
+  rig.publish_numbered(2, 3, payload(event_from(3, 11.0)));
+  rig.path->receive(11.1);
+  CHECK(rig.endpoint.events.size() == 10);
+  CHECK(rig.rejects("stamp_window") == 1);
+  CHECK(rig.rejects("sender_mismatch") == 1);
+  CHECK(rig.path->receive_loss() == 0.0);  // no sequence gap counted
+  CHECK(rig.counters().sender_restarts == 0);
+  // The replay of 105 is still a duplicate; robot 2's next genuine packet (110) is accepted and
+  // shows no loss.
+  rig.publish_numbered(2, 105, payload(event_from(2, 10.5)));
+  rig.publish_numbered(2, 110, payload(event_from(2, 11.2)));
+  rig.path->receive(11.2);
+  CHECK(rig.rejects("duplicate") == 1);
+  REQUIRE(rig.endpoint.events.size() == 11);
+  CHECK(rig.endpoint.events.back().stamp == Approx(11.2));
+  CHECK(rig.path->receive_loss() == 0.0);
+  CHECK(rig.counters().sender_restarts == 0);
+  // Robot 2's old payload renumbered far ahead (a replay no filter without a key can refuse) and
+  // the same payload behind the window (taken as a restart): the event is not newer than the
+  // newest heard, so the next genuine packet still shows no loss.
+  rig.publish_numbered(2, 60000, payload(event_from(2, 10.3)));
+  rig.publish_numbered(2, 1, payload(event_from(2, 10.4)));
+  rig.path->receive(11.3);
+  rig.publish_numbered(2, 111, payload(event_from(2, 11.3)));
+  rig.path->receive(11.4);
+  CHECK(rig.endpoint.events.back().stamp == Approx(11.3));
+  CHECK(rig.path->receive_loss() == 0.0);
+}
+
 TEST_CASE("packet path: relays of a foreign origin or stamped ahead are removed from the event") {
   Rig rig;
   const double now = 100.0;

@@ -62,9 +62,14 @@ PacketPath::PacketPath(const PacketPathConfig& config, Channel& channel, PacketE
 void PacketPath::note_sequence(const TeamPacket& packet, SequenceDecision decision) {
   std::uint32_t& next = next_sequence_[packet.sender];
   // The packets missed since the last one of this sender (reordered and restarted ones: none).
+  // A jump past the duplicate window is a renumbering, not a run of losses: a robot sends about
+  // one packet in 7 s, so kSize consecutive losses would be minutes of silence (which the silence
+  // rule handles); a forger without a key, numbering its events far ahead, must not drive the
+  // team's loss estimate (and with it the commit delay) to its maximum.
   std::uint32_t missed = 0;
-  if (decision == SequenceDecision::accept && next != 0 && packet.sequence > next)
-    missed = std::min<std::uint32_t>(packet.sequence - next, 1000);
+  if (decision == SequenceDecision::accept && next != 0 && packet.sequence > next &&
+      packet.sequence - next <= SequenceWindow::kSize)
+    missed = packet.sequence - next;
   if (decision != SequenceDecision::accept_late) next = packet.sequence + 1;
   const double keep = std::pow(kLossMemory, missed);
   lost_ = lost_ * keep + (1.0 - keep) / (1.0 - kLossMemory);
@@ -87,13 +92,9 @@ bool PacketPath::accept(ReceivedPacket& p, double now) {
     reject("unexpected_sender");
     return false;
   }
-  const SequenceDecision seq = duplicates_.check(packet, p.receive_stamp_ns);
-  if (!is_accepted(seq)) {
-    reject("duplicate");
-    return false;
-  }
-  if (seq == SequenceDecision::accept_restart) ++counters_.sender_restarts;
-  note_sequence(packet, seq);
+  // The sequence filter and the loss estimate see only packets that decode and lie in the stamp
+  // window: a rejected packet that carries a teammate's id must not reset that sender's
+  // duplicate window (the next replay would pass as a restart) nor count as sequence gaps.
   DecodeOptions options;
   options.expected_sender = static_cast<RobotId>(packet.sender);
   DecodeResult r = decode_event(packet.payload, options);
@@ -112,6 +113,19 @@ bool PacketPath::accept(ReceivedPacket& p, double now) {
                   now, packet.sender, e.stamp);
     return false;
   }
+  const SequenceDecision seq = duplicates_.check(packet, p.receive_stamp_ns);
+  if (!is_accepted(seq)) {
+    reject("duplicate");
+    return false;
+  }
+  if (seq == SequenceDecision::accept_restart) ++counters_.sender_restarts;
+  // A packet whose event is not newer than the sender's newest one heard is a replay (or a
+  // reordered copy): without a key it can pass the filter as a "restart", or renumbered as
+  // "ahead". It must not move the expected sequence, or the sender's next genuine packet would
+  // count the distance as losses. Reordered packets within the window (accept_late) are counted.
+  double& counted = last_counted_[packet.sender];
+  const bool fresh = e.stamp > counted;
+  if (fresh || seq == SequenceDecision::accept_late) note_sequence(packet, seq);
   const std::size_t relays = e.relays.size();
   std::erase_if(e.relays, [&](const SharedRecord& rec) {
     return rec.origin < 1 || rec.origin > config_.team_size || rec.stamp > now + config_.max_lead_s;
@@ -120,8 +134,7 @@ bool PacketPath::accept(ReceivedPacket& p, double now) {
   ++counters_.events_decoded;
   // For the budget, each genuine event counts once: without a key an old packet replayed is
   // accepted as a restart of its sender, but it is not newer than what was counted.
-  double& counted = last_counted_[packet.sender];
-  if (heard_ledger_ && e.stamp > counted) {
+  if (heard_ledger_ && fresh) {
     heard_ledger_->note_heard();
     ++counters_.budget_heard;
   }

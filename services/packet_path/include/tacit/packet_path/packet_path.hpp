@@ -8,12 +8,14 @@
 //   reject counted by cause (PacketPathCounters::rejects, status topic "packet.<cause>"):
 //     other_team         the packet's team is not ours;
 //     unexpected_sender  the packet's sender is not a teammate (1..team_size, not us);
-//     duplicate          the per-sender sequence filter saw it (network duplicate or replay;
-//                        the table holds team_size senders, so it cannot fill);
 //     <decode status>    the codec refused the payload (truncated, bad_version, ...);
 //     sender_mismatch    the payload's sender byte is not the packet's sender;
 //     stamp_window       the event's stamp is implausible for our match clock: more than
 //                        max_lead_s ahead of now, or more than max_lag_s behind it;
+//     duplicate          the per-sender sequence filter saw it (network duplicate or replay;
+//                        the table holds team_size senders, so it cannot fill). The filter and
+//                        the receive-loss estimate see only packets that passed the checks
+//                        above: garbage carrying a teammate's id moves neither;
 //   a valid event counts for the budget (the optional ledger: the team's packets as this robot
 //   knows them — valid packets of its own robots only, after the MAC when there is a key, each
 //   once: an event not newer than the sender's newest counted one, a replay, is not), its
@@ -168,7 +170,8 @@ class PacketPath {
   std::string unheard_teammates() const;
   /// The fraction of the teammates' packets this robot lost lately: the gaps in each sender's
   /// sequence numbers, exponentially forgotten with kLossMemory per packet expected (about the
-  /// last 35 packets); 0 before any. A sender's restart is not counted as a loss.
+  /// last 35 packets); 0 before any. A sender's restart is not counted as a loss, nor a jump of
+  /// more than SequenceWindow::kSize numbers (a renumbering, e.g. a forger without a key).
   double receive_loss() const { return expected_ > 0.0 ? lost_ / expected_ : 0.0; }
   static constexpr double kLossMemory = 0.97;
 
