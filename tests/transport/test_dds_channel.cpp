@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "dds_test_util.hpp"
 #include "payload_pattern.hpp"
@@ -18,7 +19,7 @@ using tacit::test::dds_config;
 
 namespace {
 
-constexpr std::uint32_t kBase = 10;  // domains 10..27
+constexpr std::uint32_t kBase = 10;  // domains 10..27 (n = 0..17)
 std::uint32_t domain(std::uint32_t n) {
   return tacit::test::domain_id(kBase, n);
 }
@@ -103,25 +104,24 @@ void check_channel_contract(const std::string& backend, std::uint32_t dom,
   CHECK(at_a[0].packet.send_stamp_ns == 123456789);
   CHECK(at_a[0].packet.flags == kPacketTruncated);
   CHECK(at_a[0].packet.payload == replay.payload);
-  // The own-sample filter looks at the packet's team+sender, not at which channel wrote it: b
-  // wrote sender 9, so b's reader keeps that sample too.
-  std::vector<ReceivedPacket> at_b;
-  REQUIRE(tacit::test::collect(*b, at_b, 1) == 1);
-  CHECK(at_b[0].packet.sender == 9);
+  // The own-sample filter looks at which writer wrote the sample, not at its team+sender: b
+  // wrote sender 9, and b's reader still drops that sample as its own.
+  REQUIRE(tacit::test::eventually([&] { return b->counters().own_samples_ignored == 1; }));
 
   // a's own two samples come back to a's reader and are dropped there, counted.
   REQUIRE(tacit::test::eventually([&] { return a->counters().own_samples_ignored == 2; }));
   std::vector<ReceivedPacket> none;
   CHECK(a->take(none) == 0);
+  CHECK(b->take(none) == 0);
   const auto ca = a->counters();
   CHECK(ca.published == 2);
   CHECK(ca.publish_failed == 2);
   CHECK(ca.bytes_published == kMaxTeamPayload);
   CHECK(ca.received == 1);
   const auto cb = b->counters();
-  CHECK(cb.received == 3);
-  CHECK(cb.own_samples_ignored == 0);
-  CHECK(cb.bytes_received == kMaxTeamPayload + 3);
+  CHECK(cb.received == 2);
+  CHECK(cb.own_samples_ignored == 1);
+  CHECK(cb.bytes_received == kMaxTeamPayload);
   CHECK(cb.published == 1);
 
   a->close();
@@ -131,6 +131,62 @@ void check_channel_contract(const std::string& backend, std::uint32_t dom,
   CHECK(a->counters().publish_failed == 3);
   CHECK_FALSE(a->wait(1ms));
   REQUIRE(tacit::test::eventually([&] { return b->matched_peers() == 0; }));
+}
+
+/// Two channels of team 1 with the same sender 2 on one transport (a second robot configured with
+/// our number, a forger, a tool): each delivers the other's packets although they carry its own
+/// team+sender, while its own writes, handed back by the vendor, are still dropped and counted.
+/// Own echoes are told by the writer (publication handle), not by the ids.
+void check_own_id_from_another_writer(const std::string& backend, std::uint32_t dom) {
+  SteadyClock clock;
+  auto t = make_transport(dds_config(backend, dom), {&clock, nullptr});
+  auto a = t->open_channel(channel_config(1, 2, true));
+  auto b = t->open_channel(channel_config(1, 2, true));
+  // Each sees the other's writer and reader as a peer: same ids, other endpoints.
+  REQUIRE(
+      tacit::test::eventually([&] { return a->matched_peers() == 1 && b->matched_peers() == 1; }));
+
+  for (std::uint8_t i = 0; i < 2; ++i)
+    REQUIRE(a->publish(std::vector<std::uint8_t>{0xA0, i}) == TransportStatus::ok);
+  for (std::uint8_t i = 0; i < 3; ++i)
+    REQUIRE(b->publish(std::vector<std::uint8_t>{0xB0, i}) == TransportStatus::ok);
+  // publish_packet with ids of nobody in particular: still b's own writer, so still b's echo.
+  TeamPacket other_ids = make_team_packet(4, 5, 77, clock.now_ns(), std::vector<std::uint8_t>{9});
+  REQUIRE(b->publish_packet(other_ids) == TransportStatus::ok);
+
+  std::vector<ReceivedPacket> at_a;
+  REQUIRE(tacit::test::collect(*a, at_a, 4) == 4);
+  for (std::size_t k = 0; k < 3; ++k) {
+    CHECK(at_a[k].packet.team == 1);
+    CHECK(at_a[k].packet.sender == 2);
+    CHECK(at_a[k].packet.sequence == k);
+    CHECK(at_a[k].packet.payload == std::vector<std::uint8_t>{0xB0, static_cast<std::uint8_t>(k)});
+  }
+  CHECK(at_a[3].packet.sender == 5);
+  std::vector<ReceivedPacket> at_b;
+  REQUIRE(tacit::test::collect(*b, at_b, 2) == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CHECK(at_b[k].packet.team == 1);
+    CHECK(at_b[k].packet.sender == 2);
+    CHECK(at_b[k].packet.payload == std::vector<std::uint8_t>{0xA0, static_cast<std::uint8_t>(k)});
+  }
+
+  // Each channel's own writes came back to its own reader and were dropped there, counted.
+  REQUIRE(tacit::test::eventually([&] {
+    return a->counters().own_samples_ignored == 2 && b->counters().own_samples_ignored == 4;
+  }));
+  std::this_thread::sleep_for(200ms);  // nothing else is on its way
+  std::vector<ReceivedPacket> none;
+  CHECK(a->take(none) == 0);
+  CHECK(b->take(none) == 0);
+  const auto ca = a->counters();
+  CHECK(ca.received == 4);
+  CHECK(ca.own_samples_ignored == 2);
+  CHECK(ca.published == 2);
+  const auto cb = b->counters();
+  CHECK(cb.received == 2);
+  CHECK(cb.own_samples_ignored == 4);
+  CHECK(cb.published == 4);
 }
 
 void check_inbox_bound(const std::string& backend, std::uint32_t dom) {
@@ -248,6 +304,10 @@ TEST_CASE("cyclonedds: deploy/dds/cyclonedds.xml loads and works") {
   check_channel_contract("cyclonedds", domain(1), deploy_file("cyclonedds.xml"));
 }
 
+TEST_CASE("cyclonedds: another writer's packets with our own team+sender are delivered") {
+  check_own_id_from_another_writer("cyclonedds", domain(7));
+}
+
 TEST_CASE("cyclonedds: inbox bound and overflow counter") {
   check_inbox_bound("cyclonedds", domain(2));
 }
@@ -295,6 +355,10 @@ TEST_CASE("fastdds: channel contract on one transport") {
 
 TEST_CASE("fastdds: deploy/dds/fastdds.xml loads and works") {
   check_channel_contract("fastdds", domain(11), deploy_file("fastdds.xml"));
+}
+
+TEST_CASE("fastdds: another writer's packets with our own team+sender are delivered") {
+  check_own_id_from_another_writer("fastdds", domain(15));
 }
 
 TEST_CASE("fastdds: inbox bound and overflow counter") {

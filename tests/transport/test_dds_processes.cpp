@@ -1,6 +1,7 @@
 // Two real processes on loopback: this test process opens one backend, tacit-transport-peer
 // opens the same or the other one. Every vendor pair, both directions: payload bytes, sequence,
-// sender, team, stamp and flags intact; own samples dropped, never echoed back.
+// sender, team, stamp and flags intact; own samples dropped, never echoed back; a peer that
+// publishes with our own team+sender is heard (own echoes are told by the writer, not the ids).
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -21,7 +22,7 @@ using tacit::test::PeerArgs;
 
 namespace {
 
-constexpr std::uint32_t kBase = 30;  // domains 30..41
+constexpr std::uint32_t kBase = 30;  // domains 30..43
 std::uint32_t domain(std::uint32_t n) {
   return tacit::test::domain_id(kBase, n);
 }
@@ -196,6 +197,62 @@ void check_one_way(const std::string& local, const std::string& remote, std::uin
   CHECK(ch->counters().received == n);
 }
 
+/// A peer process (`remote`) publishes with this channel's own team+sender (a forger, or a second
+/// robot configured with our number): this process (`local`) delivers all of its packets, while
+/// its own writes are still dropped as its own echoes. The same holds at the peer: our packets
+/// carry its ids and it delivers them.
+void check_own_id_from_peer(const std::string& local, const std::string& remote,
+                            std::uint32_t dom) {
+  constexpr std::uint32_t n = 20, m = 5;
+  constexpr std::uint16_t kTeam4 = 4;
+  SteadyClock clock;
+  auto t = make_transport(dds_config(local, dom), {&clock, nullptr});
+  auto ch = t->open_channel(channel_config(kTeam4, kUs, true));
+
+  PeerArgs args;
+  args.transport = remote;
+  args.domain = dom;
+  args.mode = "send";
+  args.team = kTeam4;
+  args.sender = kUs;  // our own id
+  args.reliable = true;
+  args.count = n;
+  args.interval_us = 500;
+  args.wait_go = true;
+  Peer peer(args);
+  INFO("local " << local << ", peer " << remote << ", domain " << dom);
+  REQUIRE(peer.ready());
+  REQUIRE(peer.wait_for("MATCHED", 20000ms));
+  REQUIRE(tacit::test::eventually([&] { return ch->matched_peers() == 1; }));
+  for (std::uint32_t i = 0; i < m; ++i)
+    REQUIRE(ch->publish(std::vector<std::uint8_t>{0xEE, static_cast<std::uint8_t>(i)}) ==
+            TransportStatus::ok);
+  REQUIRE(peer.process().write_line("GO"));
+  REQUIRE(peer.wait_for("SENT", 20000ms) == std::optional<std::string>(" 20"));
+
+  std::vector<ReceivedPacket> got;
+  REQUIRE(tacit::test::collect(*ch, got, n) == n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto& p = got[i].packet;
+    CHECK(p.sequence == i);
+    CHECK(p.team == kTeam4);
+    CHECK(p.sender == kUs);
+    CHECK(p.payload == tacit::test::pattern_payload(kUs, i, kMaxTeamPayload));
+  }
+  REQUIRE(tacit::test::eventually([&] { return ch->counters().own_samples_ignored == m; }, 5000ms));
+  const auto result = peer.stop_and_result();
+  INFO("peer error: " << peer.error() << " result: " << result.dump());
+  REQUIRE(result.contains("sent"));
+  CHECK(result["sent"] == n);
+  CHECK(result["own_samples_ignored"] == n);  // its own writes only
+  CHECK(result["received"] == m);             // ours, although they carry its team+sender
+  CHECK(result["inbox_overflow"] == 0);
+  const auto c = ch->counters();
+  CHECK(c.received == n);
+  CHECK(c.own_samples_ignored == m);
+  CHECK(c.published == m);
+}
+
 }  // namespace
 
 #ifdef TACIT_HAVE_CYCLONEDDS
@@ -205,6 +262,9 @@ TEST_CASE("cyclonedds <-> cyclonedds: echo through another process / reliable") 
 TEST_CASE("cyclonedds -> cyclonedds: publish() from another process / in order") {
   check_one_way("cyclonedds", "cyclonedds", domain(1));
 }
+TEST_CASE("cyclonedds <-> cyclonedds: a peer publishing with our own team+sender is heard") {
+  check_own_id_from_peer("cyclonedds", "cyclonedds", domain(12));
+}
 #endif
 
 #ifdef TACIT_HAVE_FASTDDS
@@ -213,6 +273,9 @@ TEST_CASE("fastdds <-> fastdds: echo through another process / reliable") {
 }
 TEST_CASE("fastdds -> fastdds: publish() from another process / in order") {
   check_one_way("fastdds", "fastdds", domain(3));
+}
+TEST_CASE("fastdds <-> fastdds: a peer publishing with our own team+sender is heard") {
+  check_own_id_from_peer("fastdds", "fastdds", domain(13));
 }
 #endif
 

@@ -74,7 +74,8 @@ TEST_CASE("inproc inbox overflow is counted / not silent") {
   small.qos.inbox_capacity = 3;
   auto a = open(*t, 1, "tacit_team");
   auto b = t->open_channel(small);
-  for (int i = 0; i < 5; ++i) REQUIRE(a->publish(std::vector<std::uint8_t>{1}) == TransportStatus::ok);
+  for (int i = 0; i < 5; ++i)
+    REQUIRE(a->publish(std::vector<std::uint8_t>{1}) == TransportStatus::ok);
   CHECK(b->counters().received == 3);
   CHECK(b->counters().inbox_overflow == 2);
 }
@@ -89,4 +90,32 @@ TEST_CASE("unknown transport names are a clear error listing the known ones") {
     CHECK(msg.find("unknown transport 'zenoh'") != std::string::npos);
     CHECK(msg.find("cyclonedds, fastdds, inproc") != std::string::npos);
   }
+}
+
+TEST_CASE("inproc delivers another channel's packets with our own team+sender / never our own") {
+  // Own writes are told by the channel that wrote them, not by the ids: b has a's team and
+  // sender (a forger, or a second robot with our number) and is heard; the packet path rejects
+  // such packets as unexpected_sender.
+  ManualClock clock(100);
+  InprocBus bus;
+  auto t = make_transport(config_for("inproc"), {&clock, &bus});
+  auto a = open(*t, 2), b = open(*t, 2);
+  REQUIRE(a->matched_peers() == 1);
+  REQUIRE(a->publish(std::vector<std::uint8_t>{0xA0}) == TransportStatus::ok);
+  REQUIRE(a->publish(std::vector<std::uint8_t>{0xA1}) == TransportStatus::ok);
+  REQUIRE(b->publish(std::vector<std::uint8_t>{0xB0}) == TransportStatus::ok);
+  std::vector<ReceivedPacket> at_a, at_b;
+  REQUIRE(a->take(at_a) == 1);
+  CHECK(at_a[0].packet.team == 5);
+  CHECK(at_a[0].packet.sender == 2);
+  CHECK(at_a[0].packet.payload == std::vector<std::uint8_t>{0xB0});
+  REQUIRE(b->take(at_b) == 2);
+  CHECK(at_b[0].packet.sender == 2);
+  CHECK(at_b[0].packet.payload == std::vector<std::uint8_t>{0xA0});
+  CHECK(at_b[1].packet.payload == std::vector<std::uint8_t>{0xA1});
+  // The bus never hands a channel its own writes, so there is nothing to ignore.
+  CHECK(a->counters().received == 1);
+  CHECK(a->counters().own_samples_ignored == 0);
+  CHECK(b->counters().received == 2);
+  CHECK(b->counters().own_samples_ignored == 0);
 }

@@ -51,20 +51,27 @@ void validate_channel_config(const ChannelConfig& config, const char* backend);
 
 /// The bounded inbox of a DDS channel, shared by both backends. push() is called from the
 /// vendor's listener threads, take()/wait() from the application; all members are thread-safe.
-/// Samples whose team+sender equal our own are dropped and counted (the vendors deliver a
-/// participant's own writes to its own readers); beyond `capacity` samples are dropped and
-/// counted as overflow. Receive stamps come from the injected clock at push time.
+///
+/// Own echoes are told by the writer, never by the ids: the vendors deliver a participant's own
+/// writes to its own readers, so the backend passes from_own_writer = true for a sample whose
+/// publication handle is this channel's own writer; such a sample is dropped and counted in
+/// own_samples_ignored. Every other sample is filed even when its team+sender equal the
+/// channel's own (another writer claiming our robot id: a forger, a second robot with our
+/// number, another channel of this process); rejecting those is the packet path's job
+/// (unexpected_sender, docs/reliability.md). Beyond `capacity` samples are dropped and counted
+/// as overflow. Receive stamps come from the injected clock at push time.
 class ReceiveQueue {
  public:
-  ReceiveQueue(const Clock& clock, std::uint16_t team, std::uint16_t sender, std::size_t capacity)
-      : clock_(clock), team_(team), sender_(sender), capacity_(capacity) {}
+  ReceiveQueue(const Clock& clock, std::size_t capacity) : clock_(clock), capacity_(capacity) {}
 
-  /// Files one packet taken from the vendor. Ignored (not counted) after close().
-  void push(TeamPacket&& packet) {
+  /// Files one packet taken from the vendor; `from_own_writer`: it was written by this
+  /// channel's own writer (its publication handle is the writer's instance handle). Ignored (not
+  /// counted) after close().
+  void push(TeamPacket&& packet, bool from_own_writer) {
     {
       std::lock_guard lock(mutex_);
       if (closed_) return;
-      if (packet.team == team_ && packet.sender == sender_) {
+      if (from_own_writer) {
         ++own_samples_ignored_;
         return;
       }
@@ -129,8 +136,6 @@ class ReceiveQueue {
 
  private:
   const Clock& clock_;
-  const std::uint16_t team_;
-  const std::uint16_t sender_;
   const std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;

@@ -81,14 +81,12 @@ class InprocChannel final : public Channel {
 
   std::string backend_name() const override { return "inproc"; }
 
-  /// Called by the bus with the bus lock held.
+  /// Called by the bus with the bus lock held, for a packet of another channel (the bus never
+  /// hands a channel its own writes, so own_samples_ignored stays 0). Delivered whatever ids it
+  /// carries, even our own team+sender: rejecting those is the packet path's job.
   void receive(const TeamPacket& packet) {
     std::lock_guard lock(mutex_);
     if (closed_) return;
-    if (packet.sender == config_.sender && packet.team == config_.team) {
-      ++counters_.own_samples_ignored;
-      return;
-    }
     if (inbox_.size() >= config_.qos.inbox_capacity) {
       ++counters_.inbox_overflow;
       return;

@@ -4,9 +4,11 @@
 // One transport = one Cyclone domain (created in code with dds_create_domain and the XML of
 // cyclonedds_config_xml(), or the user's vendor_xml) + one participant. A channel = a topic, a
 // writer and a reader with a data-available listener that drains the reader into the bounded
-// ReceiveQueue. Entities shared by the transport and its channels live in a shared_ptr, so the
-// transport may be destroyed before its channels. Local channels: local_cyclonedds.cpp. Samples
-// Cyclone cannot deserialize for the reader are counted from its log (cyclonedds_log_sink.hpp).
+// ReceiveQueue; the channel's own writes, which Cyclone delivers to its reader too, are told by
+// publication handle (not by team+sender). Entities shared by the transport and its channels
+// live in a shared_ptr, so the transport may be destroyed before its channels. Local channels:
+// local_cyclonedds.cpp. Samples Cyclone cannot deserialize for the reader are counted from its log
+// (cyclonedds_log_sink.hpp).
 #include <dds/dds.h>
 
 #include <algorithm>
@@ -40,7 +42,7 @@ class CycloneChannel final : public Channel {
       : domain_(std::move(domain)),
         clock_(clock),
         config_(std::move(config)),
-        queue_(clock, config_.team, config_.sender, config_.qos.inbox_capacity) {
+        queue_(clock, config_.qos.inbox_capacity) {
     const std::string who = std::string(kBackend) + " channel '" + config_.topic + "': ";
     topic_ = dds_create_topic(domain_->participant, &tacit_wire_TeamPacket_desc,
                               config_.topic.c_str(), nullptr, nullptr);
@@ -55,6 +57,14 @@ class CycloneChannel final : public Channel {
       dds_delete(topic_);
       throw TransportError(who + "dds_create_writer failed: " + rc_text(rc));
     }
+    // Before the reader exists: drain() tells our own echoes by this handle (and reads it
+    // unlocked, so it never changes once the reader can call back).
+    const dds_return_t handle_rc = dds_get_instance_handle(writer_, &own_writer_handle_);
+    if (handle_rc != DDS_RETCODE_OK || own_writer_handle_ == 0) {
+      dds_delete(writer_);
+      dds_delete(topic_);
+      throw TransportError(who + "dds_get_instance_handle(writer) failed: " + rc_text(handle_rc));
+    }
     // Before the reader exists, so that no failed sample of it is missed (or printed).
     watch_.emplace(domain_->domain_id, config_.topic, tacit_wire_TeamPacket_desc.m_typename,
                    deserialize_failed_);
@@ -68,7 +78,6 @@ class CycloneChannel final : public Channel {
       dds_delete(topic_);
       throw TransportError(who + "dds_create_reader failed: " + rc_text(rc));
     }
-    dds_get_instance_handle(writer_, &own_writer_handle_);
     dds_get_instance_handle(reader_, &own_reader_handle_);
   }
 
@@ -178,7 +187,9 @@ class CycloneChannel final : public Channel {
     static_cast<CycloneChannel*>(arg)->drain(reader);
   }
 
-  /// Runs on a Cyclone receive thread: takes everything the reader has (loaned samples).
+  /// Runs on a Cyclone receive thread (or the writer's, for local delivery): takes everything
+  /// the reader has (loaned samples). A sample of our own writer is an echo, whatever ids it
+  /// carries; any other writer's sample is delivered, even one claiming our team+sender.
   void drain(dds_entity_t reader) {
     constexpr std::size_t kBatch = 32;
     void* samples[kBatch] = {};
@@ -196,7 +207,7 @@ class CycloneChannel final : public Channel {
         packet.send_stamp_ns = s->send_stamp_ns;
         packet.flags = s->flags;
         packet.payload.assign(s->payload._buffer, s->payload._buffer + s->payload._length);
-        queue_.push(std::move(packet));
+        queue_.push(std::move(packet), infos[i].publication_handle == own_writer_handle_);
       }
       dds_return_loan(reader, samples, n);
       if (n < static_cast<dds_return_t>(kBatch)) break;
@@ -210,7 +221,7 @@ class CycloneChannel final : public Channel {
   dds_entity_t topic_ = 0;
   dds_entity_t writer_ = 0;
   dds_entity_t reader_ = 0;
-  dds_instance_handle_t own_writer_handle_ = 0;
+  dds_instance_handle_t own_writer_handle_ = 0;  // set before the reader exists, then constant
   dds_instance_handle_t own_reader_handle_ = 0;
   mutable std::mutex mutex_;  // closed_, counters_, writer use
   bool closed_ = false;

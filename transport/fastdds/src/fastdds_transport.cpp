@@ -5,9 +5,11 @@
 // (UDPv4 whitelisted to interface_address, built-in transports off, maxInitialPeersRange raised)
 // or read from the participant profile "tacit_participant" of the user's vendor_xml. A channel =
 // a writer and a reader (data sharing off unless shared_memory) on a topic shared per name; the
-// reader's listener drains into the bounded ReceiveQueue. Local channels: local_fastdds.cpp. The
-// participant (fastdds_participant.hpp) lives in a shared_ptr held by the transport and its
-// channels. Samples that do not deserialize: CheckedType and DeserializeScope there.
+// reader's listener drains into the bounded ReceiveQueue, telling the channel's own writes (which
+// Fast DDS delivers to its reader too) by publication handle, not by team+sender. Local channels:
+// local_fastdds.cpp. The participant (fastdds_participant.hpp) lives in a shared_ptr held by the
+// transport and its channels. Samples that do not deserialize: CheckedType and DeserializeScope
+// there.
 #include <fastdds/rtps/common/PortParameters.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -216,6 +218,10 @@ class ReaderListener final : public dds::DataReaderListener {
   ReaderListener(ReceiveQueue& queue, MatchTracker& writers,
                  std::atomic<std::uint64_t>& deserialize_failed)
       : queue_(queue), writers_(writers), deserialize_failed_(deserialize_failed) {}
+  /// The channel's own writer: its samples are echoes, whatever ids they carry; any other
+  /// writer's sample is delivered, even one claiming our team+sender. Set before the reader
+  /// exists, constant after.
+  rtps::InstanceHandle_t own_writer;
 
   void on_data_available(dds::DataReader* reader) override {
     // Samples that do not deserialize are dropped inside take_next_sample, counted here.
@@ -230,7 +236,7 @@ class ReaderListener final : public dds::DataReaderListener {
       packet.send_stamp_ns = sample_.send_stamp_ns();
       packet.flags = sample_.flags();
       packet.payload = sample_.payload();
-      queue_.push(std::move(packet));
+      queue_.push(std::move(packet), info.publication_handle == own_writer);
     }
   }
 
@@ -265,7 +271,7 @@ class FastChannel final : public Channel {
       : participant_(std::move(participant)),
         clock_(clock),
         config_(std::move(config)),
-        queue_(clock, config_.team, config_.sender, config_.qos.inbox_capacity),
+        queue_(clock, config_.qos.inbox_capacity),
         reader_listener_(queue_, matched_writers_, deserialize_failed_),
         writer_listener_(matched_readers_) {
     const std::string who = std::string(kBackend) + " channel '" + config_.topic + "': ";
@@ -277,6 +283,11 @@ class FastChannel final : public Channel {
     writer_ = participant_->publisher()->create_datawriter(topic, wqos, &writer_listener_);
     if (writer_ == nullptr) throw TransportError(who + "create_datawriter failed");
     own_writer_handle_ = writer_->get_instance_handle();
+    if (!own_writer_handle_.isDefined()) {
+      participant_->publisher()->delete_datawriter(writer_);
+      throw TransportError(who + "the writer has no instance handle");
+    }
+    reader_listener_.own_writer = own_writer_handle_;  // before the reader can call back
 
     dds::DataReaderQos rqos;
     apply_channel_qos(rqos, config_.qos, shared_memory);

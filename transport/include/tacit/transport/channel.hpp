@@ -16,14 +16,19 @@ namespace tacit {
 
 /// Counters every channel keeps. Monotonic; read with Channel::counters().
 struct ChannelCounters {
-  std::uint64_t published = 0;          ///< samples handed to the backend successfully
-  std::uint64_t publish_failed = 0;     ///< publish() calls that returned anything but ok
-  std::uint64_t received = 0;           ///< samples from other senders taken from the backend
-  std::uint64_t own_samples_ignored = 0;  ///< our own samples echoed back by the backend
-  std::uint64_t inbox_overflow = 0;     ///< received samples dropped because the inbox was full
-  std::uint64_t bytes_published = 0;    ///< payload bytes
+  std::uint64_t published = 0;       ///< samples handed to the backend successfully
+  std::uint64_t publish_failed = 0;  ///< publish() calls that returned anything but ok
+  std::uint64_t received = 0;        ///< samples of other writers taken from the backend
+  /// Samples of this channel's own writer that the backend handed back to its reader (both DDS
+  /// vendors deliver a participant's writes to its own readers); dropped. Told by the writer,
+  /// not by the ids: a sample of any other writer that carries our team+sender is delivered
+  /// (and counted in received), for the packet path to reject as unexpected_sender. inproc:
+  /// always 0 (the bus never hands a channel its own writes).
+  std::uint64_t own_samples_ignored = 0;
+  std::uint64_t inbox_overflow = 0;   ///< received samples dropped because the inbox was full
+  std::uint64_t bytes_published = 0;  ///< payload bytes
   std::uint64_t bytes_received = 0;
-  std::uint64_t oversize_dropped = 0;   ///< received samples over kMaxTeamPayload: dropped
+  std::uint64_t oversize_dropped = 0;  ///< received samples over kMaxTeamPayload: dropped
   /// Samples the vendor received for our reader but could not deserialize as a TeamPacket
   /// (malformed, or written with a wider type of the same name: payload over kMaxTeamPayload);
   /// dropped by the vendor, never delivered. DDS backends only (inproc: always 0); see
@@ -63,8 +68,9 @@ class Channel {
   /// tools that replay traffic. Same statuses as publish().
   virtual TransportStatus publish_packet(const TeamPacket& packet) = 0;
 
-  /// Moves up to `max` received packets (from other senders, in arrival order) to the end of
-  /// `out` and returns how many. Never blocks. Thread-safe with respect to the backend's threads.
+  /// Moves up to `max` received packets (from other writers, in arrival order; their team+sender
+  /// may equal ours) to the end of `out` and returns how many. Never blocks. Thread-safe with
+  /// respect to the backend's threads.
   virtual std::size_t take(std::vector<ReceivedPacket>& out, std::size_t max = SIZE_MAX) = 0;
 
   /// Blocks until at least one packet can be taken or `timeout` passes; returns whether one can.

@@ -1,7 +1,9 @@
 #pragma once
 // In-process backend: deterministic delivery between channels of one process, stamped by an
 // injected clock. For unit tests and the lockstep simulator. A publish delivers synchronously to
-// every other channel on the same topic of the same bus, in the order the channels were opened.
+// every other channel on the same topic of the same bus, in the order the channels were opened,
+// whatever team+sender the packet carries (also the receiver's own, as over DDS); never to the
+// publishing channel itself (so its own_samples_ignored stays 0).
 // Local channels (Transport::open_local) live on the same bus: a publish is delivered
 // synchronously to every other local channel of the bus that subscribes that topic, in opening
 // order, never to the publishing channel itself; LocalChannel::wait() does not block (it returns
