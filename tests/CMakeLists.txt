@@ -45,3 +45,8 @@ foreach(area ${TACIT_TEST_AREAS})
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Hostile publishers (one per vendor, no tacit library) against a team run by tacit team-up.
+if(TACIT_WITH_CYCLONEDDS AND TACIT_WITH_FASTDDS AND TARGET tacitd AND TARGET tacit-sim-live)
+  add_subdirectory(hostile)
+endif()

@@ -7,7 +7,8 @@
  * Usage: <program> <attack> <domain> <team> <start_delay_s> <duration_s> [key=value ...]
  *   attacks (docs in hostile_usage below): senders, garbage, future, perception, flood, wide,
  *   sniff. Keys: robots=3 (team size), robot=2 (the robot forged or fed), count=, rate=,
- *   replay_rate=20, live=2, seed=1.
+ *   replay_rate=20, live=2, depth=32 (the perception writer's keep-last depth, 0 keep-all),
+ *   seed=1.
  * Prints one JSON object on one line on stdout (what was sent, and what the attack saw) and exits
  * 0; "HOSTILE ERROR <what>" on stdout and exit 2 on failure (bad arguments, no match in time). */
 #ifndef TACIT_TESTS_HOSTILE_ATTACKS_H
@@ -82,13 +83,15 @@ typedef struct hostile_vendor {
   int (*open_team_reader)(void* ctx);
   /* Takes what the team reader received from other processes (never our own writes). */
   int (*take_team)(void* ctx, hostile_packet* out, int max);
-  /* Takes (robot, match time) of the RoleOutput samples on tacit_local_role. */
+  /* Takes (robot, match time) of the RoleOutput samples on tacit_local_role; returns how many it
+   * wrote, 0 when none were waiting. */
   int (*take_roles)(void* ctx, uint16_t* robot, double* match_time, int max);
-  /* Readers the perception writer (tacit_local_perception, reliable, keep-last 32) has matched. */
+  /* Readers the perception writer (tacit_local_perception, reliable, keep-last `depth`) has
+   * matched. */
   int (*perception_matched)(void* ctx);
   int (*write_perception)(void* ctx, const hostile_frame* f);
-  /* The wide type: same name tacit::wire::TeamPacket, sequence<octet, 255> payload, on its own
-   * participant (the name is registered with the narrow type on the first one). */
+  /* The wide type: same name tacit::wire::TeamPacket, sequence<octet, 255> payload, on a
+   * participant of its own (a participant has one type per name). */
   int (*open_wide)(void* ctx);
   int (*wide_matched)(void* ctx);
   int (*write_wide)(void* ctx, const hostile_packet* p);
@@ -108,8 +111,26 @@ typedef struct hostile_options {
   double rate;
   double replay_rate;
   int live;
+  int depth; /* the perception writer's keep-last depth; 0 keep-all */
   uint64_t seed;
 } hostile_options;
+
+/* The entities an attack needs (hostile_entities): the programs create only these at the start,
+ * so that a process does not show up as a matched team peer, or a perception writer, without
+ * cause. The team reader is created by the attacks that read, when they start; the wide writer by
+ * hostile_run, at the start of the `wide` program. */
+#define HOSTILE_TEAM_WRITER 1u
+#define HOSTILE_ROLE_READER 2u
+#define HOSTILE_PERCEPTION_WRITER 4u
+
+static inline unsigned hostile_entities(const char* attack) {
+  if (!strcmp(attack, "senders") || !strcmp(attack, "garbage") || !strcmp(attack, "future"))
+    return HOSTILE_TEAM_WRITER | HOSTILE_ROLE_READER;
+  if (!strcmp(attack, "perception")) return HOSTILE_PERCEPTION_WRITER | HOSTILE_ROLE_READER;
+  if (!strcmp(attack, "flood")) return HOSTILE_PERCEPTION_WRITER;
+  if (!strcmp(attack, "sniff")) return HOSTILE_ROLE_READER;
+  return 0; /* wide: its own participant */
+}
 
 /* --- time --- */
 
@@ -121,7 +142,9 @@ static inline double hostile_mono(void) {
 
 static double hostile_t0 = 0.0; /* program start (hostile_mono) */
 
-static inline double hostile_now(void) { return hostile_mono() - hostile_t0; }
+static inline double hostile_now(void) {
+  return hostile_mono() - hostile_t0;
+}
 
 static inline void hostile_sleep(double s) {
   if (!(s > 0.0)) return;
@@ -131,7 +154,9 @@ static inline void hostile_sleep(double s) {
   nanosleep(&ts, NULL);
 }
 
-static inline void hostile_sleep_until(double t) { hostile_sleep(t - hostile_now()); }
+static inline void hostile_sleep_until(double t) {
+  hostile_sleep(t - hostile_now());
+}
 
 static inline int64_t hostile_wall_ns(void) {
   struct timespec ts;
@@ -197,18 +222,18 @@ static inline uint32_t hostile_minimal_event(uint8_t* out, uint8_t sender, uint3
   for (int i = 0; i < 4; ++i) out[2 + i] = (uint8_t)(stamp_q >> (8 * i));
   /* out[6], out[7]: reasons 0 */
   unsigned bit = 0;
-  hostile_put_bits(out, &bit, 3, 3);             /* game_state: playing */
-  hostile_put_bits(out, &bit, counter % 15, 4);  /* counter */
-  hostile_put_bits(out, &bit, 0, 12 + 12 + 8);   /* pose x, y, heading */
-  hostile_put_bits(out, &bit, 0, 12 + 12);       /* walk target x, y */
-  hostile_put_bits(out, &bit, 15, 4);            /* role: none */
-  hostile_put_bits(out, &bit, 0, 1 + 1 + 1);     /* fallen, penalized, restart */
-  hostile_put_bits(out, &bit, 0, 4);             /* loss */
-  hostile_put_bits(out, &bit, 0, 1);             /* ball_valid */
-  hostile_put_bits(out, &bit, 63, 6);            /* pose_confidence */
-  hostile_put_bits(out, &bit, 0, 8 + 8);         /* velocity x, y */
-  hostile_put_bits(out, &bit, 0, 5 + 4 + 3);     /* ack, obstacle and relay counts */
-  return HOSTILE_MINIMAL_EVENT_BYTES;            /* bit == 109: 3 zero padding bits */
+  hostile_put_bits(out, &bit, 3, 3);            /* game_state: playing */
+  hostile_put_bits(out, &bit, counter % 15, 4); /* counter */
+  hostile_put_bits(out, &bit, 0, 12 + 12 + 8);  /* pose x, y, heading */
+  hostile_put_bits(out, &bit, 0, 12 + 12);      /* walk target x, y */
+  hostile_put_bits(out, &bit, 15, 4);           /* role: none */
+  hostile_put_bits(out, &bit, 0, 1 + 1 + 1);    /* fallen, penalized, restart */
+  hostile_put_bits(out, &bit, 0, 4);            /* loss */
+  hostile_put_bits(out, &bit, 0, 1);            /* ball_valid */
+  hostile_put_bits(out, &bit, 63, 6);           /* pose_confidence */
+  hostile_put_bits(out, &bit, 0, 8 + 8);        /* velocity x, y */
+  hostile_put_bits(out, &bit, 0, 5 + 4 + 3);    /* ack, obstacle and relay counts */
+  return HOSTILE_MINIMAL_EVENT_BYTES;           /* bit == 109: 3 zero padding bits */
 }
 
 static inline uint32_t hostile_stamp_q(const uint8_t* p) {
@@ -261,14 +286,14 @@ static inline void hostile_clock_init(hostile_clock* c) {
 static inline void hostile_clock_poll(hostile_clock* c, const hostile_vendor* v) {
   uint16_t robot[64];
   double t[64];
-  for (;;) {
+  for (int round = 0; round < 16; ++round) {
     const int n = v->take_roles(v->ctx, robot, t, 64);
+    if (n <= 0) break;
     for (int i = 0; i < n; ++i) {
       if (robot[i] < 1 || robot[i] > HOSTILE_MAX_ROBOTS) continue;
       c->match_time[robot[i]] = t[i];
       c->seen_at[robot[i]] = hostile_now();
     }
-    if (n < 64) break;
   }
 }
 
@@ -506,15 +531,16 @@ static inline int hostile_future(const hostile_options* o, const hostile_vendor*
       if (far_at < 0) far_at = mt;
     } else {
       p.sequence = last_sequence + 2000u + (uint32_t)k;
-      p.length = hostile_minimal_event(p.payload, (uint8_t)o->robot, (uint32_t)(mt * 100.0),
-                                       (unsigned)k);
+      p.length =
+          hostile_minimal_event(p.payload, (uint8_t)o->robot, (uint32_t)(mt * 100.0), (unsigned)k);
       if (v->write_team(v->ctx, &p) == 0) live_stamps[live_sent++] = mt;
     }
   }
   hostile_sleep_until(start + o->duration);
-  printf("{\"attack\":\"future\",\"vendor\":\"%s\",\"robot\":%d,\"far_sent\":%d,"
-         "\"far_stamp\":42949672.95,\"far_at\":%.3f,\"live_sent\":%d,\"live_stamps\":[",
-         v->name, o->robot, far_sent, far_at, live_sent);
+  printf(
+      "{\"attack\":\"future\",\"vendor\":\"%s\",\"robot\":%d,\"far_sent\":%d,"
+      "\"far_stamp\":42949672.95,\"far_at\":%.3f,\"live_sent\":%d,\"live_stamps\":[",
+      v->name, o->robot, far_sent, far_at, live_sent);
   for (int i = 0; i < live_sent; ++i) printf("%s%.2f", i ? "," : "", live_stamps[i]);
   printf("],\"last_genuine_sequence\":%u,\"last_genuine_stamp\":%.2f}\n", (unsigned)last_sequence,
          last_stamp);
@@ -603,36 +629,37 @@ static inline int hostile_perception(const hostile_options* o, const hostile_ven
   const int random_rc = v->write_perception(v->ctx, &f);
   v->flush(v->ctx);
   hostile_sleep_until(start + o->duration);
-  printf("{\"attack\":\"perception\",\"vendor\":\"%s\",\"robot\":%d,\"jump_sent\":%d,"
-         "\"jump_time\":1e9,\"jump_at\":%.3f,\"random_sent\":%d,\"random_time\":%.17g,"
-         "\"random_game_state\":%u,\"random_at\":%.3f,\"random_expected\":\"%s\"}\n",
-         v->name, o->robot, jump_rc == 0 ? 1 : 0, jump_at, random_rc == 0 ? 1 : 0,
-         isfinite(f.match_time) ? f.match_time : 0.0, (unsigned)f.game_state, random_at, cause);
+  printf(
+      "{\"attack\":\"perception\",\"vendor\":\"%s\",\"robot\":%d,\"jump_sent\":%d,"
+      "\"jump_time\":1e9,\"jump_at\":%.3f,\"random_sent\":%d,\"random_time\":%.17g,"
+      "\"random_game_state\":%u,\"random_at\":%.3f,\"random_expected\":\"%s\"}\n",
+      v->name, o->robot, jump_rc == 0 ? 1 : 0, jump_at, random_rc == 0 ? 1 : 0,
+      isfinite(f.match_time) ? f.match_time : 0.0, (unsigned)f.game_state, random_at, cause);
   return 0;
 }
 
 /* flood: `count` (100 000) frames for robot 999 (no such robot) on tacit_local_perception, paced
- * over `duration` s. */
+ * over `duration` s. With a keep-all writer (depth=0) a write the readers have no room for waits
+ * (10 ms, then again): the flood then takes longer, and gives up 5 s after the end. */
 static inline int hostile_flood(const hostile_options* o, const hostile_vendor* v) {
   if (!hostile_wait_matched(v->perception_matched, v->ctx, o->robots, 30.0))
     return hostile_fail("flood: the perception writer matched fewer readers than robots");
   const long count = o->count > 0 ? o->count : 100000;
-  const double start = hostile_now();
-  long sent = 0, failed = 0;
+  const double start = hostile_now(), give_up = start + o->duration + 5.0;
+  long sent = 0, retries = 0;
   hostile_frame f;
-  for (long i = 0; i < count; ++i) {
+  for (long i = 0; i < count && hostile_now() < give_up; ++i) {
     hostile_plain_frame(&f, 999, 0.001 * (double)i);
-    if (v->write_perception(v->ctx, &f) == 0)
-      ++sent;
-    else
-      ++failed;
+    while (v->write_perception(v->ctx, &f) != 0 && hostile_now() < give_up) ++retries;
+    ++sent;
     if ((i & 31) == 31) hostile_sleep_until(start + o->duration * (double)(i + 1) / (double)count);
   }
   const double wall = hostile_now() - start;
   v->flush(v->ctx);
-  printf("{\"attack\":\"flood\",\"vendor\":\"%s\",\"robot\":999,\"sent\":%ld,\"failed\":%ld,"
-         "\"wall_s\":%.3f}\n",
-         v->name, sent, failed, wall);
+  printf(
+      "{\"attack\":\"flood\",\"vendor\":\"%s\",\"robot\":999,\"sent\":%ld,\"retries\":%ld,"
+      "\"wall_s\":%.3f}\n",
+      v->name, sent, retries, wall);
   return 0;
 }
 
@@ -641,7 +668,6 @@ static inline int hostile_flood(const hostile_options* o, const hostile_vendor* 
 static inline int hostile_wide(const hostile_options* o, const hostile_vendor* v) {
   hostile_rng rng;
   rng.s = o->seed;
-  if (v->open_wide(v->ctx) != 0) return hostile_fail("wide: cannot create the wide writer");
   const bool matched = hostile_wait_matched(v->wide_matched, v->ctx, o->robots, 15.0);
   const int readers = v->wide_matched(v->ctx);
   const long count = o->count > 0 ? o->count : 300;
@@ -664,17 +690,20 @@ static inline int hostile_wide(const hostile_options* o, const hostile_vendor* v
       ++failed;
     hostile_sleep_until(start + o->duration * (double)(i + 1) / (double)count);
   }
-  printf("{\"attack\":\"wide\",\"vendor\":\"%s\",\"sent\":%ld,\"failed\":%ld,\"matched\":%s,"
-         "\"readers\":%d,\"min_bytes\":129,\"max_bytes\":255}\n",
-         v->name, sent, failed, matched ? "true" : "false", readers);
+  printf(
+      "{\"attack\":\"wide\",\"vendor\":\"%s\",\"sent\":%ld,\"failed\":%ld,\"matched\":%s,"
+      "\"readers\":%d,\"min_bytes\":129,\"max_bytes\":255}\n",
+      v->name, sent, failed, matched ? "true" : "false", readers);
   return 0;
 }
 
-/* sniff: for `duration` s, every genuine-looking team packet (hostile_looks_genuine, each
- * sender+sequence+stamp once: replays are copies): sender, sequence, stamp, reasons and the loss
- * its sender reports (4 bits, q / 15). */
+/* sniff: for `duration` s, every genuine-looking team packet (hostile_looks_genuine, stamped
+ * within 5 s of the team's match clock; each sender+sequence+stamp once: replays are copies):
+ * sender, sequence, stamp, reasons and the loss its sender reports (4 bits, q / 15). */
 static inline int hostile_sniff(const hostile_options* o, const hostile_vendor* v) {
   if (v->open_team_reader(v->ctx) != 0) return hostile_fail("sniff: no team reader");
+  hostile_clock clock;
+  hostile_clock_init(&clock);
   enum { kMax = 1024 };
   static uint16_t sender[kMax];
   static uint32_t sequence[kMax], stamp[kMax];
@@ -685,10 +714,14 @@ static inline int hostile_sniff(const hostile_options* o, const hostile_vendor* 
   const double end = hostile_now() + o->duration;
   hostile_packet in[32];
   while (hostile_now() < end) {
+    hostile_clock_poll(&clock, v);
+    const double live = hostile_clock_now(&clock);
     const int n = v->take_team(v->ctx, in, 32);
     for (int i = 0; i < n; ++i) {
       if (!hostile_looks_genuine(&in[i], o)) continue;
       const uint32_t q = hostile_stamp_q(in[i].payload);
+      /* Garbage may look like a payload: a real event is stamped within a few s of the clock. */
+      if (live < 0 || fabs(q / 100.0 - live) > 5.0) continue;
       bool dup = false;
       for (int k = n_seen - 1; k >= 0 && !dup; --k)
         dup = sender[k] == in[i].sender && sequence[k] == in[i].sequence && stamp[k] == q;
@@ -718,7 +751,7 @@ static inline int hostile_sniff(const hostile_options* o, const hostile_vendor* 
 static const char* const hostile_usage =
     "usage: <program> <attack> <domain> <team> <start_delay_s> <duration_s> [key=value ...]\n"
     "  attacks: senders garbage future perception flood wide sniff\n"
-    "  keys: robots=3 robot=2 count=N rate=R replay_rate=R live=N seed=S\n";
+    "  keys: robots=3 robot=2 count=N rate=R replay_rate=R live=N depth=32 seed=S\n";
 
 /* Parses the arguments into `o`; returns false (and prints the usage) when they are bad. */
 static inline bool hostile_parse(int argc, char** argv, hostile_options* o) {
@@ -726,6 +759,7 @@ static inline bool hostile_parse(int argc, char** argv, hostile_options* o) {
   o->robots = 3;
   o->robot = 2;
   o->live = -1;
+  o->depth = 32;
   o->seed = 1;
   if (argc < 6) {
     fputs(hostile_usage, stderr);
@@ -756,6 +790,8 @@ static inline bool hostile_parse(int argc, char** argv, hostile_options* o) {
       o->replay_rate = atof(val);
     else if (k == 4 && strncmp(argv[i], "live", k) == 0)
       o->live = atoi(val);
+    else if (k == 5 && strncmp(argv[i], "depth", k) == 0)
+      o->depth = atoi(val);
     else if (k == 4 && strncmp(argv[i], "seed", k) == 0)
       o->seed = (uint64_t)strtoull(val, NULL, 10);
     else {
@@ -766,19 +802,22 @@ static inline bool hostile_parse(int argc, char** argv, hostile_options* o) {
   const char* const known[] = {"senders", "garbage", "future", "perception",
                                "flood",   "wide",    "sniff"};
   bool ok = false;
-  for (size_t i = 0; i < sizeof known / sizeof known[0]; ++i) ok = ok || !strcmp(o->attack, known[i]);
+  for (size_t i = 0; i < sizeof known / sizeof known[0]; ++i)
+    ok = ok || !strcmp(o->attack, known[i]);
   if (!ok || o->domain < 0 || o->domain > 232 || o->team < 0 || o->team > 65535 ||
       !(o->delay >= 0) || !(o->duration > 0) || o->robots < 1 || o->robots > HOSTILE_MAX_ROBOTS ||
-      o->robot < 1 || o->robot > HOSTILE_MAX_ROBOTS) {
+      o->robot < 1 || o->robot > HOSTILE_MAX_ROBOTS || o->depth < 0 || o->depth > 10000) {
     fputs(hostile_usage, stderr);
     return false;
   }
   return true;
 }
 
-/* Waits out the start delay, runs the attack, prints its line. The vendor's entities (all but the
- * team reader and the wide writer) exist from the start, so that discovery is done by then. */
+/* Waits out the start delay, runs the attack, prints its line. The entities of the attack (all
+ * but the team reader) exist from the start, so that discovery is done by then. */
 static inline int hostile_run(const hostile_options* o, const hostile_vendor* v) {
+  if (!strcmp(o->attack, "wide") && v->open_wide(v->ctx) != 0)
+    return hostile_fail("wide: cannot create the wide writer");
   hostile_sleep_until(o->delay);
   int rc;
   if (!strcmp(o->attack, "senders"))
