@@ -6,7 +6,10 @@ pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 add_library(tacit_daemon STATIC
   src/agent_config.cpp
   src/config.cpp
+  src/daemon.cpp
   src/daemon_core.cpp
+  src/daemon_stats.cpp
+  src/deserialize_failure_log.cpp
   src/domain_ports.cpp
   src/io.cpp
   src/local_io.cpp
@@ -14,7 +17,8 @@ add_library(tacit_daemon STATIC
   src/memory_usage.cpp
   src/notify.cpp
   src/run.cpp
-  src/shaped_link.cpp)
+  src/shaped_link.cpp
+  src/signal_fd.cpp)
 target_include_directories(tacit_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tacit_daemon
   PUBLIC tacit_core_agent tacit_core_codec tacit_netem tacit_transport tacit_packet_path

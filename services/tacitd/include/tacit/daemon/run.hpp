@@ -1,6 +1,7 @@
 #pragma once
-// The daemon process: set-up, the main loop on the monotonic clock, signals, sd_notify and the
-// statistics file. main.cpp only parses the command line and calls run_daemon().
+// The daemon's entry: main.cpp parses the command line, blocks the signals and calls
+// run_daemon(), which builds a Daemon (daemon.hpp: set-up, the main loop, signals, sd_notify,
+// the statistics file) and runs it.
 #include <string>
 
 #include "tacit/daemon/config.hpp"
