@@ -102,9 +102,17 @@ void add_core_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", opts->seed, "seed of the scenes, the noise and the filters");
   cmd->add_option("--sizes", opts->sizes, "robots per team in each scene (default 7 20 50 100)")
       ->check(CLI::Range(2, 1000));
+  auto markdown = std::make_shared<bool>(false);
   cmd->add_flag("--json", *json, "print JSON instead of the table");
-  cmd->callback([opts, json, &exit_code] {
-    run_subcommand("core", exit_code, [&] { return print_report(run_core_bench(*opts), *json); });
+  cmd->add_flag("--markdown", *markdown, "print Markdown tables (as in docs/performance.md)")
+      ->excludes("--json");
+  cmd->callback([opts, json, markdown, &exit_code] {
+    run_subcommand("core", exit_code, [&] {
+      const CoreBenchReport report = run_core_bench(*opts);
+      if (!*markdown) return print_report(report, *json);
+      std::fputs(format_markdown(report).c_str(), stdout);
+      return 0;
+    });
   });
 }
 

@@ -414,4 +414,93 @@ std::string format_report(const CoreBenchReport& r) {
   return out;
 }
 
+std::string format_markdown(const CoreBenchReport& r) {
+  std::string out;
+  char cell[128];
+  auto row = [&out](const std::vector<std::string>& cells) {
+    out += "|";
+    for (const std::string& c : cells) out += " " + c + " |";
+    out += "\n";
+  };
+  std::vector<std::string> head{"stage"};
+  std::vector<std::string> rule{"---"};
+  for (const SceneReport& s : r.scenes) {
+    head.push_back(s.label);
+    rule.push_back("---:");
+  }
+  const bool scaled = r.scenes.size() > 1;
+  if (scaled) {
+    head.push_back(r.scenes.back().label + " ÷ " + r.scenes.front().label);
+    rule.push_back("---:");
+  }
+  // The load average over 1, 5 and 15 minutes (the first three fields of /proc/loadavg).
+  std::string load = r.load;
+  for (int fields = 0, i = 0; i < static_cast<int>(load.size()); ++i)
+    if (load[i] == ' ' && ++fields == 3) load.resize(i);
+  std::snprintf(cell, sizeof cell, "%zu measured ticks per scene, seed %llu, load average %s.",
+                r.options.ticks, static_cast<unsigned long long>(r.options.seed), load.c_str());
+  out += std::string("Median (p99) per tick in µs; ") + cell + "\n\n";
+  row(head);
+  row(rule);
+  std::vector<std::string> names;
+  for (const SceneReport& s : r.scenes)
+    for (const StageTiming& st : s.stages)
+      if (std::find(names.begin(), names.end(), st.name) == names.end()) names.push_back(st.name);
+  for (const std::string& name : names) {
+    std::vector<std::string> cells{"`" + name + "`"};
+    for (const SceneReport& s : r.scenes) {
+      const auto it = std::find_if(s.stages.begin(), s.stages.end(),
+                                   [&](const StageTiming& st) { return st.name == name; });
+      if (it == s.stages.end()) {
+        cells.push_back("—");
+        continue;
+      }
+      std::snprintf(cell, sizeof cell, "%.1f (%.0f)", us(it->time.median_ns), us(it->time.p99_ns));
+      cells.push_back(cell);
+    }
+    if (scaled) {
+      const SceneReport& a = r.scenes.front();
+      const SceneReport& b = r.scenes.back();
+      if (a.has(name) && b.has(name)) {
+        std::snprintf(cell, sizeof cell, "%.1f", b.median(name) / a.median(name));
+        cells.push_back(cell);
+      } else {
+        cells.push_back("");
+      }
+    }
+    row(cells);
+  }
+  out += "\nRatios of medians, same run:\n\n";
+  head[0] = "ratio";
+  if (scaled) {
+    head.pop_back();
+    rule.pop_back();
+  }
+  row(head);
+  row(rule);
+  for (const RatioDef& d : kRatios) {
+    std::vector<std::string> cells{std::string("`") + d.num + "` ÷ `" + d.den + "`"};
+    bool any = false;
+    for (const SceneReport& s : r.scenes) {
+      if (!s.has(d.num) || !s.has(d.den)) {
+        cells.push_back("—");
+        continue;
+      }
+      std::snprintf(cell, sizeof cell, "%.2f", ratio(s, d.num, d.den));
+      cells.push_back(cell);
+      any = true;
+    }
+    if (any) row(cells);
+  }
+  out += "\nTargets:\n\n";
+  row({"target", "figure", "value", "result"});
+  row({"---", "---", "---:", "---"});
+  for (const Target& t : targets(r)) {
+    std::snprintf(cell, sizeof cell, "%.2f", t.value);
+    row({t.name, t.figure, t.measured ? std::string(cell) : std::string("—"),
+         !t.measured ? "not measured" : t.met ? "**met**" : "**not met**"});
+  }
+  return out;
+}
+
 }  // namespace tacit::bench

@@ -58,4 +58,8 @@ nlohmann::ordered_json report_json(const CoreBenchReport& report);
 /// The report as a text table (same content as the JSON).
 std::string format_report(const CoreBenchReport& report);
 
+/// The report as Markdown tables (stage medians and p99 per scene, the ratios, the targets): what
+/// docs/performance.md shows, written by `tacit-bench core --markdown`.
+std::string format_markdown(const CoreBenchReport& report);
+
 }  // namespace tacit::bench

@@ -156,6 +156,25 @@ TEST_CASE("run_core_bench reports every stage, the ratios and the targets") {
   }
 }
 
+TEST_CASE("the Markdown report has a row per stage, the ratios and the targets") {
+  CoreBenchOptions o;
+  o.ticks = 2;
+  o.sizes = {7, 21};
+  const std::string md = format_markdown(run_core_bench(o));
+  CHECK(md.find("| stage | 7v7 | 21+21 | 21+21 ÷ 7v7 |\n| --- | ---: | ---: | ---: |\n") !=
+        std::string::npos);
+  for (const char* stage : kStages) {
+    INFO(stage);
+    CHECK(md.find(std::string("| `") + stage + "` | ") != std::string::npos);
+  }
+  // TeamAgent::tick is not run at 21+21: a dash in its column, no scaling.
+  CHECK(md.find("| `tick_elvd` | ") != std::string::npos);
+  CHECK(md.find(" | — |  |\n") != std::string::npos);
+  CHECK(md.find("| `v_elvd_certified` ÷ `v_pvd` | ") != std::string::npos);
+  CHECK(md.find("| target | figure | value | result |") != std::string::npos);
+  CHECK(md.find("not measured") != std::string::npos);  // no 100+100 scene
+}
+
 TEST_CASE("run_core_bench refuses zero ticks and scenes below two robots") {
   CoreBenchOptions o;
   o.ticks = 0;
@@ -183,6 +202,12 @@ TEST_CASE("tacit-bench core --json prints the report and rejects bad options") {
       run_command(std::string(TACIT_BENCH) + " core --ticks 2 --sizes 7", status);
   CHECK(status == 0);
   CHECK(table.find("targets:") != std::string::npos);
+  const std::string md =
+      run_command(std::string(TACIT_BENCH) + " core --ticks 2 --sizes 7 --markdown", status);
+  CHECK(status == 0);
+  CHECK(md.find("| stage | 7v7 |") != std::string::npos);
+  run_command(std::string(TACIT_BENCH) + " core --json --markdown 2>/dev/null", status);
+  CHECK(status != 0);
 }
 
 TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELVD mode") {

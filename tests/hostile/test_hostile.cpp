@@ -362,17 +362,23 @@ void check_team_under_attack(const Run& run) {
   }
 
   // --- 5. rejects that were invisible: other robots' frames, samples that do not deserialize ---
+  // The flood gives up 5 s after its 15 s (on a loaded machine it may not get all out).
   const std::uint64_t flood_sent = flood["sent"].get<std::uint64_t>();
-  CHECK(flood_sent == 100000);
+  CHECK(flood_sent >= 50000);
+  CHECK(flood_sent <= 100000);
   const std::uint64_t wide_sent = wide["sent"].get<std::uint64_t>();
   CHECK(wide_sent == 300);
   CHECK(wide["matched"] == true);
   for (const auto& [robot, s] : run.stats) {
     INFO("robot " << robot << " rejects " << s["rejects"].dump());
-    // Counted as DDS delivered them (keep-last 32 on both ends; the simulator's frames of the
-    // other robots come on top). Measured: all 100 000 at every daemon, both vendors, 6 700/s.
-    CHECK(static_cast<double>(count(s, "perception.other_robot")) >=
-          0.8 * static_cast<double>(flood_sent));
+    // Counted as DDS delivered them: best effort, keep-last 32 on both ends, so a daemon whose
+    // listener thread gets no CPU loses samples in the reader's history before anything can
+    // count them (measured: all 100 000 at every daemon, both vendors, 6 700/s, on a quiet
+    // machine; about 20 000 at a load of 11). The simulator's frames of the other robots
+    // (30 Hz each) come on top.
+    const std::uint64_t other_robot = count(s, "perception.other_robot");
+    CHECK(other_robot >= 5000u);
+    CHECK(other_robot <= flood_sent + 30 * static_cast<std::uint64_t>(kDuration) * kRobots);
     // Counted by the daemon (ChannelCounters::deserialize_failed) instead of one vendor line
     // per sample in its log. Measured: 300 of 300 (Cyclone), 297-300 (Fast DDS) per daemon.
     CHECK(static_cast<double>(count(s, "packet.deserialize_failed")) >=
