@@ -1,6 +1,7 @@
 # transport/: the narrow Channel interface and its backends (inproc always; Cyclone DDS and
 # Fast DDS when enabled). Vendor headers stay inside one source file per vendor.
 add_library(tacit_transport
+  src/bounded_file.cpp
   src/clock.cpp
   src/status.cpp
   src/factory.cpp

@@ -3,14 +3,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <set>
 #include <string>
 
 #include "tacit/netem/profile.hpp"
+#include "tacit/transport/bounded_file.hpp"
 
 namespace tacit {
 
@@ -367,27 +366,11 @@ ShaperProfile parse_shaper_profile(const std::string& yaml_text, const std::stri
 }
 
 ShaperProfile load_shaper_profile(const std::string& path) {
-  // Only a regular file (symlinks followed) of bounded size: a directory would read as an empty
-  // document (the defaults, silently) and /dev/zero or a FIFO would never end.
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw ShaperProfileError(path, 0, "", "not a regular file (a directory or a device?)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ShaperProfileError(path, 0, "", "cannot open the profile file");
-  // Read in 4 KiB chunks up to one byte past the limit (not one 1 MiB buffer per call: the
-  // profiles are about 1 KiB, and the config fuzzer loads one per input).
-  std::string text;
-  char chunk[4096];
-  while (text.size() <= kMaxShaperProfileBytes && in) {
-    in.read(chunk, static_cast<std::streamsize>(sizeof chunk));
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  try {
+    return parse_shaper_profile(read_bounded_file(path, kMaxShaperProfileBytes), path);
+  } catch (const BoundedFileError& e) {
+    throw ShaperProfileError(path, 0, "", e.what());
   }
-  if (in.bad()) throw ShaperProfileError(path, 0, "", "cannot read the profile file");
-  if (text.size() > kMaxShaperProfileBytes)
-    throw ShaperProfileError(path, 0, "",
-                             "larger than " + std::to_string(kMaxShaperProfileBytes) + " bytes");
-  return parse_shaper_profile(text, path);
 }
 
 }  // namespace tacit

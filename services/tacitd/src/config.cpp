@@ -1,4 +1,5 @@
 #include "tacit/daemon/config.hpp"
+#include "tacit/transport/bounded_file.hpp"
 #include "tacit/transport/team_key.hpp"
 
 #include <arpa/inet.h>
@@ -7,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -299,25 +299,11 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
 }
 
 DaemonConfig load_daemon_config(const std::string& path) {
-  // Only a regular file (symlinks followed) of bounded size: `--config /dev/zero` or a FIFO
-  // would otherwise never end, and a directory reads as an empty document.
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw ConfigError(path, 0, 0, "", "not a regular file (a directory or a device?)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, 0, 0, "", "cannot open the file");
-  std::string text;
-  char chunk[4096];
-  while (text.size() <= kMaxDaemonConfigBytes && in) {
-    in.read(chunk, static_cast<std::streamsize>(sizeof chunk));
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  try {
+    return parse_daemon_config(read_bounded_file(path, kMaxDaemonConfigBytes), path);
+  } catch (const BoundedFileError& e) {
+    throw ConfigError(path, 0, 0, "", e.what());
   }
-  if (in.bad()) throw ConfigError(path, 0, 0, "", "cannot read the file");
-  if (text.size() > kMaxDaemonConfigBytes)
-    throw ConfigError(path, 0, 0, "",
-                      "larger than " + std::to_string(kMaxDaemonConfigBytes) + " bytes");
-  return parse_daemon_config(text, path);
 }
 
 TransportConfig to_transport_config(const DaemonConfig& config) {
