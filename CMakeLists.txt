@@ -35,7 +35,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 # Math functions do not set errno (nothing here reads it after them): std::sqrt compiles to the
 # bare instruction without a call-on-negative branch. Results are bit-identical (IEEE sqrt is
-# exact either way); one 20-min tacit-sim match 0.98x the CPU (docs/performance.md, "Round 4").
+# exact either way); one 20-min tacit-sim match 0.98x the CPU (docs/performance.md, "Simulator").
 add_compile_options(-fno-math-errno)
 
 # Warnings for our own targets only (generated vendor code is compiled without them).
