@@ -2,6 +2,7 @@
 # Fast DDS when enabled). Vendor headers stay inside one source file per vendor.
 add_library(tacit_transport
   src/bounded_file.cpp
+  src/channel_decorator.cpp
   src/clock.cpp
   src/status.cpp
   src/factory.cpp

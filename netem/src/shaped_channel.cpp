@@ -87,9 +87,9 @@ struct ShapedChannel::Impl {
     }
   };
 
-  Impl(std::unique_ptr<Channel> inner_channel, const ShaperProfile& p, const Clock& c,
-       std::uint64_t seed, const ShapedChannelOptions& o)
-      : inner(std::move(inner_channel)), clock(c), options(o), start(c.now_ns()), last_pump(start) {
+  Impl(Channel& inner_channel, const ShaperProfile& p, const Clock& c, std::uint64_t seed,
+       const ShapedChannelOptions& o)
+      : inner(inner_channel), clock(c), options(o), start(c.now_ns()), last_pump(start) {
     if (!options.ledger) options.ledger = &own_ledger;  // counts this robot's sends only
     set(p);
     const std::uint64_t identity =
@@ -138,8 +138,8 @@ struct ShapedChannel::Impl {
 
   /// Hands one packet to the inner channel. Returns its status; on failure refunds the budget.
   TransportStatus hand_to_inner(const SendItem& item) {
-    const TransportStatus st = item.stamp_by_inner ? inner->publish(item.packet.payload)
-                                                   : inner->publish_packet(item.packet);
+    const TransportStatus st = item.stamp_by_inner ? inner.publish(item.packet.payload)
+                                                   : inner.publish_packet(item.packet);
     if (st == TransportStatus::ok) {
       ++counters.handed_to_inner;
     } else {
@@ -312,7 +312,7 @@ struct ShapedChannel::Impl {
     if (closed) return;
     release_send_queue(now);
     pulled.clear();
-    inner->take(pulled);
+    inner.take(pulled);
     for (ReceivedPacket& rp : pulled) {
       // The inner stamp is when the radio delivered it; it cannot be before our previous pump
       // (we would have taken it then) nor after now. Clamping also guards against an inner
@@ -336,7 +336,7 @@ struct ShapedChannel::Impl {
     return next;
   }
 
-  std::unique_ptr<Channel> inner;
+  Channel& inner;  ///< owned by the ShapedChannel (ChannelDecorator), which outlives this
   const Clock& clock;
   ShapedChannelOptions options;
   ShaperProfile profile;
@@ -372,10 +372,10 @@ struct ShapedChannel::Impl {
 
 ShapedChannel::ShapedChannel(std::unique_ptr<Channel> inner, const ShaperProfile& profile,
                              const Clock& clock, std::uint64_t seed,
-                             const ShapedChannelOptions& options) {
-  if (!inner) throw TransportError("netem shaper: the inner channel is null");
+                             const ShapedChannelOptions& options)
+    : ChannelDecorator(std::move(inner), "netem") {
   check_profile_for_identity(profile, options);
-  impl_ = std::make_unique<Impl>(std::move(inner), profile, clock, seed, options);
+  impl_ = std::make_unique<Impl>(this->inner(), profile, clock, seed, options);
 }
 
 ShapedChannel::~ShapedChannel() = default;
@@ -425,7 +425,7 @@ bool ShapedChannel::wait(std::chrono::nanoseconds timeout) {
     if (now >= deadline) return false;
     TimeNs slice = deadline - now;
     if (next && *next > now) slice = std::min(slice, *next - now);
-    const bool got = impl_->inner->wait(std::chrono::nanoseconds(slice));
+    const bool got = impl_->inner.wait(std::chrono::nanoseconds(slice));
     const TimeNs after = clock.now_ns();
     if (got) continue;
     if (after == now) {
@@ -442,10 +442,6 @@ bool ShapedChannel::wait(std::chrono::nanoseconds timeout) {
   }
 }
 
-int ShapedChannel::matched_peers() const {
-  return impl_->inner->matched_peers();
-}
-
 void ShapedChannel::close() {
   std::lock_guard lock(impl_->mutex);
   if (impl_->closed) return;
@@ -454,21 +450,16 @@ void ShapedChannel::close() {
   impl_->counters.dropped_at_close += impl_->send_queue.size() + impl_->delay_line.size();
   impl_->send_queue.clear();
   impl_->delay_line.clear();
-  impl_->inner->close();
+  impl_->inner.close();
 }
 
 ChannelCounters ShapedChannel::counters() const {
-  std::lock_guard lock(impl_->mutex);
-  ChannelCounters c = impl_->app;
-  const ChannelCounters in = impl_->inner->counters();
-  c.own_samples_ignored = in.own_samples_ignored;
-  c.inbox_overflow = in.inbox_overflow;
-  c.deserialize_failed = in.deserialize_failed;  // dropped by the vendor, before the shaper
-  return c;
-}
-
-std::string ShapedChannel::backend_name() const {
-  return "netem(" + impl_->inner->backend_name() + ")";
+  ChannelCounters app;
+  {
+    std::lock_guard lock(impl_->mutex);
+    app = impl_->app;
+  }
+  return with_inner_counters(app);
 }
 
 ShaperCounters ShapedChannel::shaper_counters() const {

@@ -8,6 +8,7 @@ tacit_add_test(test_bench_support SOURCES test_bench_support.cpp
 tacit_add_test(test_sequence_window SOURCES test_sequence_window.cpp LIBS tacit_transport)
 tacit_add_test(test_receive_queue SOURCES test_receive_queue.cpp LIBS tacit_transport)
 tacit_add_test(test_bounded_file SOURCES test_bounded_file.cpp LIBS tacit_transport)
+tacit_add_test(test_channel_decorator SOURCES test_channel_decorator.cpp LIBS tacit_transport)
 tacit_add_test(test_auth_channel SOURCES test_auth_channel.cpp LIBS tacit_transport)
 tacit_add_test(test_auth_key SOURCES test_auth_key.cpp LIBS tacit_transport)
 if(TARGET tacit_netem)

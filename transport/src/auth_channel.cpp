@@ -73,8 +73,7 @@ std::vector<std::pair<std::string, std::uint64_t>> counters_as_list(const AuthCo
 AuthenticatedChannel::AuthenticatedChannel(std::unique_ptr<Channel> inner, const TeamKey& key,
                                            const Clock& counter_clock,
                                            const AuthChannelOptions& options)
-    : inner_(std::move(inner)), counter_clock_(counter_clock), options_(options) {
-  if (!inner_) throw TransportError("authenticated channel: no inner channel given");
+    : ChannelDecorator(std::move(inner), "auth"), counter_clock_(counter_clock), options_(options) {
   if (sodium_init() < 0) throw TransportError("authenticated channel: libsodium failed to start");
   mac_ = std::make_unique<MacState>();
   crypto_auth_hmacsha256_init(&mac_->keyed, key.bytes.data(), key.bytes.size());
@@ -116,7 +115,7 @@ TransportStatus AuthenticatedChannel::sign_and_publish(TeamPacket packet, bool a
             packet.payload.data() + n + kAuthCounterBytes);
   lock.unlock();
   const TransportStatus status =
-      as_packet ? inner_->publish_packet(packet) : inner_->publish(packet.payload);
+      as_packet ? inner().publish_packet(packet) : inner().publish(packet.payload);
   lock.lock();
   if (status == TransportStatus::ok) {
     ++counters_.sent;
@@ -186,7 +185,7 @@ bool AuthenticatedChannel::verify(ReceivedPacket& received) {
 
 void AuthenticatedChannel::pump(std::size_t max) {
   scratch_.clear();
-  inner_->take(scratch_, max);
+  inner().take(scratch_, max);
   for (ReceivedPacket& r : scratch_)
     if (verify(r)) pending_.push_back(std::move(r));
   scratch_.clear();
@@ -214,32 +213,23 @@ bool AuthenticatedChannel::wait(std::chrono::nanoseconds timeout) {
     std::lock_guard lock(mutex_);
     if (!pending_.empty()) return true;
   }
-  const bool ready = inner_->wait(timeout);
+  const bool ready = inner().wait(timeout);
   std::lock_guard lock(mutex_);
   if (ready) pump(SIZE_MAX);
   return !pending_.empty();
 }
 
-int AuthenticatedChannel::matched_peers() const {
-  return inner_->matched_peers();
-}
-
 void AuthenticatedChannel::close() {
-  inner_->close();
+  inner().close();
 }
 
 ChannelCounters AuthenticatedChannel::counters() const {
-  const ChannelCounters inner = inner_->counters();
-  std::lock_guard lock(mutex_);
-  ChannelCounters c = app_counters_;
-  c.own_samples_ignored = inner.own_samples_ignored;
-  c.inbox_overflow = inner.inbox_overflow;
-  c.deserialize_failed = inner.deserialize_failed;  // dropped by the vendor, before the MAC check
-  return c;
-}
-
-std::string AuthenticatedChannel::backend_name() const {
-  return "auth(" + inner_->backend_name() + ")";
+  ChannelCounters app;
+  {
+    std::lock_guard lock(mutex_);
+    app = app_counters_;
+  }
+  return with_inner_counters(app);
 }
 
 AuthCounters AuthenticatedChannel::auth_counters() const {

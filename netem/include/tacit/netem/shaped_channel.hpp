@@ -14,6 +14,7 @@
 #include "tacit/netem/counters.hpp"
 #include "tacit/netem/profile.hpp"
 #include "tacit/transport/channel.hpp"
+#include "tacit/transport/channel_decorator.hpp"
 #include "tacit/transport/clock.hpp"
 
 namespace tacit {
@@ -35,7 +36,7 @@ struct ShapedChannelOptions {
   TeamBudgetLedger* ledger = nullptr;
 };
 
-class ShapedChannel final : public Channel {
+class ShapedChannel final : public ChannelDecorator {
  public:
   /// Wraps `inner`. The shaper's start (origin of phase times) is clock.now_ns() here. `seed`
   /// together with the own team/robot ids determines every random decision.
@@ -59,7 +60,6 @@ class ShapedChannel final : public Channel {
   /// taken or `timeout` passes on the injected clock. With a clock that does not move while we
   /// wait (ManualClock) it returns after one pump.
   bool wait(std::chrono::nanoseconds timeout) override;
-  int matched_peers() const override;
   /// Closes the inner channel; packets still in the send queue or delay line are dropped
   /// (counted dropped_at_close); already released ones can still be taken.
   void close() override;
@@ -67,8 +67,7 @@ class ShapedChannel final : public Channel {
   /// packets delivered by take(); own_samples_ignored, inbox_overflow and deserialize_failed from
   /// the inner channel.
   ChannelCounters counters() const override;
-  /// "netem(<inner>)".
-  std::string backend_name() const override;
+  // matched_peers() and backend_name() "netem(<inner>)": ChannelDecorator.
 
   // --- shaper control ---
   ShaperCounters shaper_counters() const;

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "tacit/transport/channel.hpp"
+#include "tacit/transport/channel_decorator.hpp"
 #include "tacit/transport/clock.hpp"
 #include "tacit/transport/sequence_window.hpp"
 #include "tacit/transport/team_key.hpp"
@@ -81,7 +82,7 @@ struct AuthCounters {
 /// Every counter as (name, value), names as the struct fields, in declaration order.
 std::vector<std::pair<std::string, std::uint64_t>> counters_as_list(const AuthCounters& c);
 
-class AuthenticatedChannel final : public Channel {
+class AuthenticatedChannel final : public ChannelDecorator {
  public:
   /// Wraps `inner`. `counter_clock` gives the send counters (µs) and the skew check's "now";
   /// use a SystemClock in a daemon. The key is copied (wiped at destruction).
@@ -102,21 +103,16 @@ class AuthenticatedChannel final : public Channel {
   /// Waits on the inner channel and checks what arrived; true when an accepted packet can be
   /// taken. May return false before `timeout` when everything that arrived was rejected.
   bool wait(std::chrono::nanoseconds timeout) override;
-  int matched_peers() const override;
   void close() override;
   /// The application's view: published/publish_failed = publish() results, bytes without the
   /// trailer, received/bytes_received = accepted packets; own_samples_ignored, inbox_overflow
   /// and deserialize_failed from the inner channel.
   ChannelCounters counters() const override;
-  /// "auth(<inner>)".
-  std::string backend_name() const override;
+  // matched_peers() and backend_name() "auth(<inner>)": ChannelDecorator.
 
   AuthCounters auth_counters() const;
   /// Senders with a window.
   std::size_t sender_count() const;
-  /// The decorated channel (e.g. to reach a ShapedChannel's controls through a pointer kept
-  /// before handing it over).
-  Channel& inner() { return *inner_; }
 
  private:
   TransportStatus sign_and_publish(TeamPacket packet, bool as_packet);
@@ -125,7 +121,6 @@ class AuthenticatedChannel final : public Channel {
   /// Takes everything the inner channel has (up to max) through verify() into pending_.
   void pump(std::size_t max);
 
-  std::unique_ptr<Channel> inner_;
   const Clock& counter_clock_;
   AuthChannelOptions options_;
   /// HMAC state after the key and the context string; copied for every packet.
