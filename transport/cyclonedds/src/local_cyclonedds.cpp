@@ -13,6 +13,7 @@
 #include "cyclonedds_domain.hpp"
 #include "cyclonedds_log_sink.hpp"
 #include "local_base.hpp"
+#include "local_fields.hpp"
 #include "tacit_local.h"
 
 namespace tacit::detail {
@@ -20,8 +21,9 @@ namespace {
 
 constexpr const char* kBackend = "cyclonedds";
 
-// --- plain -> wire. The wire sample borrows the vectors of a WireHolder (dds_write serializes
-// before it returns), so nothing is allocated by Cyclone and nothing must be freed.
+// --- plain -> wire (the field tables: local_fields.hpp). The wire sample borrows the vectors of a
+// WireHolder (dds_write serializes before it returns), so nothing is allocated by Cyclone and
+// nothing must be freed.
 
 template <std::size_t N>
 void copy_string(char (&dst)[N], const std::string& src) {
@@ -43,6 +45,37 @@ void borrow(Seq& seq, std::vector<T>& v) {
   seq._release = false;
 }
 
+#define TACIT_TO_WIRE(f) s.f = p.f;
+#define TACIT_FROM_WIRE(f) p.f = s.f;
+
+void to_wire(const local::BallSeen& p, tacit_wire_local_BallSeen& s) {
+  TACIT_LOCAL_BALL_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::ObstacleSeen& p, tacit_wire_local_ObstacleSeen& s) {
+  TACIT_LOCAL_OBSTACLE_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::LandmarkSeen& p, tacit_wire_local_LandmarkSeen& s) {
+  TACIT_LOCAL_LANDMARK_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::TeamMemberRole& p, tacit_wire_local_TeamMemberRole& s) {
+  TACIT_LOCAL_TEAM_MEMBER_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::TeammateHeard& p, tacit_wire_local_TeammateHeard& s) {
+  TACIT_LOCAL_TEAMMATE_HEARD_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::CauseCount& p, tacit_wire_local_CauseCount& s) {
+  copy_string(s.cause, p.cause);
+  s.count = p.count;
+}
+
+/// Fills `held` from `from` and lends it to the wire sequence `seq`.
+template <class Seq, class Plain, class Wire>
+void lend(Seq& seq, const std::vector<Plain>& from, std::vector<Wire>& held) {
+  held.assign(from.size(), Wire{});
+  for (std::size_t i = 0; i < from.size(); ++i) to_wire(from[i], held[i]);
+  borrow(seq, held);
+}
+
 struct PerceptionWire {
   tacit_wire_local_PerceptionInput sample{};
   std::vector<tacit_wire_local_BallSeen> balls;
@@ -51,33 +84,10 @@ struct PerceptionWire {
 
   explicit PerceptionWire(const local::PerceptionInput& p) {
     auto& s = sample;
-    s.robot = p.robot;
-    s.stamp_ns = p.stamp_ns;
-    s.match_time = p.match_time;
-    s.odom_dx = p.odom_dx;
-    s.odom_dy = p.odom_dy;
-    s.odom_dtheta = p.odom_dtheta;
-    for (const auto& b : p.balls) balls.push_back({b.x, b.y});
-    for (const auto& o : p.obstacles)
-      obstacles.push_back({o.x, o.y, o.kind, o.has_facing, o.facing});
-    for (const auto& l : p.landmarks) landmarks.push_back({l.id, l.range, l.bearing});
-    borrow(s.balls, balls);
-    borrow(s.obstacles, obstacles);
-    borrow(s.landmarks, landmarks);
-    s.has_field_of_view = p.has_field_of_view;
-    s.fov_centre = p.fov_centre;
-    s.fov_half_angle = p.fov_half_angle;
-    s.fov_min_range = p.fov_min_range;
-    s.fov_max_range = p.fov_max_range;
-    s.has_external_pose = p.has_external_pose;
-    s.pose_x = p.pose_x;
-    s.pose_y = p.pose_y;
-    s.pose_theta = p.pose_theta;
-    s.pose_confidence = p.pose_confidence;
-    s.fallen = p.fallen;
-    s.penalized = p.penalized;
-    s.game_state = p.game_state;
-    s.team_packets_used = p.team_packets_used;
+    TACIT_LOCAL_PERCEPTION_FIELDS(TACIT_TO_WIRE)
+    lend(s.balls, p.balls, balls);
+    lend(s.obstacles, p.obstacles, obstacles);
+    lend(s.landmarks, p.landmarks, landmarks);
   }
 };
 
@@ -85,17 +95,11 @@ struct RoleWire {
   tacit_wire_local_RoleOutput sample{};
   std::vector<tacit_wire_local_TeamMemberRole> team;
 
-  explicit RoleWire(const local::RoleOutput& r) {
+  explicit RoleWire(const local::RoleOutput& p) {
     auto& s = sample;
-    s.robot = r.robot;
-    s.stamp_ns = r.stamp_ns;
-    s.match_time = r.match_time;
-    s.role = r.role;
-    s.target_x = r.target_x;
-    s.target_y = r.target_y;
-    for (const auto& m : r.team) team.push_back({m.robot, m.role});
-    borrow(s.team, team);
-    copy_string(s.mode, r.mode);
+    TACIT_LOCAL_ROLE_FIELDS(TACIT_TO_WIRE)
+    lend(s.team, p.team, team);
+    copy_string(s.mode, p.mode);
   }
 };
 
@@ -104,111 +108,71 @@ struct StatusWire {
   std::vector<tacit_wire_local_TeammateHeard> teammates;
   std::vector<tacit_wire_local_CauseCount> rejects;
 
-  explicit StatusWire(const local::RobotStatus& r) {
+  explicit StatusWire(const local::RobotStatus& p) {
     auto& s = sample;
-    s.robot = r.robot;
-    s.team = r.team;
-    s.stamp_ns = r.stamp_ns;
-    s.match_time = r.match_time;
-    s.role = r.role;
-    s.body = r.body;
-    s.target_x = r.target_x;
-    s.target_y = r.target_y;
-    s.packets_sent = r.packets_sent;
-    s.team_packets_used = r.team_packets_used;
-    s.budget_remaining = r.budget_remaining;
-    for (const auto& t : r.teammates) teammates.push_back({t.robot, t.age_s});
-    borrow(s.teammates, teammates);
-    s.assignment_digest = r.assignment_digest;
-    s.packets_rejected = r.packets_rejected;
-    s.perception_rejected = r.perception_rejected;
-    s.events_applied = r.events_applied;
-    for (const auto& c : r.rejects) {
-      tacit_wire_local_CauseCount w{};
-      copy_string(w.cause, c.cause);
-      w.count = c.count;
-      rejects.push_back(w);
-    }
-    borrow(s.rejects, rejects);
-    copy_string(s.backend, r.backend);
+    TACIT_LOCAL_STATUS_FIELDS(TACIT_TO_WIRE)
+    lend(s.teammates, p.teammates, teammates);
+    lend(s.rejects, p.rejects, rejects);
+    copy_string(s.backend, p.backend);
   }
 };
 
 // --- wire -> plain
 
+void from_wire(const tacit_wire_local_BallSeen& s, local::BallSeen& p) {
+  TACIT_LOCAL_BALL_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const tacit_wire_local_ObstacleSeen& s, local::ObstacleSeen& p) {
+  TACIT_LOCAL_OBSTACLE_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const tacit_wire_local_LandmarkSeen& s, local::LandmarkSeen& p) {
+  TACIT_LOCAL_LANDMARK_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const tacit_wire_local_TeamMemberRole& s, local::TeamMemberRole& p) {
+  TACIT_LOCAL_TEAM_MEMBER_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const tacit_wire_local_TeammateHeard& s, local::TeammateHeard& p) {
+  TACIT_LOCAL_TEAMMATE_HEARD_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const tacit_wire_local_CauseCount& s, local::CauseCount& p) {
+  p.cause = read_string(s.cause);
+  p.count = s.count;
+}
+
+/// Appends every element of the wire sequence `seq` to `to`.
+template <class Seq, class Plain>
+void from_wire(const Seq& seq, std::vector<Plain>& to) {
+  for (uint32_t i = 0; i < seq._length; ++i) from_wire(seq._buffer[i], to.emplace_back());
+}
+
 local::PerceptionInput from_wire(const tacit_wire_local_PerceptionInput& s) {
   local::PerceptionInput p;
-  p.robot = s.robot;
-  p.stamp_ns = s.stamp_ns;
-  p.match_time = s.match_time;
-  p.odom_dx = s.odom_dx;
-  p.odom_dy = s.odom_dy;
-  p.odom_dtheta = s.odom_dtheta;
-  for (uint32_t i = 0; i < s.balls._length; ++i)
-    p.balls.push_back({s.balls._buffer[i].x, s.balls._buffer[i].y});
-  for (uint32_t i = 0; i < s.obstacles._length; ++i) {
-    const auto& o = s.obstacles._buffer[i];
-    p.obstacles.push_back({o.x, o.y, o.kind, o.has_facing, o.facing});
-  }
-  for (uint32_t i = 0; i < s.landmarks._length; ++i) {
-    const auto& l = s.landmarks._buffer[i];
-    p.landmarks.push_back({l.id, l.range, l.bearing});
-  }
-  p.has_field_of_view = s.has_field_of_view;
-  p.fov_centre = s.fov_centre;
-  p.fov_half_angle = s.fov_half_angle;
-  p.fov_min_range = s.fov_min_range;
-  p.fov_max_range = s.fov_max_range;
-  p.has_external_pose = s.has_external_pose;
-  p.pose_x = s.pose_x;
-  p.pose_y = s.pose_y;
-  p.pose_theta = s.pose_theta;
-  p.pose_confidence = s.pose_confidence;
-  p.fallen = s.fallen;
-  p.penalized = s.penalized;
-  p.game_state = s.game_state;
-  p.team_packets_used = s.team_packets_used;
+  TACIT_LOCAL_PERCEPTION_FIELDS(TACIT_FROM_WIRE)
+  from_wire(s.balls, p.balls);
+  from_wire(s.obstacles, p.obstacles);
+  from_wire(s.landmarks, p.landmarks);
   return p;
 }
 
 local::RoleOutput from_wire(const tacit_wire_local_RoleOutput& s) {
-  local::RoleOutput r;
-  r.robot = s.robot;
-  r.stamp_ns = s.stamp_ns;
-  r.match_time = s.match_time;
-  r.role = s.role;
-  r.target_x = s.target_x;
-  r.target_y = s.target_y;
-  for (uint32_t i = 0; i < s.team._length; ++i)
-    r.team.push_back({s.team._buffer[i].robot, s.team._buffer[i].role});
-  r.mode = read_string(s.mode);
-  return r;
+  local::RoleOutput p;
+  TACIT_LOCAL_ROLE_FIELDS(TACIT_FROM_WIRE)
+  from_wire(s.team, p.team);
+  p.mode = read_string(s.mode);
+  return p;
 }
 
 local::RobotStatus from_wire(const tacit_wire_local_RobotStatus& s) {
-  local::RobotStatus r;
-  r.robot = s.robot;
-  r.team = s.team;
-  r.stamp_ns = s.stamp_ns;
-  r.match_time = s.match_time;
-  r.role = s.role;
-  r.body = s.body;
-  r.target_x = s.target_x;
-  r.target_y = s.target_y;
-  r.packets_sent = s.packets_sent;
-  r.team_packets_used = s.team_packets_used;
-  r.budget_remaining = s.budget_remaining;
-  for (uint32_t i = 0; i < s.teammates._length; ++i)
-    r.teammates.push_back({s.teammates._buffer[i].robot, s.teammates._buffer[i].age_s});
-  r.assignment_digest = s.assignment_digest;
-  r.packets_rejected = s.packets_rejected;
-  r.perception_rejected = s.perception_rejected;
-  r.events_applied = s.events_applied;
-  for (uint32_t i = 0; i < s.rejects._length; ++i)
-    r.rejects.push_back({read_string(s.rejects._buffer[i].cause), s.rejects._buffer[i].count});
-  r.backend = read_string(s.backend);
-  return r;
+  local::RobotStatus p;
+  TACIT_LOCAL_STATUS_FIELDS(TACIT_FROM_WIRE)
+  from_wire(s.teammates, p.teammates);
+  from_wire(s.rejects, p.rejects);
+  p.backend = read_string(s.backend);
+  return p;
 }
+
+#undef TACIT_TO_WIRE
+#undef TACIT_FROM_WIRE
 
 class CycloneLocalChannel;
 

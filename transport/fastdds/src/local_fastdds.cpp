@@ -14,9 +14,11 @@
 
 #include <atomic>
 #include <string>
+#include <vector>
 
 #include "fastdds_participant.hpp"
 #include "local_base.hpp"
+#include "local_fields.hpp"
 #include "tacit_localPubSubTypes.h"
 
 namespace tacit::detail {
@@ -29,104 +31,55 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kBackend = "fastdds";
 
-// --- plain -> wire
+// --- plain -> wire (the field tables: local_fields.hpp)
+
+#define TACIT_TO_WIRE(f) s.f(p.f);
+#define TACIT_FROM_WIRE(f) p.f = s.f();
+
+void to_wire(const local::BallSeen& p, w::BallSeen& s) {
+  TACIT_LOCAL_BALL_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::ObstacleSeen& p, w::ObstacleSeen& s) {
+  TACIT_LOCAL_OBSTACLE_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::LandmarkSeen& p, w::LandmarkSeen& s) {
+  TACIT_LOCAL_LANDMARK_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::TeamMemberRole& p, w::TeamMemberRole& s) {
+  TACIT_LOCAL_TEAM_MEMBER_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::TeammateHeard& p, w::TeammateHeard& s) {
+  TACIT_LOCAL_TEAMMATE_HEARD_FIELDS(TACIT_TO_WIRE)
+}
+void to_wire(const local::CauseCount& p, w::CauseCount& s) {
+  s.cause() = p.cause;  // bounds checked: never truncated
+  s.count(p.count);
+}
+
+template <class Plain, class Wire>
+void to_wire(const std::vector<Plain>& from, std::vector<Wire>& to) {
+  to.clear();
+  for (const Plain& p : from) to_wire(p, to.emplace_back());
+}
 
 void to_wire(const local::PerceptionInput& p, w::PerceptionInput& s) {
-  s.robot(p.robot);
-  s.stamp_ns(p.stamp_ns);
-  s.match_time(p.match_time);
-  s.odom_dx(p.odom_dx);
-  s.odom_dy(p.odom_dy);
-  s.odom_dtheta(p.odom_dtheta);
-  s.balls().clear();
-  for (const auto& b : p.balls) {
-    w::BallSeen x;
-    x.x(b.x);
-    x.y(b.y);
-    s.balls().push_back(x);
-  }
-  s.obstacles().clear();
-  for (const auto& o : p.obstacles) {
-    w::ObstacleSeen x;
-    x.x(o.x);
-    x.y(o.y);
-    x.kind(o.kind);
-    x.has_facing(o.has_facing);
-    x.facing(o.facing);
-    s.obstacles().push_back(x);
-  }
-  s.landmarks().clear();
-  for (const auto& l : p.landmarks) {
-    w::LandmarkSeen x;
-    x.id(l.id);
-    x.range(l.range);
-    x.bearing(l.bearing);
-    s.landmarks().push_back(x);
-  }
-  s.has_field_of_view(p.has_field_of_view);
-  s.fov_centre(p.fov_centre);
-  s.fov_half_angle(p.fov_half_angle);
-  s.fov_min_range(p.fov_min_range);
-  s.fov_max_range(p.fov_max_range);
-  s.has_external_pose(p.has_external_pose);
-  s.pose_x(p.pose_x);
-  s.pose_y(p.pose_y);
-  s.pose_theta(p.pose_theta);
-  s.pose_confidence(p.pose_confidence);
-  s.fallen(p.fallen);
-  s.penalized(p.penalized);
-  s.game_state(p.game_state);
-  s.team_packets_used(p.team_packets_used);
+  TACIT_LOCAL_PERCEPTION_FIELDS(TACIT_TO_WIRE)
+  to_wire(p.balls, s.balls());
+  to_wire(p.obstacles, s.obstacles());
+  to_wire(p.landmarks, s.landmarks());
 }
 
-void to_wire(const local::RoleOutput& r, w::RoleOutput& s) {
-  s.robot(r.robot);
-  s.stamp_ns(r.stamp_ns);
-  s.match_time(r.match_time);
-  s.role(r.role);
-  s.target_x(r.target_x);
-  s.target_y(r.target_y);
-  s.team().clear();
-  for (const auto& m : r.team) {
-    w::TeamMemberRole x;
-    x.robot(m.robot);
-    x.role(m.role);
-    s.team().push_back(x);
-  }
-  s.mode() = r.mode;  // bounds checked: never truncated
+void to_wire(const local::RoleOutput& p, w::RoleOutput& s) {
+  TACIT_LOCAL_ROLE_FIELDS(TACIT_TO_WIRE)
+  to_wire(p.team, s.team());
+  s.mode() = p.mode;  // bounds checked: never truncated
 }
 
-void to_wire(const local::RobotStatus& r, w::RobotStatus& s) {
-  s.robot(r.robot);
-  s.team(r.team);
-  s.stamp_ns(r.stamp_ns);
-  s.match_time(r.match_time);
-  s.role(r.role);
-  s.body(r.body);
-  s.target_x(r.target_x);
-  s.target_y(r.target_y);
-  s.packets_sent(r.packets_sent);
-  s.team_packets_used(r.team_packets_used);
-  s.budget_remaining(r.budget_remaining);
-  s.teammates().clear();
-  for (const auto& t : r.teammates) {
-    w::TeammateHeard x;
-    x.robot(t.robot);
-    x.age_s(t.age_s);
-    s.teammates().push_back(x);
-  }
-  s.assignment_digest(r.assignment_digest);
-  s.packets_rejected(r.packets_rejected);
-  s.perception_rejected(r.perception_rejected);
-  s.events_applied(r.events_applied);
-  s.rejects().clear();
-  for (const auto& c : r.rejects) {
-    w::CauseCount x;
-    x.cause() = c.cause;
-    x.count(c.count);
-    s.rejects().push_back(x);
-  }
-  s.backend() = r.backend;
+void to_wire(const local::RobotStatus& p, w::RobotStatus& s) {
+  TACIT_LOCAL_STATUS_FIELDS(TACIT_TO_WIRE)
+  to_wire(p.teammates, s.teammates());
+  to_wire(p.rejects, s.rejects());
+  s.backend() = p.backend;
 }
 
 // --- IDL bounds the generated deserializers do not check (the sequences of local_types.hpp)
@@ -149,70 +102,59 @@ using Checked = CheckedType<PubSub, Wire, &within_bounds>;
 
 // --- wire -> plain
 
+void from_wire(const w::BallSeen& s, local::BallSeen& p) {
+  TACIT_LOCAL_BALL_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const w::ObstacleSeen& s, local::ObstacleSeen& p) {
+  TACIT_LOCAL_OBSTACLE_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const w::LandmarkSeen& s, local::LandmarkSeen& p) {
+  TACIT_LOCAL_LANDMARK_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const w::TeamMemberRole& s, local::TeamMemberRole& p) {
+  TACIT_LOCAL_TEAM_MEMBER_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const w::TeammateHeard& s, local::TeammateHeard& p) {
+  TACIT_LOCAL_TEAMMATE_HEARD_FIELDS(TACIT_FROM_WIRE)
+}
+void from_wire(const w::CauseCount& s, local::CauseCount& p) {
+  p.cause = s.cause().to_string();
+  p.count = s.count();
+}
+
+template <class Wire, class Plain>
+void from_wire(const std::vector<Wire>& from, std::vector<Plain>& to) {
+  for (const Wire& s : from) from_wire(s, to.emplace_back());
+}
+
 local::PerceptionInput from_wire(const w::PerceptionInput& s) {
   local::PerceptionInput p;
-  p.robot = s.robot();
-  p.stamp_ns = s.stamp_ns();
-  p.match_time = s.match_time();
-  p.odom_dx = s.odom_dx();
-  p.odom_dy = s.odom_dy();
-  p.odom_dtheta = s.odom_dtheta();
-  for (const auto& b : s.balls()) p.balls.push_back({b.x(), b.y()});
-  for (const auto& o : s.obstacles())
-    p.obstacles.push_back({o.x(), o.y(), o.kind(), o.has_facing(), o.facing()});
-  for (const auto& l : s.landmarks()) p.landmarks.push_back({l.id(), l.range(), l.bearing()});
-  p.has_field_of_view = s.has_field_of_view();
-  p.fov_centre = s.fov_centre();
-  p.fov_half_angle = s.fov_half_angle();
-  p.fov_min_range = s.fov_min_range();
-  p.fov_max_range = s.fov_max_range();
-  p.has_external_pose = s.has_external_pose();
-  p.pose_x = s.pose_x();
-  p.pose_y = s.pose_y();
-  p.pose_theta = s.pose_theta();
-  p.pose_confidence = s.pose_confidence();
-  p.fallen = s.fallen();
-  p.penalized = s.penalized();
-  p.game_state = s.game_state();
-  p.team_packets_used = s.team_packets_used();
+  TACIT_LOCAL_PERCEPTION_FIELDS(TACIT_FROM_WIRE)
+  from_wire(s.balls(), p.balls);
+  from_wire(s.obstacles(), p.obstacles);
+  from_wire(s.landmarks(), p.landmarks);
   return p;
 }
 
 local::RoleOutput from_wire(const w::RoleOutput& s) {
-  local::RoleOutput r;
-  r.robot = s.robot();
-  r.stamp_ns = s.stamp_ns();
-  r.match_time = s.match_time();
-  r.role = s.role();
-  r.target_x = s.target_x();
-  r.target_y = s.target_y();
-  for (const auto& m : s.team()) r.team.push_back({m.robot(), m.role()});
-  r.mode = s.mode().to_string();
-  return r;
+  local::RoleOutput p;
+  TACIT_LOCAL_ROLE_FIELDS(TACIT_FROM_WIRE)
+  from_wire(s.team(), p.team);
+  p.mode = s.mode().to_string();
+  return p;
 }
 
 local::RobotStatus from_wire(const w::RobotStatus& s) {
-  local::RobotStatus r;
-  r.robot = s.robot();
-  r.team = s.team();
-  r.stamp_ns = s.stamp_ns();
-  r.match_time = s.match_time();
-  r.role = s.role();
-  r.body = s.body();
-  r.target_x = s.target_x();
-  r.target_y = s.target_y();
-  r.packets_sent = s.packets_sent();
-  r.team_packets_used = s.team_packets_used();
-  r.budget_remaining = s.budget_remaining();
-  for (const auto& t : s.teammates()) r.teammates.push_back({t.robot(), t.age_s()});
-  r.assignment_digest = s.assignment_digest();
-  r.packets_rejected = s.packets_rejected();
-  r.perception_rejected = s.perception_rejected();
-  r.events_applied = s.events_applied();
-  for (const auto& c : s.rejects()) r.rejects.push_back({c.cause().to_string(), c.count()});
-  r.backend = s.backend().to_string();
-  return r;
+  local::RobotStatus p;
+  TACIT_LOCAL_STATUS_FIELDS(TACIT_FROM_WIRE)
+  from_wire(s.teammates(), p.teammates);
+  from_wire(s.rejects(), p.rejects);
+  p.backend = s.backend().to_string();
+  return p;
 }
+
+#undef TACIT_TO_WIRE
+#undef TACIT_FROM_WIRE
 
 /// Drains one reader into the inbox. `own_writer` is set before the reader exists.
 template <class Wire>
