@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/temp_dir.hpp"
 #include "tacit/netem/profile.hpp"
 
 using namespace tacit;
@@ -20,19 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A fresh folder, removed with its content when the test ends.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("tacit-profile-files-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(reinterpret_cast<std::uintptr_t>(this)));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using tacit::test::TempDir;
 
 std::string load_error(const std::string& path) {
   try {

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/temp_dir.hpp"
 #include "dds_test_util.hpp"
 #include "peer_process.hpp"
 
@@ -78,18 +79,7 @@ EOF
 done
 )SH";
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "tacit-ddssec-XXXXXX").string();
-    REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
-    path = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using tacit::test::TempDir;
 
 void write_file(const fs::path& p, const std::string& text) {
   std::ofstream out(p);
@@ -216,7 +206,7 @@ PeerArgs peer_args(const std::string& backend, std::uint32_t domain, const std::
 }
 
 void check_dds_security(const std::string& backend, std::uint32_t first_domain) {
-  TempDir dir;
+  TempDir dir("ddssec");
   make_certificates(dir.path);
   const bool cyclone = backend == "cyclonedds";
   if (cyclone) {

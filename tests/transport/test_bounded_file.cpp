@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "../support/temp_dir.hpp"
 #include "tacit/transport/bounded_file.hpp"
 
 using namespace tacit;
@@ -17,18 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("tacit-bounded-file-" + std::to_string(::getpid()) + "-" +
-                                        std::to_string(reinterpret_cast<std::uintptr_t>(this)));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using tacit::test::TempDir;
 
 std::string refusal(const std::string& path, std::size_t max) {
   try {
@@ -46,7 +36,7 @@ void write(const fs::path& p, const std::string& text) {
 }  // namespace
 
 TEST_CASE("read_bounded_file returns a regular file up to the limit, byte for byte") {
-  TempDir dir;
+  TempDir dir("bounded-file");
   const std::string text = std::string("a: 1\n") + '\0' + std::string(9000, 'x');
   write(dir.path / "f.yaml", text);
   CHECK(read_bounded_file((dir.path / "f.yaml").string(), text.size()) == text);
@@ -59,7 +49,7 @@ TEST_CASE("read_bounded_file returns a regular file up to the limit, byte for by
 }
 
 TEST_CASE("read_bounded_file refuses what is not a regular file, without reading it") {
-  TempDir dir;
+  TempDir dir("bounded-file");
   CHECK(refusal(dir.path.string(), 100) == "not a regular file (a directory or a device?)");
   CHECK(refusal("/dev/zero", 100) == "not a regular file (a directory or a device?)");
   const fs::path fifo = dir.path / "fifo";
