@@ -2,7 +2,7 @@
 # radio (team budget, size limit, loss models, delay/jitter, rate, duplicate, corrupt, partitions,
 # phases). Linux netem is not available in the target kernel: this is the only channel emulation.
 add_library(tacit_netem
-  src/rng.cpp
+  src/stream_seed.cpp
   src/profile.cpp
   src/profile_yaml.cpp
   src/loss_model.cpp
@@ -14,5 +14,5 @@ add_library(tacit::netem ALIAS tacit_netem)
 target_include_directories(tacit_netem PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(tacit_netem
-  PUBLIC tacit_transport
+  PUBLIC tacit_transport tacit_core_common
   PRIVATE yaml-cpp Boost::boost tacit_warnings)

@@ -30,23 +30,28 @@ double normal_quantile(double u) {
 
 }  // namespace
 
-double draw_standard_jitter(DelayDistribution distribution, double shape, Xoshiro256ss& rng) {
+double pareto_unit(Rng& rng, double shape) {
+  const double u = 1.0 - rng.uniform();  // (0, 1]
+  return std::pow(u, -1.0 / shape);
+}
+
+double draw_standard_jitter(DelayDistribution distribution, double shape, Rng& rng) {
   switch (distribution) {
     case DelayDistribution::uniform:
-      return 2.0 * uniform01(rng) - 1.0;
+      return 2.0 * rng.uniform() - 1.0;
     case DelayDistribution::normal:
-      return standard_normal(rng);
+      return rng.normal();
     case DelayDistribution::pareto:
       return standardise_pareto(pareto_unit(rng, shape), shape);
     case DelayDistribution::paretonormal: {
-      const double u = uniform01(rng);
+      const double u = rng.uniform();
       return 0.25 * normal_quantile(u) + 0.75 * standard_pareto_quantile(u, shape);
     }
   }
   return 0.0;
 }
 
-TimeNs draw_delay(const DelayParams& params, Xoshiro256ss& rng) {
+TimeNs draw_delay(const DelayParams& params, Rng& rng) {
   if (params.jitter_ns == 0) return params.constant_ns;
   const double jitter = draw_standard_jitter(params.distribution, params.pareto_shape, rng) *
                         static_cast<double>(params.jitter_ns);

@@ -4,9 +4,9 @@ namespace tacit {
 
 namespace {
 
-bool gilbert_elliott(const GilbertElliottParams& ge, LossChain& chain, Xoshiro256ss& rng) {
-  const double u_transition = uniform01(rng);
-  const double u_loss = uniform01(rng);
+bool gilbert_elliott(const GilbertElliottParams& ge, LossChain& chain, Rng& rng) {
+  const double u_transition = rng.uniform();
+  const double u_loss = rng.uniform();
   if (chain.state == 1) {  // good
     if (u_transition < ge.p) chain.state = 2;
     return u_loss < ge.one_minus_k;
@@ -16,8 +16,8 @@ bool gilbert_elliott(const GilbertElliottParams& ge, LossChain& chain, Xoshiro25
   return u_loss < ge.one_minus_h;
 }
 
-bool four_state(const FourStateParams& fs, LossChain& chain, Xoshiro256ss& rng) {
-  const double u = uniform01(rng);
+bool four_state(const FourStateParams& fs, LossChain& chain, Rng& rng) {
+  const double u = rng.uniform();
   switch (chain.state) {
     case 1:
       if (u < fs.p14) {
@@ -53,7 +53,7 @@ bool four_state(const FourStateParams& fs, LossChain& chain, Xoshiro256ss& rng) 
 
 }  // namespace
 
-bool draw_loss(const LossParams& params, LossChain& chain, Xoshiro256ss& rng) {
+bool draw_loss(const LossParams& params, LossChain& chain, Rng& rng) {
   if (chain.model != params.model) {
     chain.model = params.model;
     chain.state = 1;
@@ -62,7 +62,7 @@ bool draw_loss(const LossParams& params, LossChain& chain, Xoshiro256ss& rng) {
     case LossModel::none:
       return false;
     case LossModel::bernoulli:
-      return uniform01(rng) < params.probability;
+      return rng.uniform() < params.probability;
     case LossModel::gilbert_elliott:
       return gilbert_elliott(params.gilbert_elliott, chain, rng);
     case LossModel::four_state:

@@ -9,8 +9,8 @@
 
 #include "tacit/netem/delay_model.hpp"
 #include "tacit/netem/loss_model.hpp"
-#include "tacit/netem/rng.hpp"
 #include "tacit/netem/shaper.hpp"
+#include "tacit/netem/stream_seed.hpp"
 #include "tacit/transport/status.hpp"
 
 namespace tacit {
@@ -96,11 +96,11 @@ struct ShapedChannel::Impl {
         (static_cast<std::uint64_t>(o.team ? *o.team : kUnknownId) << 32) |
         (o.sender ? *o.sender : kUnknownId);
     const std::uint64_t base = derive_stream_seed(seed, identity);
-    send_loss_rng = Xoshiro256ss(derive_stream_seed(base, kStreamSendLoss));
-    receive_loss_rng = Xoshiro256ss(derive_stream_seed(base, kStreamReceiveLoss));
-    duplicate_rng = Xoshiro256ss(derive_stream_seed(base, kStreamDuplicate));
-    corrupt_rng = Xoshiro256ss(derive_stream_seed(base, kStreamCorrupt));
-    delay_rng = Xoshiro256ss(derive_stream_seed(base, kStreamDelay));
+    send_loss_rng = Rng(derive_stream_seed(base, kStreamSendLoss));
+    receive_loss_rng = Rng(derive_stream_seed(base, kStreamReceiveLoss));
+    duplicate_rng = Rng(derive_stream_seed(base, kStreamDuplicate));
+    corrupt_rng = Rng(derive_stream_seed(base, kStreamCorrupt));
+    delay_rng = Rng(derive_stream_seed(base, kStreamDelay));
   }
 
   bool stamps_itself() const { return options.team && options.sender; }
@@ -252,7 +252,7 @@ struct ShapedChannel::Impl {
     // 3. duplicate (a teammate's packet counts toward the budget only once the receiver has
     // checked it: the packet path, not the radio, notes it in the ledger)
     int copies = 1;
-    if (imp.duplicate_probability > 0.0 && bernoulli(duplicate_rng, imp.duplicate_probability)) {
+    if (imp.duplicate_probability > 0.0 && duplicate_rng.bernoulli(imp.duplicate_probability)) {
       copies = 2;
       ++counters.duplicated;
     }
@@ -261,10 +261,10 @@ struct ShapedChannel::Impl {
       DelayItem item;
       item.packet = (c + 1 == copies) ? std::move(packet) : packet;
       // 4. corrupt: one random bit of the payload (as netem), drawn per copy
-      if (imp.corrupt_probability > 0.0 && bernoulli(corrupt_rng, imp.corrupt_probability) &&
+      if (imp.corrupt_probability > 0.0 && corrupt_rng.bernoulli(imp.corrupt_probability) &&
           !item.packet.payload.empty()) {
-        const auto byte = uniform_below(corrupt_rng, item.packet.payload.size());
-        const auto bit = uniform_below(corrupt_rng, 8);
+        const auto byte = corrupt_rng.uniform_int(item.packet.payload.size());
+        const auto bit = corrupt_rng.uniform_int(8);
         item.packet.payload[byte] ^= static_cast<std::uint8_t>(1u << bit);
         ++counters.corrupted;
       }
@@ -351,7 +351,7 @@ struct ShapedChannel::Impl {
   TeamBudgetLedger own_ledger;  ///< the ledger when the options give none
   std::uint32_t next_sequence = 0;
 
-  Xoshiro256ss send_loss_rng, receive_loss_rng, duplicate_rng, corrupt_rng, delay_rng;
+  Rng send_loss_rng, receive_loss_rng, duplicate_rng, corrupt_rng, delay_rng;
   LossChain send_chain;
   std::map<std::uint32_t, LossChain> receive_chains;
   std::map<std::uint16_t, bool> overrides;

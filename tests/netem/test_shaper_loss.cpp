@@ -82,7 +82,7 @@ TEST_CASE("Gilbert-Elliott follows netem: loss decided by the state before the t
   loss.model = LossModel::gilbert_elliott;
   loss.gilbert_elliott = {1.0, 1.0, 1.0, 0.0};
   LossChain chain;
-  Xoshiro256ss rng(1);
+  Rng rng(1);
   for (int i = 0; i < 20; ++i) CHECK(draw_loss(loss, chain, rng) == (i % 2 == 1));
   // Through the channel: exactly every second packet arrives.
   const auto arrived = run_loss(with_loss(loss), 1000);
@@ -109,7 +109,7 @@ TEST_CASE("Gilbert-Elliott mean burst length is within 5 % of 1/r with h = 0") {
 
 TEST_CASE("4-state model follows netem's state meanings") {
   LossChain chain;
-  Xoshiro256ss rng(5);
+  Rng rng(5);
   LossParams loss;
   loss.model = LossModel::four_state;
   // 1 -> 3 (lost in burst) always, 3 -> 1 always: lost, received, lost, ...

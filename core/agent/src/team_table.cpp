@@ -1,5 +1,7 @@
 #include "tacit/core/team_table.hpp"
 
+#include "tacit/core/splitmix64.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -28,10 +30,7 @@ auto order_key(const SharedRecord& r) {
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   // splitmix64's finaliser over the running hash (order-dependent).
-  std::uint64_t z = h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2));
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  return splitmix64_mix(h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2)));
 }
 
 std::uint64_t bits(double v) {

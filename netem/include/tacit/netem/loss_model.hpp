@@ -3,8 +3,8 @@
 // loss_4state). One LossChain per link keeps the Markov state between packets.
 #include <cstdint>
 
+#include "tacit/core/rng.hpp"
 #include "tacit/netem/profile.hpp"
-#include "tacit/netem/rng.hpp"
 
 namespace tacit {
 
@@ -27,6 +27,6 @@ struct LossChain {
 ///    (lost); from 4: → 1. The packet is lost iff the new state is 3 or 4 (as netem).
 /// If chain.model differs from params.model the chain is reset to state 1 first.
 /// Preconditions: params passed validate_shaper_profile(). Never fails.
-bool draw_loss(const LossParams& params, LossChain& chain, Xoshiro256ss& rng);
+bool draw_loss(const LossParams& params, LossChain& chain, Rng& rng);
 
 }  // namespace tacit

@@ -1,14 +1,20 @@
 #pragma once
-// tacit::Rng: a small portable pseudo-random generator (xoshiro256**, seeded through splitmix64).
-// Every random decision in tacit takes an `Rng&` argument, so one seed reproduces a whole run on
-// every platform: the integer sequence is fully specified here (unlike std::mt19937 +
-// std::normal_distribution, whose distributions are implementation-defined). normal() uses the
-// Box-Muller transform with std::log/std::sqrt/std::cos; those are correctly rounded or nearly so
-// on glibc, so real-valued draws are reproducible bit-for-bit on the same libm.
+// tacit::Rng: the project's one pseudo-random generator (xoshiro256** 1.0 by Blackman & Vigna,
+// seeded through splitmix64). Every random decision in tacit (the world model's filters, the
+// shaper's loss, delay, duplicate and corrupt draws, the simulator) takes an `Rng&`, so one seed
+// reproduces a whole run on every platform: the integer sequence is fully specified here (unlike
+// std::mt19937 + std::normal_distribution, whose distributions are implementation-defined).
+// normal() uses the Box-Muller transform with std::log/std::sqrt/std::cos; those are correctly
+// rounded or nearly so on glibc, so real-valued draws are reproducible bit-for-bit on the same
+// libm. Header-only, so that netem can use it without linking any of core.
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+
+#include "tacit/core/splitmix64.hpp"
 
 namespace tacit {
 
@@ -19,10 +25,21 @@ class Rng {
   /// Seeds the 256-bit state from `seed` with splitmix64 (any seed, including 0, is fine).
   explicit Rng(std::uint64_t seed = 0x7AC17ULL) { reseed(seed); }
 
+  /// A generator at an explicit xoshiro256** state (the reference test vectors). The all-zero
+  /// state, a fixed point of xoshiro, is replaced by {1, 0, 0, 0}.
+  static Rng from_state(const std::array<std::uint64_t, 4>& state) {
+    Rng r;
+    for (std::size_t i = 0; i < 4; ++i) r.s_[i] = state[i];
+    if ((r.s_[0] | r.s_[1] | r.s_[2] | r.s_[3]) == 0) r.s_[0] = 1;
+    return r;
+  }
+
   /// Restarts the sequence from `seed`.
   void reseed(std::uint64_t seed) {
+    // Four splitmix64 outputs of one seed are never all zero (splitmix64_mix is a bijection of
+    // four distinct inputs), so the state is always valid.
     std::uint64_t x = seed;
-    for (auto& s : s_) s = splitmix64(x);
+    for (auto& s : s_) s = splitmix64_next(x);
   }
 
   static constexpr result_type min() { return 0; }
@@ -45,6 +62,10 @@ class Rng {
     }
     return lo + (hi - lo) * uniform();
   }
+
+  /// True with probability p (p <= 0: never, p >= 1: always). Always consumes exactly one draw,
+  /// so the position in the sequence does not depend on p.
+  bool bernoulli(double p) { return uniform() < p; }
 
   /// Uniform integer in [0, n) without modulo bias (rejection sampling). Throws
   /// std::invalid_argument if n == 0.
@@ -101,12 +122,6 @@ class Rng {
   bool operator==(const Rng&) const = default;
 
  private:
-  static std::uint64_t splitmix64(std::uint64_t& x) {
-    std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t next() {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
