@@ -96,11 +96,10 @@ SceneReport run_scene(int n, std::size_t ticks, std::uint64_t seed) {
     pvd_sites.push_back(o.position);
   }
   ElvdOptions untraced;
-  untraced.trace_bisectors = false;
-  const ElvdOptions traced;  // trace_bisectors = true by default
-  ElvdOptions certified;     // the seeds completed by the parity certificate (certify_nodes)
-  certified.trace_bisectors = false;
-  certified.certify_nodes = true;
+  untraced.mode = ElvdMode::seeds;
+  const ElvdOptions traced;  // ElvdMode::traced by default
+  ElvdOptions certified;     // the seeds completed by the parity certificate
+  certified.mode = ElvdMode::certified;
 
   std::optional<TeamAgent> agent_pvd, agent_elvd;
   if (n <= kMaxAgentTeam) {

@@ -13,12 +13,11 @@ VoronoiOnceResult run_voronoi_once(const VoronoiOnceOptions& options) {
   if (options.repeat < 1) throw std::invalid_argument("voronoi-once: --repeat must be >= 1");
   ElvdOptions elvd_options;
   if (options.mode == "seeds") {
-    elvd_options.trace_bisectors = false;
+    elvd_options.mode = ElvdMode::seeds;
   } else if (options.mode == "traced") {
-    elvd_options.trace_bisectors = true;
+    elvd_options.mode = ElvdMode::traced;
   } else if (options.mode == "certified") {
-    elvd_options.trace_bisectors = false;
-    elvd_options.certify_nodes = true;
+    elvd_options.mode = ElvdMode::certified;
   } else {
     throw std::invalid_argument("voronoi-once: --mode must be seeds, traced or certified");
   }

@@ -192,8 +192,7 @@ TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELV
   for (const Opponent& o : scene.opponents)
     sites.push_back({o.position, Vec2::from_polar(1.0, o.heading), 1.0});
   ElvdOptions certified;
-  certified.trace_bisectors = false;
-  certified.certify_nodes = true;
+  certified.mode = ElvdMode::certified;
   const Elvd expected = elliptical_line_voronoi(sites, Bounds::of_field(scene.field), certified);
   VoronoiOnceOptions o;
   o.size = 20;

@@ -99,7 +99,7 @@ inline bool has_point(const std::vector<Vec2>& pts, Vec2 q, double tol = 1e-9) {
 /// ELVD options of the seeds-only mode: no tracing, no certificate.
 inline ElvdOptions seeds_only_options() {
   ElvdOptions o;
-  o.trace_bisectors = false;
+  o.mode = ElvdMode::seeds;
   return o;
 }
 

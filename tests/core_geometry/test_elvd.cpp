@@ -254,7 +254,7 @@ TEST_CASE("elvd: without tracing / seeds alone give a subset of the nodes") {
     const auto sites = test::random_sites(seed, 7, field, 1.0, 0.2);
     const Elvd full = elliptical_line_voronoi(sites, field);
     ElvdOptions opt;
-    opt.trace_bisectors = false;
+    opt.mode = ElvdMode::seeds;
     const Elvd fast = elliptical_line_voronoi(sites, field, opt);
     CHECK(fast.bisector_polylines.empty());
     CHECK(fast.edges.empty());

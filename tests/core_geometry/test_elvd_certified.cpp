@@ -1,4 +1,4 @@
-// The certified ELVD (trace_bisectors = false, certify_nodes = true: the seeds completed by the
+// The certified ELVD (ElvdMode::certified: the seeds completed by the
 // parity certificate and marches from segment crossings) against the traced ELVD, itself checked
 // against brute force in test_elvd_bruteforce, on the scenes of test_elvd_bruteforce and
 // test_elvd_seeds (fixed seeds). What must hold exactly: every node reported is a node by the
@@ -44,8 +44,7 @@ constexpr std::size_t kMeasuredStressSeedsNotCertified = 1;
 
 ElvdOptions certified() {
   ElvdOptions o;
-  o.trace_bisectors = false;
-  o.certify_nodes = true;
+  o.mode = ElvdMode::certified;
   return o;
 }
 

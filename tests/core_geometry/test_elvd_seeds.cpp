@@ -1,4 +1,4 @@
-// The seeds-only ELVD (trace_bisectors = false, TeamAgent's and tacit-bench's V stage) against
+// The seeds-only ELVD (ElvdMode::seeds, TeamAgent's and tacit-bench's V stage) against
 // the exhaustive references: the point Voronoi diagram for f = 0 and the traced ELVD (itself
 // checked against brute force in test_elvd_bruteforce) for asymmetric sites, on random scenes
 // with fixed seeds, including dense clusters and site counts above the grid threshold (24).

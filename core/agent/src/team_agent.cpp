@@ -226,8 +226,7 @@ void TeamAgent::update_position_generator(const DistributedWorldModel& dwm) {
     nodes_ = pvd_.nodes;
   } else {
     ElvdOptions options;
-    options.trace_bisectors = config_.params.trace_bisectors;
-    options.certify_nodes = config_.params.certify_elvd_nodes;
+    options.mode = config_.params.elvd_mode;
     elvd_ = elliptical_line_voronoi(sites_, bounds, options);
     nodes_ = elvd_.nodes;
   }

@@ -21,11 +21,11 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
     bnodes_.reserve(s_.size() + 8);  // boundary nodes: about one per site near the bounds
     if (s_.size() >= 3) seed_nodes();
     scan_boundary();
-    if (opt_.trace_bisectors) {
+    if (opt_.mode == ElvdMode::traced) {
       trace_all();
-    } else if (opt_.certify_nodes) {
+    } else if (opt_.mode == ElvdMode::certified) {
       certify();
-      arcs_.clear();  // a part of the arcs only: edges and polylines are for trace_bisectors
+      arcs_.clear();  // a part of the arcs only: edges and polylines are for ElvdMode::traced
     }
   }
 

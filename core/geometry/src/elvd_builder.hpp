@@ -2,7 +2,7 @@
 // Internal to core/geometry: the ELVD builder shared by elvd.cpp (input, run, output),
 // elvd_seeds.cpp (nodes from the generators' Delaunay triangles and Newton), elvd_boundary.cpp
 // (boundary scan), elvd_trace.cpp (bisector tracing) and elvd_certify.cpp (the completeness
-// certificate of certify_nodes). docs/geometry.md "ELVD" describes the steps.
+// certificate of ElvdMode::certified). docs/geometry.md "ELVD" describes the steps.
 #include "tacit/core/elvd.hpp"
 
 #include <algorithm>
@@ -357,9 +357,9 @@ class Builder {
  private:
   // --- evaluation -----------------------------------------------------------------------------
   bool budget_left() const { return evals_ < opt_.max_evaluations; }
-  /// The certificate completes the seeds afterwards (certify_nodes without tracing): try_triple()
-  /// skips the flips to triples solved before and the centroid retry.
-  bool certificate_completes_seeds() const { return opt_.certify_nodes && !opt_.trace_bisectors; }
+  /// The certificate completes the seeds afterwards (ElvdMode::certified): try_triple() skips the
+  /// flips to triples solved before and the centroid retry.
+  bool certificate_completes_seeds() const { return opt_.mode == ElvdMode::certified; }
   double d(std::size_t i, Vec2 p) {
     ++evals_;
     return site_dist(s_[i], p);
@@ -454,7 +454,7 @@ class Builder {
   void trace_all(const std::unordered_set<std::uint64_t>* only = nullptr);
   void ensure_ends(std::size_t node);
 
-  // --- completeness certificate (certify_nodes) ------------------------------------------------
+  // --- completeness certificate (ElvdMode::certified) ------------------------------------------
   /// The pairs of sites with an odd number of arc ends (nodes and boundary nodes listing both),
   /// sorted; fills ends_of_pair_.
   void odd_pairs(std::vector<std::uint64_t>& odd);

@@ -1,16 +1,16 @@
-// ELVD step 5: the completeness certificate of the seeds' nodes (certify_nodes; docs/geometry.md
-// "ELVD").
+// ELVD step 5: the completeness certificate of the seeds' nodes (ElvdMode::certified;
+// docs/geometry.md "ELVD").
 #include "elvd_builder.hpp"
 
 namespace tacit::elvd_detail {
 
 // ------------------------------------------------------------------------------------------------
-// Completeness certificate of the seeds (certify_nodes): every bisector arc of the diagram has two
-// ends, each a node or a boundary node listing its two sites (a closed loop has none; where the
-// two site segments cross, the singular point is the end of four arcs). So for every pair of sites
-// the ends found must be even in number. A missing node (a, b, c) makes the pairs (a, b), (a, c)
-// and (b, c) odd, unless other missing nodes make them even again (see docs/geometry.md); an odd
-// pair is repaired by following its arcs from their known ends.
+// Completeness certificate of the seeds (ElvdMode::certified): every bisector arc of the diagram
+// has two ends, each a node or a boundary node listing its two sites (a closed loop has none;
+// where the two site segments cross, the singular point is the end of four arcs). So for every
+// pair of sites the ends found must be even in number. A missing node (a, b, c) makes the pairs
+// (a, b), (a, c) and (b, c) odd, unless other missing nodes make them even again (see
+// docs/geometry.md); an odd pair is repaired by following its arcs from their known ends.
 
 void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
   ends_of_pair_.clear();

@@ -138,7 +138,7 @@ AgentFactory team_agent_factory() {
 
 AgentFactory team_agent_factory_for_pictures() {
   AgentParams params;
-  params.trace_bisectors = true;
+  params.elvd_mode = ElvdMode::traced;
   return team_agent_factory(params, BudgetSharing::per_robot);
 }
 

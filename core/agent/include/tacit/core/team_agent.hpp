@@ -68,8 +68,6 @@ struct AgentParams {
   double area_of_interest = 1.0;
   /// DWM obstacles below this confidence are not sites of V (nor of W).
   double min_site_confidence = 0.2;
-  /// Trace ELVD bisectors (for pictures; the nodes do not depend on it).
-  bool trace_bisectors = false;
   /// Mode tacit: who plays the ball (striker.hpp).
   StrikerParams striker;
   /// Mode tacit: s between two own striker events (claims or releases), >= 0.
@@ -100,10 +98,12 @@ struct AgentParams {
   double commit_delay_per_loss = 12.0;
   double striker_commit_delay = 0.6;
   double striker_commit_delay_per_loss = 8.0;
-  /// Untraced ELVD: complete the seeds' nodes with the parity certificate (ElvdOptions::
-  /// certify_nodes). The seeds alone miss 5-25 % of the nodes on dense scenes; certified, about 1
-  /// in 1000, at 1.1-1.5x the seeds' cost for up to 20 opponents (docs/geometry.md).
-  bool certify_elvd_nodes = true;
+  /// How V finds the ELVD's nodes (ElvdOptions::mode). certified (default): the seeds completed
+  /// by the parity certificate; the seeds alone miss 5-25 % of the nodes on dense scenes,
+  /// certified about 1 in 1000, at 1.1-1.5x the seeds' cost for up to 20 opponents. traced also
+  /// fills the ELVD's edges and polylines (for pictures) at several times the cost
+  /// (docs/geometry.md).
+  ElvdMode elvd_mode = ElvdMode::certified;
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };

@@ -16,6 +16,31 @@
 
 namespace tacit {
 
+/// How elliptical_line_voronoi() finds the nodes (docs/geometry.md "ELVD", steps 2, 4 and 5).
+enum class ElvdMode {
+  /// The seeds alone: Newton from the generators' Delaunay triangles, with local flips. The
+  /// fastest mode (6-13x faster than traced), but it misses nodes: ~1-5 % on spread random
+  /// scenes, 13 % on the tacit-bench core scenes and ~25 % in dense clusters of crossing areas
+  /// of interest. No edges, no polylines.
+  seeds,
+  /// The seeds completed by the parity certificate. Every bisector arc has two ends, so every
+  /// pair of sites must have an even number of nodes and boundary nodes listing both; the seeds'
+  /// misses come in pairs of nodes of one triple, which that count cannot see, so first the four
+  /// arcs leaving every crossing of two site segments and the boundary of every site with no
+  /// node are marched, a triple whose three segments cross almost at one point is solved again
+  /// from a grid of seeds, then the arcs of every odd pair are marched (then traced as in
+  /// `traced`, then the whole diagram is traced, while pairs stay odd). Its own seeds
+  /// skip the flips to triples solved before and the centroid retry, which the completion makes
+  /// up for. Gives the traced diagram's nodes (not its edges or polylines) at 1.1-2.3x the
+  /// seeds' time on the tacit-bench scenes (none of which falls back to tracing the whole
+  /// diagram), but not all of them: about 1 in 1000 is missed on dense scenes (two nodes of one
+  /// triple joined by a short arc). TeamAgent's mode.
+  certified,
+  /// The seeds, then every bisector traced from every known node and boundary node: fills
+  /// `edges` and `bisector_polylines`, and discovers the nodes the seeds missed. The default.
+  traced,
+};
+
 /// Tuning of elliptical_line_voronoi(). The defaults suit a 9 m x 6 m field; all lengths in m.
 struct ElvdOptions {
   /// Nodes closer than this are one node (their site lists are merged). > 0.
@@ -23,27 +48,8 @@ struct ElvdOptions {
   /// Resolution of the boundary scan: a region touching the bounds over less than this may be
   /// missed. Boundary nodes themselves are then refined to ~1e-12 m. > 0.
   double boundary_tolerance = 1e-4;
-  /// Trace the bisectors: fills `edges` and `bisector_polylines`, and discovers nodes the seeds
-  /// missed by walking the diagram from every known node and boundary node. Without it only the
-  /// seeds (Newton from the generators' Delaunay triangles, with local flips) give nodes: 6-13x
-  /// faster, but they miss nodes: ~1-5 % on spread random scenes, 13 % on the tacit-bench core
-  /// scenes and ~25 % in dense clusters of crossing areas of interest (see docs/geometry.md).
-  bool trace_bisectors = true;
-  /// Without tracing: complete the seeds' nodes ("certified" mode; its seeds skip the flips to
-  /// triples solved before and the centroid retry, which the completion makes up for). Every
-  /// bisector arc has two ends, so every pair of sites must have an even number of nodes and
-  /// boundary nodes listing both; the seeds' misses come in pairs of nodes of one triple, which
-  /// that count cannot see, so
-  /// first the four arcs leaving every crossing of two site segments and the boundary of every
-  /// site with no node are marched, a triple whose three segments cross almost at one point is
-  /// solved again from a grid of seeds, then the arcs of every odd pair are marched (then traced
-  /// with the certified tracer, then the whole diagram is traced, while pairs stay odd). Gives
-  /// the traced diagram's nodes (not its edges or polylines) at 1.1-2.3x the seeds' time on the
-  /// tacit-bench scenes (none of them falls back to tracing since 14 December 2026), but not all
-  /// of them: about 1 in 1000 is missed on dense scenes (two nodes of one triple joined by a
-  /// short arc; docs/geometry.md).
-  /// false (default): the seeds alone. Ignored with trace_bisectors.
-  bool certify_nodes = false;
+  /// Which nodes are computed, and how (ElvdMode).
+  ElvdMode mode = ElvdMode::traced;
   /// Largest tracing step, i.e. the largest spacing of polyline points (steps are shorter near
   /// nodes, sites and the bounds). > 0. For smooth pictures use e.g. 0.05.
   double max_step = 1.0;
@@ -78,10 +84,10 @@ struct Elvd {
   std::vector<Vec2> boundary_nodes;
   /// boundary_node_sites[i]: the two input sites meeting at boundary_nodes[i] (sorted).
   std::vector<std::array<std::size_t, 2>> boundary_node_sites;
-  /// Node-to-node bisector arcs (only when options.trace_bisectors), sorted, unique.
+  /// Node-to-node bisector arcs (only in ElvdMode::traced), sorted, unique.
   std::vector<ElvdEdge> edges;
-  /// Every traced arc (node-node, node-boundary, boundary-boundary), for pictures (only when
-  /// options.trace_bisectors). Closed bisector loops with no node on them (a region entirely
+  /// Every traced arc (node-node, node-boundary, boundary-boundary), for pictures (only in
+  /// ElvdMode::traced). Closed bisector loops with no node on them (a region entirely
   /// enclosed by one other region) are not traced.
   std::vector<BisectorPolyline> bisector_polylines;
   /// foci[i]: F_i and F_{i+1} of input site i (for pictures).

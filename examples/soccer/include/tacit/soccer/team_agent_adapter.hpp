@@ -9,7 +9,7 @@ namespace tacit::soccer {
 /// A factory of TeamAgents with default AgentParams and per-robot budget sharing.
 AgentFactory team_agent_factory();
 
-/// As team_agent_factory(), with the ELVD bisectors traced (AgentParams::trace_bisectors) so
+/// As team_agent_factory(), with the ELVD bisectors traced (AgentParams::elvd_mode = traced) so
 /// snapshot pictures can draw the ELVD edges; the assignment does not depend on it.
 AgentFactory team_agent_factory_for_pictures();
 
