@@ -6,7 +6,8 @@ add_library(tacit_core_geometry STATIC
   src/point_voronoi.cpp
   src/asymmetric_site.cpp
   src/elvd.cpp
-  src/elvd_boundary.cpp
+  src/elvd_arc_tracer.cpp
+  src/elvd_boundary_scan.cpp
   src/elvd_certify.cpp
   src/elvd_seeds.cpp
   src/elvd_trace.cpp

@@ -4,7 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "elvd_boundary_scan.hpp"
 #include "elvd_builder.hpp"
+#include "tacit/core/point_voronoi.hpp"
 
 namespace tacit {
 namespace elvd_detail {
@@ -20,7 +22,7 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
     ends_made_.reserve(3 * s_.size());
     bnodes_.reserve(s_.size() + 8);  // boundary nodes: about one per site near the bounds
     if (s_.size() >= 3) seed_nodes();
-    scan_boundary();
+    if (!BoundaryScan(s_, b_, opt_.boundary_tolerance, bnodes_).run()) complete_ = false;
     if (opt_.mode == ElvdMode::traced) {
       trace_all();
     } else if (opt_.mode == ElvdMode::certified) {

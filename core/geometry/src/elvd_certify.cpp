@@ -13,49 +13,25 @@ namespace tacit::elvd_detail {
 // docs/geometry.md); an odd pair is repaired by following its arcs from their known ends.
 
 void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
-  ends_of_pair_.clear();
+  pair_ends_.clear();
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const std::vector<std::size_t>& tie = nodes_[i].tie;
     if (tie.size() == 3) {
       // A node of three sites: three arcs, one of each pair.
-      ends_of_pair_.emplace_back(pair_key({tie[0], tie[1]}), i);
-      ends_of_pair_.emplace_back(pair_key({tie[0], tie[2]}), i);
-      ends_of_pair_.emplace_back(pair_key({tie[1], tie[2]}), i);
+      pair_ends_.add(pair_key({tie[0], tie[1]}), i);
+      pair_ends_.add(pair_key({tie[0], tie[2]}), i);
+      pair_ends_.add(pair_key({tie[1], tie[2]}), i);
     } else {
       // Four or more sites: only the pairs adjacent around the node have an arc; the branches
       // found by probing (make_node_ends) say which.
       ensure_ends(i);
-      for (std::size_t e : node_ends_[i]) ends_of_pair_.emplace_back(pair_key(ends_[e].pair), i);
+      for (std::size_t e : node_ends_[i]) pair_ends_.add(pair_key(ends_[e].pair), i);
     }
   }
   for (std::size_t j = 0; j < bnodes_.size(); ++j) {
-    ends_of_pair_.emplace_back(pair_key(bnodes_[j].pair), kBnodeFlag | j);
+    pair_ends_.add(pair_key(bnodes_[j].pair), kBnodeFlag | j);
   }
-  // Sorted by (pair key, end). The entries were appended in increasing end order, so two stable
-  // counting passes over the site ids (by the larger id of the pair, then by the smaller) give
-  // std::sort's order; they cost a fraction of it (the sort was a third of the parity count's
-  // instructions at 100 sites).
-  const std::size_t n = s_.size();
-  ends_scratch_.resize(ends_of_pair_.size());
-  auto counting_pass = [&](const std::vector<std::pair<std::uint64_t, std::size_t>>& from,
-                           std::vector<std::pair<std::uint64_t, std::size_t>>& to, int shift) {
-    ends_count_.assign(n + 1, 0);
-    auto id = [shift](std::uint64_t key) {
-      return static_cast<std::size_t>((key >> shift) & 0xffffffffULL);
-    };
-    for (const auto& e : from) ++ends_count_[id(e.first) + 1];
-    for (std::size_t k = 1; k <= n; ++k) ends_count_[k] += ends_count_[k - 1];
-    for (const auto& e : from) to[ends_count_[id(e.first)]++] = e;
-  };
-  counting_pass(ends_of_pair_, ends_scratch_, 0);
-  counting_pass(ends_scratch_, ends_of_pair_, 32);
-  odd.clear();
-  for (std::size_t k = 0; k < ends_of_pair_.size();) {
-    std::size_t e = k + 1;
-    while (e < ends_of_pair_.size() && ends_of_pair_[e].first == ends_of_pair_[k].first) ++e;
-    if ((e - k) % 2 != 0) odd.push_back(ends_of_pair_[k].first);
-    k = e;
-  }
+  pair_ends_.odd_pairs(s_.size(), odd);
 }
 
 Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap) {
@@ -71,7 +47,7 @@ Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_
   double best = std::numeric_limits<double>::infinity();
   // Sites with d(q, l) >= 2 |q - M_l| - |F F'|_l > keep (dropped by the tight query) are neither
   // nearer than a, b nor within the cap.
-  grid_.for_within_tight(q, keep, [&](std::size_t l) {
+  s_.grid().for_within_tight(q, keep, [&](std::size_t l) {
     if (l == a || l == b) return;
     const double dl = d(l, q);
     if (dl < dab) {
@@ -90,7 +66,7 @@ Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_
 bool Builder::has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab) {
   // arc_neighbours() with cap 0 visits the same sites; its intruder exists iff one has dl < dab.
   bool found = false;
-  grid_.for_within_tight(q, dab, [&](std::size_t l) {
+  s_.grid().for_within_tight(q, dab, [&](std::size_t l) {
     if (found || l == a || l == b) return;
     if (d(l, q) < dab) found = true;
   });
@@ -251,7 +227,7 @@ void Builder::probe_crossings() {
   for (std::size_t a = 0; a < s_.size(); ++a) {
     const Site& A = s_[a];
     if (A.point) continue;
-    grid_.for_within(A.mid, A.sep, [&](std::size_t b) {
+    s_.grid().for_within(A.mid, A.sep, [&](std::size_t b) {
       if (b <= a || s_[b].point) return;
       const Site& B = s_[b];
       const auto z = common_zero_set(A, B);
@@ -271,7 +247,7 @@ void Builder::probe_crossings() {
       // within g0 / 4 of X (4-Lipschitz).
       const ArcNeighbours at_x = arc_neighbours(x, a, b, 0.5);
       const double g0 = at_x.intruder == kNone ? at_x.g : 0.0;  // 0.5 if no site within 0.5
-      ends_of(pair_key({a, b}), known);
+      pair_ends_.ends_of(pair_key({a, b}), known);
       const Vec2 d0 = unit_or_zero(perp(na * ka - nb * kb));
       const Vec2 d1 = unit_or_zero(perp(na * ka + nb * kb));
       const std::array<Vec2, 4> rays{d0, -d0, d1, -d1};
@@ -319,7 +295,7 @@ void Builder::probe_lonely_sites() {
   for (std::size_t i = 0; i < s_.size(); ++i) {
     const Site& si = s_[i];
     if (has_end[i] || !b_.strictly_contains(si.mid) || !budget_left()) continue;
-    const Top3 at_m = nearest3(si.mid);
+    const Top3 at_m = s_.nearest3(si.mid);
     if (at_m.i1 != i) continue;  // M on another site's segment: no region to search from here
     const std::size_t l0 = at_m.i2;
     if (l0 == kNone) continue;
@@ -327,7 +303,7 @@ void Builder::probe_lonely_sites() {
     std::size_t other = l0;
     for (int k = 0; k < 40 && len(hi - lo) > 1e-9; ++k) {
       const Vec2 mid = (lo + hi) * 0.5;
-      const Top3 t = nearest3(mid);
+      const Top3 t = s_.nearest3(mid);
       if (t.i1 == i) {
         lo = mid;
       } else {
@@ -362,7 +338,7 @@ bool Builder::probe_concurrent_crossings(const std::vector<std::uint64_t>& odd) 
   bool added = false;
   std::vector<std::size_t> ends;
   for (const std::uint64_t key : odd) {
-    ends_of(key, ends);
+    pair_ends_.ends_of(key, ends);
     for (const std::size_t code : ends) {
       if ((code & kBnodeFlag) != 0 || nodes_[code].tie.size() != 3) continue;
       const Triple t{nodes_[code].tie[0], nodes_[code].tie[1], nodes_[code].tie[2]};
@@ -429,7 +405,7 @@ void Builder::certify() {
     for (const std::uint64_t key : odd) {
       const std::size_t a = static_cast<std::size_t>(key >> 32);
       const std::size_t b = static_cast<std::size_t>(key & 0xffffffffULL);
-      ends_of(key, ends);
+      pair_ends_.ends_of(key, ends);
       for (const std::size_t code : ends) {
         const bool bnode = (code & kBnodeFlag) != 0;
         const std::size_t idx = code & ~kBnodeFlag;

@@ -4,6 +4,8 @@
 
 #include <boost/polygon/voronoi.hpp>
 
+#include "tacit/core/point_voronoi.hpp"
+
 namespace tacit::elvd_detail {
 
 // ------------------------------------------------------------------------------------------------
@@ -16,7 +18,7 @@ namespace {
 // valley of the residual) used to run 60 iterations or halve down to 1e-4, 60 % of all residual
 // evaluations at 100 sites. With these limits the certified nodes of the bench scenes and of
 // test_elvd_certified were the same (docs/performance.md, "The certified ELVD, third pass").
-// The halvings' limit is kNewtonHalvings (elvd_builder.hpp).
+// The halvings' limit is kNewtonHalvings (elvd_tolerances.hpp).
 constexpr int kNewtonIterations = 24;
 // Below this residual norm, solve_triple() checks whether the next step's remainder bound makes
 // the evaluation after it unnecessary.
@@ -31,7 +33,7 @@ std::optional<Vec2> Builder::solve_triple(const Triple& t, Vec2 seed, double rad
   Vec2 p = seed, ga, gb, gc;
   double da = 0.0;  // d_a at the last residual point
   auto residual = [&](Vec2 q, double& r1, double& r2) {
-    evals_ += 3;
+    s_.count(3);
     da = site_dist_grad(A, q, ga);
     r1 = da - site_dist_grad(B, q, gb);
     r2 = da - site_dist_grad(C, q, gc);
@@ -106,7 +108,7 @@ std::size_t Builder::intruder(Vec2 p, const Triple& t) {
   double worst_d = dt - kTie;
   // Sites with d(p, l) >= 2 |p - M_l| - |F F'|_l > keep (dropped by the tight query) are neither
   // kept nor an intruder (worst_d < keep).
-  grid_.for_within_tight(p, keep, [&](std::size_t l) {
+  s_.grid().for_within_tight(p, keep, [&](std::size_t l) {
     if (l == t[0] || l == t[1] || l == t[2]) return;
     const double dl = d(l, p);
     if (dl <= keep) close_.push_back({l, dl});
@@ -186,7 +188,7 @@ std::size_t Builder::add_node(Vec2 p, double dist) {
     // own distance `dist` (n.d is the other point's; two nodes 0.1 mm apart differ by up to
     // 2e-4 m in distance, so testing against n.d dropped the new node's sites).
     Node& n = nodes_[i];
-    grid_.for_within(p, dist + tol, [&](std::size_t l) {
+    s_.grid().for_within(p, dist + tol, [&](std::size_t l) {
       if (std::abs(d(l, p) - dist) <= tol && !std::binary_search(n.tie.begin(), n.tie.end(), l)) {
         n.tie.insert(std::upper_bound(n.tie.begin(), n.tie.end(), l), l);
       }
@@ -196,7 +198,7 @@ std::size_t Builder::add_node(Vec2 p, double dist) {
   Node n;
   n.p = p;
   n.d = dist;
-  grid_.for_within(p, dist + tol, [&](std::size_t l) {
+  s_.grid().for_within(p, dist + tol, [&](std::size_t l) {
     const double dl = d(l, p);
     if (dl <= dist + tol) n.tie.push_back(l);
   });
