@@ -82,53 +82,71 @@ bool LocalModelEstimator::check_relative(Vec2 rel, PerceptionItem item, std::siz
 
 const LocalModel& LocalModelEstimator::update(const PerceptionFrame& frame, Rng& rng) {
   last_rejects_.clear();
-  const PerceptionLimits& lim = params_.limits;
-  const FieldDimensions& field = params_.field;
+  const std::optional<double> dt = accept_frame_time(frame.time);
+  if (!dt) return model_;
+  const Odometry odo = checked_odometry(frame.odometry);
+  const std::optional<ExternalPose> external = checked_external_pose(frame.external_pose);
+  check_landmarks(frame.landmarks);
+  const double previous_heading = model_.self.pose.heading;
+  const SelfPoseEstimate self = estimate_self_pose(odo, external, rng);
+  update_ball(frame, self);
+  update_obstacles(frame, self);
+  assemble(frame, self.pose, self.confidence, *dt, odo, previous_heading);
+  return model_;
+}
 
-  // --- whole frame ---
-  if (!std::isfinite(frame.time)) {
+std::optional<double> LocalModelEstimator::accept_frame_time(double time) {
+  if (!std::isfinite(time)) {
     reject(PerceptionItem::frame, RejectReason::non_finite, 0);
-    return model_;
+    return std::nullopt;
   }
-  if (last_time_ != kNever && frame.time < last_time_) {
+  if (last_time_ != kNever && time < last_time_) {
     reject(PerceptionItem::frame, RejectReason::time_went_backwards, 0);
-    return model_;
+    return std::nullopt;
   }
-  const double dt = last_time_ == kNever ? 0.0 : frame.time - last_time_;
-  last_time_ = frame.time;
+  const double dt = last_time_ == kNever ? 0.0 : time - last_time_;
+  last_time_ = time;
+  return dt;
+}
 
-  // --- odometry ---
-  Odometry odo = frame.odometry;
+Odometry LocalModelEstimator::checked_odometry(const Odometry& odo) {
+  const PerceptionLimits& lim = params_.limits;
   if (!std::isfinite(odo.dx) || !std::isfinite(odo.dy) || !std::isfinite(odo.dtheta)) {
     reject(PerceptionItem::odometry, RejectReason::non_finite, 0);
-    odo = {};
-  } else if (std::hypot(odo.dx, odo.dy) > lim.max_odometry_translation ||
-             std::abs(odo.dtheta) > lim.max_odometry_rotation) {
+    return {};
+  }
+  if (std::hypot(odo.dx, odo.dy) > lim.max_odometry_translation ||
+      std::abs(odo.dtheta) > lim.max_odometry_rotation) {
     reject(PerceptionItem::odometry, RejectReason::out_of_range, 0);
-    odo = {};
+    return {};
   }
+  return odo;
+}
 
-  // --- external pose ---
-  std::optional<ExternalPose> external = frame.external_pose;
-  if (external) {
-    if (!is_finite(external->pose.position) || !std::isfinite(external->pose.heading) ||
-        !std::isfinite(external->confidence)) {
-      reject(PerceptionItem::external_pose, RejectReason::non_finite, 0);
-      external.reset();
-    } else if (external->confidence < 0.0 || external->confidence > 1.0) {
-      reject(PerceptionItem::external_pose, RejectReason::bad_confidence, 0);
-      external.reset();
-    } else if (!field.inside(external->pose.position, lim.max_off_field)) {
-      reject(PerceptionItem::external_pose, RejectReason::off_field, 0);
-      external.reset();
-    }
+std::optional<ExternalPose> LocalModelEstimator::checked_external_pose(
+    const std::optional<ExternalPose>& external) {
+  if (!external) return std::nullopt;
+  if (!is_finite(external->pose.position) || !std::isfinite(external->pose.heading) ||
+      !std::isfinite(external->confidence)) {
+    reject(PerceptionItem::external_pose, RejectReason::non_finite, 0);
+    return std::nullopt;
   }
+  if (external->confidence < 0.0 || external->confidence > 1.0) {
+    reject(PerceptionItem::external_pose, RejectReason::bad_confidence, 0);
+    return std::nullopt;
+  }
+  if (!params_.field.inside(external->pose.position, params_.limits.max_off_field)) {
+    reject(PerceptionItem::external_pose, RejectReason::off_field, 0);
+    return std::nullopt;
+  }
+  return external;
+}
 
-  // --- landmarks ---
-  std::vector<LandmarkObservation>& landmarks = landmarks_;
-  landmarks.clear();
-  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
-    const LandmarkObservation& l = frame.landmarks[i];
+void LocalModelEstimator::check_landmarks(std::span<const LandmarkObservation> observed) {
+  const PerceptionLimits& lim = params_.limits;
+  landmarks_.clear();
+  for (std::size_t i = 0; i < observed.size(); ++i) {
+    const LandmarkObservation& l = observed[i];
     if (!std::isfinite(l.range) || !std::isfinite(l.bearing)) {
       reject(PerceptionItem::landmark, RejectReason::non_finite, i);
     } else if (!find_landmark(locator_.landmarks(), l.id)) {
@@ -136,52 +154,52 @@ const LocalModel& LocalModelEstimator::update(const PerceptionFrame& frame, Rng&
     } else if (l.range < 0.0 || l.range > lim.max_observation_range) {
       reject(PerceptionItem::landmark, RejectReason::out_of_range, i);
     } else {
-      landmarks.push_back(l);
+      landmarks_.push_back(l);
     }
   }
+}
 
-  // --- self pose ---
-  const double previous_heading = model_.self.pose.heading;
+LocalModelEstimator::SelfPoseEstimate LocalModelEstimator::estimate_self_pose(
+    const Odometry& odo, const std::optional<ExternalPose>& external, Rng& rng) {
   locator_.predict(odo, rng);
-  Pose2 pose;
-  double pose_confidence = 0.0;
-  double pose_variance = 0.0;     // m^2
-  double heading_variance = 0.0;  // rad^2
+  SelfPoseEstimate e;
   if (external) {
     locator_.initialise_around(external->pose, rng);
-    pose = external->pose;
-    pose.heading = detail::wrap_angle(pose.heading);
-    pose_confidence = external->confidence;
+    e.pose = external->pose;
+    e.pose.heading = detail::wrap_angle(e.pose.heading);
+    e.confidence = external->confidence;
     const double sp = params_.localisation.confidence_position_stddev;
-    pose_variance = ball_variance_from_confidence(pose_confidence, sp);
+    e.position_variance = ball_variance_from_confidence(e.confidence, sp);
   } else {
-    locator_.update(landmarks, rng);
+    locator_.update(landmarks_, rng);
     const PoseEstimate est = locator_.estimate();
-    pose = est.pose;
-    pose_confidence = est.confidence;
-    pose_variance = est.position_variance;
-    heading_variance = est.heading_variance;
+    e.pose = est.pose;
+    e.confidence = est.confidence;
+    e.position_variance = est.position_variance;
+    e.heading_variance = est.heading_variance;
   }
-  pose_variance = std::min(pose_variance, params_.max_pose_variance_for_noise);
-  heading_variance = std::min(heading_variance, 1.0);
-  // Extra observation noise from the own-pose uncertainty at distance d.
-  const auto extra_variance = [&](double d) { return pose_variance + d * d * heading_variance; };
+  e.position_variance = std::min(e.position_variance, params_.max_pose_variance_for_noise);
+  e.heading_variance = std::min(e.heading_variance, 1.0);
+  return e;
+}
 
-  // --- ball ---
+void LocalModelEstimator::update_ball(const PerceptionFrame& frame, const SelfPoseEstimate& self) {
   ball_.predict(frame.time);
   for (std::size_t i = 0; i < frame.balls.size(); ++i) {
     const Vec2 rel = frame.balls[i].relative;
     if (!check_relative(rel, PerceptionItem::ball, i)) continue;
-    const Vec2 p = pose.to_field(rel);
-    if (!field.inside(p, lim.max_off_field)) {
+    const Vec2 p = self.pose.to_field(rel);
+    if (!params_.field.inside(p, params_.limits.max_off_field)) {
       reject(PerceptionItem::ball, RejectReason::off_field, i);
       continue;
     }
     const double d = rel.norm();
-    ball_.update(p, d, frame.time, extra_variance(d));
+    ball_.update(p, d, frame.time, self.extra_variance(d));
   }
+}
 
-  // --- obstacles ---
+void LocalModelEstimator::update_obstacles(const PerceptionFrame& frame,
+                                           const SelfPoseEstimate& self) {
   std::vector<ObstacleMeasurement>& measurements = measurements_;
   measurements.clear();
   for (std::size_t i = 0; i < frame.obstacles.size(); ++i) {
@@ -191,8 +209,8 @@ const LocalModel& LocalModelEstimator::update(const PerceptionFrame& frame, Rng&
       reject(PerceptionItem::obstacle, RejectReason::non_finite, i);
       continue;
     }
-    const Vec2 p = pose.to_field(o.relative);
-    if (!field.inside(p, lim.max_off_field)) {
+    const Vec2 p = self.pose.to_field(o.relative);
+    if (!params_.field.inside(p, params_.limits.max_off_field)) {
       reject(PerceptionItem::obstacle, RejectReason::off_field, i);
       continue;
     }
@@ -200,8 +218,8 @@ const LocalModel& LocalModelEstimator::update(const PerceptionFrame& frame, Rng&
     m.position = p;
     m.distance = o.relative.norm();
     m.kind = o.kind;
-    if (o.facing) m.facing = detail::wrap_angle(*o.facing + pose.heading);
-    m.extra_variance = extra_variance(m.distance);
+    if (o.facing) m.facing = detail::wrap_angle(*o.facing + self.pose.heading);
+    m.extra_variance = self.extra_variance(m.distance);
     measurements.push_back(m);
   }
   std::optional<FieldOfView> fov = frame.field_of_view;
@@ -209,9 +227,12 @@ const LocalModel& LocalModelEstimator::update(const PerceptionFrame& frame, Rng&
               !std::isfinite(fov->max_range))) {
     fov.reset();  // an unusable field of view only disables the missed-detection decay
   }
-  obstacles_.update(frame.time, measurements, pose, fov);
+  obstacles_.update(frame.time, measurements, self.pose, fov);
+}
 
-  // --- assemble LM_t ---
+void LocalModelEstimator::assemble(const PerceptionFrame& frame, const Pose2& pose,
+                                   double pose_confidence, double dt, const Odometry& odo,
+                                   double previous_heading) {
   model_.time = frame.time;
   AgentState& self = model_.self;
   self.robot = robot_;
@@ -226,7 +247,6 @@ const LocalModel& LocalModelEstimator::update(const PerceptionFrame& frame, Rng&
   self.stamp = frame.time;
   model_.ball = ball_.belief();
   obstacles_.reported(model_.obstacles);
-  return model_;
 }
 
 }  // namespace tacit

@@ -3,6 +3,8 @@
 // it folds one PerceptionFrame I into the robot's own local model LM (self pose from the particle
 // filter or an external localiser, ball from the ball Kalman filter, obstacles from the obstacle
 // tracker). Between frames the same predictive models extend the previous estimate.
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "tacit/core/ball_filter.hpp"
@@ -71,6 +73,33 @@ class LocalModelEstimator {
   void reject(PerceptionItem item, RejectReason reason, std::size_t index);
   /// Checks a relative observation: finite and within range. Returns false (and records) if bad.
   bool check_relative(Vec2 rel, PerceptionItem item, std::size_t index);
+  /// The own pose of this frame with its uncertainty (variances capped for the noise model).
+  struct SelfPoseEstimate {
+    Pose2 pose;
+    double confidence = 0.0;
+    double position_variance = 0.0;  // m^2
+    double heading_variance = 0.0;   // rad^2
+    /// Extra observation noise from the own-pose uncertainty at distance d (m^2).
+    double extra_variance(double d) const { return position_variance + d * d * heading_variance; }
+  };
+  /// The frame's dt (0 for the first frame), or nullopt (recorded) for a bad time.
+  std::optional<double> accept_frame_time(double time);
+  /// The odometry, or zero motion (recorded) if it is not finite or out of range.
+  Odometry checked_odometry(const Odometry& odo);
+  /// The external pose if it is usable, else nullopt (recorded).
+  std::optional<ExternalPose> checked_external_pose(const std::optional<ExternalPose>& external);
+  /// landmarks_: the usable landmark observations (the others recorded).
+  void check_landmarks(std::span<const LandmarkObservation> observed);
+  /// The self-localisation step: predict by odometry, then the external pose or the landmarks.
+  SelfPoseEstimate estimate_self_pose(const Odometry& odo,
+                                      const std::optional<ExternalPose>& external, Rng& rng);
+  /// The ball filter's predict and its updates by the frame's usable ball observations.
+  void update_ball(const PerceptionFrame& frame, const SelfPoseEstimate& self);
+  /// The obstacle tracker's update by the frame's usable obstacle observations.
+  void update_obstacles(const PerceptionFrame& frame, const SelfPoseEstimate& self);
+  /// LM_t from the estimates of this frame.
+  void assemble(const PerceptionFrame& frame, const Pose2& pose, double pose_confidence, double dt,
+                const Odometry& odo, double previous_heading);
 
   RobotId robot_;
   LocalModelParams params_;
