@@ -87,7 +87,15 @@ bool BoundaryScan::scan_side(Vec2 p0, Vec2 p1, Vec2 inward) {
     if (!s_.budget_left()) return false;
     const Stretch it = stack_.back();
     stack_.pop_back();
-    if (settled(it)) continue;
+    if (it.n0.i1 == it.n1.i1) {
+      // The nearest site cannot change where no other site can come below its chord; a region
+      // narrower than the tolerance may be missed.
+      const double l = it.s1 - it.s0;
+      const OwnerChord owner(it.n0.d1, it.n1.d1, l);
+      if ((l > 0.0 && others_stay_out(it.n0.d2, it.n1.d2, owner, owner, l)) || l <= tol_) continue;
+    } else if (owner_change_settled(it)) {
+      continue;
+    }
     const double mid = 0.5 * (it.s0 + it.s1);
     const Top3 nm = s_.nearest3(at(mid));
     stack_.push_back({mid, it.s1, nm, it.n1});  // popped second: keeps the walk ordered
@@ -96,15 +104,9 @@ bool BoundaryScan::scan_side(Vec2 p0, Vec2 p1, Vec2 inward) {
   return true;
 }
 
-bool BoundaryScan::settled(const Stretch& it) {
+bool BoundaryScan::owner_change_settled(const Stretch& it) {
   const double l = it.s1 - it.s0;
   const std::size_t a = it.n0.i1, bb = it.n1.i1;
-  if (a == bb) {
-    // The nearest site cannot change where no other site can come below its chord.
-    const OwnerChord owner(it.n0.d1, it.n1.d1, l);
-    if (l > 0.0 && others_stay_out(it.n0.d2, it.n1.d2, owner, owner, l)) return true;
-    return l <= tol_;  // a region narrower than the tolerance
-  }
   // Only a and bb can be nearest on this stretch when no third site can compete.
   const bool only_two =
       l > 0.0 && others_stay_out(third(it.n0, a, bb), third(it.n1, a, bb),

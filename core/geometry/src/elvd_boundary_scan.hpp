@@ -39,9 +39,9 @@ class BoundaryScan {
 
   /// Scans the side from p0 to p1; false if the budget ran out.
   bool scan_side(Vec2 p0, Vec2 p1, Vec2 inward);
-  /// True if the stretch needs no split: one site nearest all along, or its boundary nodes
-  /// found (then added).
-  bool settled(const Stretch& it);
+  /// A stretch whose ends have different nearest sites: true if it needs no split (its
+  /// boundary nodes found and added).
+  bool owner_change_settled(const Stretch& it);
   /// Only a and bb can be nearest between e0 and e1: every crossing of their distances there,
   /// left to right (the pair's bisector may cross the side several times).
   void solve_pair_crossings(std::size_t a, std::size_t bb, const PairPoint& e0,
