@@ -24,7 +24,7 @@ target_compile_features(tacit_core_world PUBLIC cxx_std_20)
 # only honours the simd pragmas). -fno-trapping-math lets the compiler turn the loops' selects
 # (a ? b : c on doubles) into lane-wise blends; tacit enables no floating-point traps, and the flag
 # changes no value. The lanes perform the scalar code's operations in its order, so the results
-# are the same bit for bit (docs/performance.md, round 8).
+# are the same bit for bit (docs/performance.md, "Simulator").
 target_compile_options(tacit_core_world PRIVATE -fopenmp-simd -fno-trapping-math
                        # Clang reports a simd loop it did not vectorise (at -O1 with the
                        # sanitizers of the fuzz build) as a warning; the loop is correct either way.

@@ -22,20 +22,14 @@ using tacit::test::seeds_only_options;
 
 namespace {
 
-// Measured (13 December 2026, commit of this test): on test_elvd_seeds' scenes the certified mode
-// misses 2 of the 6108 traced nodes (the seeds alone 806; 811 after the Newton limits of
-// 14 December) and finds 5 true nodes the traced diagram misses; on the 300 stress scenes below it
-// misses 40 of 29037 (in 16 scenes, counted again on 14 December) and finds 9 the traced diagram
-// misses. Every miss seen is one of two nodes of the same triple, both missing
-// (docs/geometry.md). 44 since 14 December: nodes
-// merged within merge_distance now list the sites tied at both points, which makes parity even in
-// one scene where it used to stay odd; the whole-diagram trace that odd parity started had found
-// two such pairs there by the way (4 nodes), and no longer runs. 34 since 23 December: the
-// certified mode's seeds skip the flips to triples solved before and the centroid retry, the
-// certificate has more to do and finds more (the seeds-scene figures are unchanged); of the
-// seeds-only nodes, 1 in the stress scenes has no certified node within 1 mm. 30 and 10 true
-// nodes the traced diagram misses since the chord test of a crossing's arc starts its
-// corrections on a parabola (the same day).
+// Measured with the current code (the counts a change of the certificate must not raise): on
+// test_elvd_seeds' scenes the certified mode misses 2 of the 6108 traced nodes (the seeds alone
+// 811) and finds 5 true nodes the traced diagram misses; on the 300 stress scenes below it misses
+// 30 of 29037 and finds 10 the traced diagram misses. Every miss seen is one of two nodes of the
+// same triple, both missing (docs/geometry.md, "What can be missed"). The certified mode's own
+// seeds skip the flips to triples solved before and the centroid retry (the certificate makes up
+// for them), so the seeds-only nodes are not certified nodes by construction: of those of the
+// stress scenes, 1 has no certified node within 1 mm.
 constexpr std::size_t kMeasuredSeedsSceneMisses = 2;
 constexpr std::size_t kMeasuredSeedsSceneExtra = 5;
 constexpr std::size_t kMeasuredStressMisses = 30;
@@ -84,7 +78,7 @@ void compare(const std::vector<AsymmetricSite>& sites, const Bounds& b, Tally& t
   }
   // The seeds-only nodes are among the certified ones, within 1 mm, but for a measured few: the
   // certified mode's own seeds skip the flips to triples solved before and the centroid retry
-  // (the certificate finds what they found, and more), so this no longer holds by construction.
+  // (the certificate finds what they found, and more), so this does not hold by construction.
   // Within 1 mm and not 1e-9 m: another member of a sub-millimetre cluster of nodes around a
   // near-concurrent crossing.
   for (Vec2 q : seeds.nodes) {

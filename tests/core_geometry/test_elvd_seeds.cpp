@@ -107,7 +107,7 @@ TEST_CASE("elvd seeds: asymmetric sites - every seed node is a traced node and m
     const Elvd fast = elliptical_line_voronoi(sites, field, seeds_only_options());
     CHECK(fast.complete);
     // The traced reference gives up on one of these scenes (seed 455, dense, f up to 2.5 m: an
-    // arc it cannot follow; the same before the seeds were made faster); it is then no reference.
+    // arc it cannot follow); it is then no reference.
     if (!ref.complete) {
       ++incomplete_references;
       continue;
@@ -136,8 +136,7 @@ TEST_CASE("elvd seeds: asymmetric sites - every seed node is a traced node and m
   CHECK(reference > 2000);
   CHECK(reference_dense > 500);
   CHECK(incomplete_references <= 1);
-  // Measured (13 December 2026): 3518 of 3697 (95.2 %) spread, 1666 of 2216 (75.2 %) in the dense
-  // clusters; the seeds before this change found 3510 of the spread ones, about as many.
+  // Measured: 3518 of 3697 (95.2 %) spread, 1666 of 2216 (75.2 %) in the dense clusters.
   CHECK(found >= reference * 93 / 100);
   CHECK(found_dense >= reference_dense * 70 / 100);
 }

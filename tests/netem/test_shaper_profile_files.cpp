@@ -1,7 +1,7 @@
-// load_shaper_profile on paths that are not profile files (found while writing the
-// fuzz_daemon_config target, docs/reliability.md): a directory used to load silently as the
-// default profile (an empty document) and /dev/zero or a FIFO never returned. Each now gives a
-// ShaperProfileError at once.
+// load_shaper_profile on paths that are not profile files (the fuzz_daemon_config target's
+// cases, docs/reliability.md): a directory must not load as the default profile (an empty
+// document), and /dev/zero or a FIFO must not block the read. Each gives a ShaperProfileError at
+// once.
 #include <catch2/catch.hpp>
 
 #include <sys/stat.h>

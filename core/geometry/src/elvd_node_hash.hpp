@@ -15,7 +15,7 @@ namespace tacit::elvd_detail {
 /// Node indices bucketed by square cells of side `cell`, for "every node within r of p" queries
 /// with r <= cell / 2, so that a query meets at most 2 x 2 cells. Nodes are only added. Open
 /// addressing with linear probing in a power-of-two table: no allocation per cell (an
-/// unordered_map of cells was 1-2 % of the certified ELVD at 100 sites); each cell keeps its
+/// unordered_map of cells costs 1-2 % of the certified ELVD at 100 sites); each cell keeps its
 /// newest node, linked to the older ones.
 class NodeCellHash {
  public:

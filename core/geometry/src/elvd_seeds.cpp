@@ -15,10 +15,10 @@ namespace {
 // Newton's limits. A solve that converges does so within 16 iterations on the 40 bench scenes
 // and its backtracking rarely halves the step more than twice; the solves that fail (no
 // equidistant point near the seed: the three bisectors nearly meet, the iterates creep along a
-// valley of the residual) used to run 60 iterations or halve down to 1e-4, 60 % of all residual
-// evaluations at 100 sites. With these limits the certified nodes of the bench scenes and of
-// test_elvd_certified were the same (docs/performance.md, "The certified ELVD, third pass").
-// The halvings' limit is kNewtonHalvings (elvd_tolerances.hpp).
+// valley of the residual) would otherwise run on: with 60 iterations and halvings down to 1e-4
+// they took 60 % of all residual evaluations at 100 sites. The certified nodes of the bench
+// scenes and of test_elvd_certified are the same with these limits as with the looser ones
+// (docs/geometry.md, "ELVD" step 2). The halvings' limit is kNewtonHalvings (elvd_tolerances.hpp).
 constexpr int kNewtonIterations = 24;
 // Below this residual norm, solve_triple() checks whether the next step's remainder bound makes
 // the evaluation after it unnecessary.
@@ -236,8 +236,8 @@ void Builder::try_triple(Triple t, Vec2 seed, int depth) {
     // Second chance from the centroid of the three segment midpoints. That solve depends on the
     // triple alone, so it is done once per triple: a repeat would fail again or end at the
     // solution it found before, which is then a (triple, solution) seen already (below). Not
-    // when the certificate completes the seeds: without it the stress scenes of
-    // test_elvd_certified miss no more traced nodes (34 either way, before the parabola start).
+    // when the certificate completes the seeds: without the retry the stress scenes of
+    // test_elvd_certified miss no more traced nodes than with it (the same count either way).
     TripleTable::Entry& entry = triples_[key];
     if (entry.centroid_tried || certificate_completes_seeds()) return;
     entry.centroid_tried = true;

@@ -143,7 +143,7 @@ class SiteGrid {
   }
   /// floor(v) clamped to [0, hi]. Clamping first and truncating gives the same integer (on
   /// [0, hi] truncation is floor) without std::floor, which is not a single instruction on plain
-  /// x86-64 (it was 2 % of the certified ELVD's instructions at 100 sites).
+  /// x86-64 (it would be 2 % of the certified ELVD's instructions at 100 sites).
   static int cell_index(double v, int hi) {
     return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(hi)));
   }

@@ -11,8 +11,8 @@ namespace tacit::elvd_detail {
 /// Per triple of sites, keyed by its packed ids (any key but the all-ones one): the newest of its
 /// solutions (an index into the builder's list of solutions, or none) and whether it was solved
 /// from its centroid. Open addressing with linear probing in a power-of-two table, at most half
-/// full: no allocation per triple (the two node-based hash containers it replaces allocated for
-/// every triple, about 1 % of the certified ELVD at 100 sites).
+/// full: no allocation per triple (node-based hash containers allocate for every triple, about
+/// 1 % of the certified ELVD at 100 sites).
 class TripleTable {
  public:
   static constexpr std::size_t kNoSolution = std::numeric_limits<std::size_t>::max();

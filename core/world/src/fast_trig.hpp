@@ -39,8 +39,8 @@ inline constexpr double kSmallTurn = 0.25;
 /// same operations as rotate_by_small_angle's Taylor branch, so the same values bit for bit.
 inline void rotate_by_small_turn(double& c, double& s, double t) {
   // Multiplications by the reciprocals, not divisions: a division is on the critical path of
-  // each Horner step, and this runs for every particle on every frame (the divisions were
-  // most of SelfLocator::predict's time; docs/performance.md, "Round 4").
+  // each Horner step, and this runs for every particle on every frame (with divisions this
+  // polynomial is most of SelfLocator::predict's time; docs/performance.md, "Simulator").
   constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0;
   constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0;
   const double t2 = t * t;

@@ -7,7 +7,7 @@
 // tick after tick, and its agent's memory stays in that core's cache and that thread's malloc
 // arena. (Handing the indices out one by one from a shared counter moved the robots between the
 // threads from tick to tick and cost about 10 % of a 2-thread match; docs/performance.md,
-// "Round 4".) Which thread runs which robot does not matter for the result, because step i
+// "Simulator".) Which thread runs which robot does not matter for the result, because step i
 // touches only robot i's state (its perception model, agent, command and head target) and reads
 // the world, which does not change during the step — so results are bit-identical to the
 // sequential loop.

@@ -35,7 +35,7 @@ struct Vec2 {
 
   /// sqrt(x² + y²), not std::hypot: hypot guards against overflow of x² beyond 1e154, which no
   /// field-scale vector reaches (and a huge one becomes +inf, which every range check refuses),
-  /// and it cost 5–6 % of a simulated match (docs/performance.md, round 3).
+  /// and it costs 5–6 % of a simulated match (docs/performance.md, "Simulator").
   double norm() const { return std::sqrt(x * x + y * y); }
   constexpr double squared_norm() const { return x * x + y * y; }
   constexpr double dot(Vec2 o) const { return x * o.x + y * o.y; }
