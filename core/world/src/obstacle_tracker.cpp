@@ -98,8 +98,28 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
   const double dt = time_ == kNever ? 0.0 : now - time_;
   time_ = now;
   for (ObstacleTrack& t : tracks_) predict_track(t, dt);
+  select_usable(measurements);
+  associate(measurements);
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    ObstacleTrack& t = tracks_[i];
+    if (meas_of_track_[i] < 0) {
+      decay_unmatched(t, dt, observer, fov);
+    } else {
+      correct_track(t, measurements[static_cast<std::size_t>(meas_of_track_[i])], now);
+    }
+  }
+  start_tracks(measurements, now);
+  prune_tracks();
+  return true;
+}
 
-  // Usable measurements (indices into `measurements`).
+double ObstacleTracker::measurement_variance(const ObstacleMeasurement& m) const {
+  const double sigma =
+      params_.measurement_stddev_base + params_.measurement_stddev_per_metre * m.distance;
+  return sigma * sigma + m.extra_variance;
+}
+
+void ObstacleTracker::select_usable(std::span<const ObstacleMeasurement> measurements) {
   std::vector<std::size_t>& usable = usable_;
   usable.clear();
   for (std::size_t j = 0; j < measurements.size(); ++j) {
@@ -109,22 +129,20 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
       usable.push_back(j);
     }
   }
+}
 
+void ObstacleTracker::associate(std::span<const ObstacleMeasurement> measurements) {
   // Greedy nearest-neighbour association inside the gate.
-  const auto noise = [&](const ObstacleMeasurement& m) {
-    const double sigma =
-        params_.measurement_stddev_base + params_.measurement_stddev_per_metre * m.distance;
-    return sigma * sigma + m.extra_variance;
-  };
   // (tentative?, d2, track, measurement): confirmed tracks choose first.
   std::vector<std::tuple<bool, double, std::size_t, std::size_t>>& pairs = pairs_;
   pairs.clear();
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Eigen::Matrix2d p_pos = tracks_[i].p.topLeftCorner<2, 2>();
-    for (std::size_t j : usable) {
+    for (std::size_t j : usable_) {
       const Vec2 y = measurements[j].position - tracks_[i].position();
       if (y.norm() > params_.max_association_distance) continue;
-      const Eigen::Matrix2d s = p_pos + noise(measurements[j]) * Eigen::Matrix2d::Identity();
+      const Eigen::Matrix2d s =
+          p_pos + measurement_variance(measurements[j]) * Eigen::Matrix2d::Identity();
       const Eigen::Vector2d yv(y.x, y.y);
       const double d2 = yv.dot(s.inverse() * yv);
       if (d2 <= params_.gate_mahalanobis2) {
@@ -133,54 +151,54 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
     }
   }
   std::sort(pairs.begin(), pairs.end());
-  std::vector<int>& meas_of_track = meas_of_track_;
-  meas_of_track.assign(tracks_.size(), -1);
-  std::vector<bool>& meas_used = meas_used_;
-  meas_used.assign(measurements.size(), false);
+  meas_of_track_.assign(tracks_.size(), -1);
+  meas_used_.assign(measurements.size(), false);
   for (const auto& [tentative, d2, i, j] : pairs) {
-    if (meas_of_track[i] >= 0 || meas_used[j]) continue;
-    meas_of_track[i] = static_cast<int>(j);
-    meas_used[j] = true;
+    if (meas_of_track_[i] >= 0 || meas_used_[j]) continue;
+    meas_of_track_[i] = static_cast<int>(j);
+    meas_used_[j] = true;
   }
+}
 
-  for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    ObstacleTrack& t = tracks_[i];
-    if (meas_of_track[i] < 0) {
-      bool missed_in_view = false;
-      if (fov) missed_in_view = fov->contains(observer.to_local(t.position()));
-      const double h = missed_in_view ? params_.miss_half_life : params_.unseen_half_life;
-      t.confidence *= std::exp2(-dt / h);
-      update_heading(t, std::nullopt);
-      continue;
-    }
-    const ObstacleMeasurement& m = measurements[static_cast<std::size_t>(meas_of_track[i])];
-    const double r = noise(m);
-    const Eigen::Vector2d y = Eigen::Vector2d(m.position.x, m.position.y) - t.x.head<2>();
-    const Eigen::Matrix2d s = t.p.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
-    const Eigen::Matrix<double, 4, 2> k = t.p.leftCols<2>() * s.inverse();
-    t.x += k * y;
-    Eigen::Matrix<double, 2, 4> hm = Eigen::Matrix<double, 2, 4>::Zero();
-    hm(0, 0) = hm(1, 1) = 1.0;
-    const Eigen::Matrix4d i_kh = Eigen::Matrix4d::Identity() - k * hm;
-    t.p = i_kh * t.p * i_kh.transpose() + r * (k * k.transpose());
-    detail::symmetrize(t.p);
-    const double speed = t.velocity().norm();
-    if (speed > params_.max_speed) t.x.tail<2>() *= params_.max_speed / speed;
-    ++t.hits;
-    t.confidence += params_.hit_gain * (1.0 - t.confidence);
-    t.last_seen = now;
-    ++t.kind_votes[static_cast<std::size_t>(m.kind)];
-    update_heading(t, m.facing);
-  }
+void ObstacleTracker::decay_unmatched(ObstacleTrack& t, double dt, const Pose2& observer,
+                                      const std::optional<FieldOfView>& fov) const {
+  bool missed_in_view = false;
+  if (fov) missed_in_view = fov->contains(observer.to_local(t.position()));
+  const double h = missed_in_view ? params_.miss_half_life : params_.unseen_half_life;
+  t.confidence *= std::exp2(-dt / h);
+  update_heading(t, std::nullopt);
+}
 
+void ObstacleTracker::correct_track(ObstacleTrack& t, const ObstacleMeasurement& m,
+                                    double now) const {
+  const double r = measurement_variance(m);
+  const Eigen::Vector2d y = Eigen::Vector2d(m.position.x, m.position.y) - t.x.head<2>();
+  const Eigen::Matrix2d s = t.p.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, 4, 2> k = t.p.leftCols<2>() * s.inverse();
+  t.x += k * y;
+  Eigen::Matrix<double, 2, 4> hm = Eigen::Matrix<double, 2, 4>::Zero();
+  hm(0, 0) = hm(1, 1) = 1.0;
+  const Eigen::Matrix4d i_kh = Eigen::Matrix4d::Identity() - k * hm;
+  t.p = i_kh * t.p * i_kh.transpose() + r * (k * k.transpose());
+  detail::symmetrize(t.p);
+  const double speed = t.velocity().norm();
+  if (speed > params_.max_speed) t.x.tail<2>() *= params_.max_speed / speed;
+  ++t.hits;
+  t.confidence += params_.hit_gain * (1.0 - t.confidence);
+  t.last_seen = now;
+  ++t.kind_votes[static_cast<std::size_t>(m.kind)];
+  update_heading(t, m.facing);
+}
+
+void ObstacleTracker::start_tracks(std::span<const ObstacleMeasurement> measurements, double now) {
   // New tracks from unassociated measurements (in measurement order: deterministic ids).
-  for (std::size_t j : usable) {
-    if (meas_used[j]) continue;
+  for (std::size_t j : usable_) {
+    if (meas_used_[j]) continue;
     const ObstacleMeasurement& m = measurements[j];
     ObstacleTrack t;
     t.id = next_id_++;
     t.x << m.position.x, m.position.y, 0.0, 0.0;
-    const double pv = noise(m);
+    const double pv = measurement_variance(m);
     const double vv = params_.initial_velocity_stddev * params_.initial_velocity_stddev;
     t.p.setZero();
     t.p.diagonal() << pv, pv, vv, vv;
@@ -192,7 +210,9 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
     ++t.kind_votes[static_cast<std::size_t>(m.kind)];
     tracks_.push_back(t);
   }
+}
 
+void ObstacleTracker::prune_tracks() {
   // Delete weak tracks and duplicates, then enforce the track limit.
   std::erase_if(tracks_,
                 [&](const ObstacleTrack& t) { return t.confidence < params_.delete_below; });
@@ -223,7 +243,6 @@ bool ObstacleTracker::update(double now, std::span<const ObstacleMeasurement> me
               [](const auto& a, const auto& b) { return a.id < b.id; });
     tracks_ = std::move(sorted);
   }
-  return true;
 }
 
 std::vector<ObstacleBelief> ObstacleTracker::reported() const {

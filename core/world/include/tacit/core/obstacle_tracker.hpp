@@ -112,6 +112,23 @@ class ObstacleTracker {
  private:
   void predict_track(ObstacleTrack& t, double dt) const;
   void update_heading(ObstacleTrack& t, const std::optional<double>& facing) const;
+  /// Observation variance of m (m²): the distance-dependent sensor noise plus m's own extra.
+  double measurement_variance(const ObstacleMeasurement& m) const;
+  /// usable_: the indices of the measurements with finite, non-negative values.
+  void select_usable(std::span<const ObstacleMeasurement> measurements);
+  /// Greedy nearest-neighbour association of the usable measurements to the tracks inside the
+  /// gate (confirmed tracks choose first): fills meas_of_track_ and meas_used_.
+  void associate(std::span<const ObstacleMeasurement> measurements);
+  /// A track no measurement matched: its confidence decays (faster when it should have been
+  /// seen, inside the field of view).
+  void decay_unmatched(ObstacleTrack& t, double dt, const Pose2& observer,
+                       const std::optional<FieldOfView>& fov) const;
+  /// The Kalman correction of track t by its measurement m, with hit, vote and heading.
+  void correct_track(ObstacleTrack& t, const ObstacleMeasurement& m, double now) const;
+  /// A new track for every usable measurement left unmatched, in measurement order.
+  void start_tracks(std::span<const ObstacleMeasurement> measurements, double now);
+  /// Deletes weak tracks and duplicates, then keeps the max_tracks most confident ones.
+  void prune_tracks();
 
   ObstacleTrackerParams params_;
   std::vector<ObstacleTrack> tracks_;
