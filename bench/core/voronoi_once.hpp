@@ -2,7 +2,7 @@
 // `tacit-bench voronoi-once`: V once on one `tacit-bench core` scene — the point Voronoi diagram
 // and one ELVD mode of the scene's opponents — for instruction counts under callgrind (toggle
 // collection on `tacit::point_voronoi*` and `tacit::elliptical_line_voronoi*`) and for comparing
-// node sets between builds (`--nodes`). docs/performance.md, "The certified ELVD, third pass".
+// node sets between builds (`--nodes`). docs/geometry.md, "What is measured, by which command".
 #include <cstdint>
 #include <string>
 #include <vector>
