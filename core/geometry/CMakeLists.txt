@@ -11,6 +11,7 @@ add_library(tacit_core_geometry STATIC
   src/elvd_certify.cpp
   src/elvd_seeds.cpp
   src/elvd_trace.cpp
+  src/elvd_triple_solver.cpp
   src/voronoi_correction.cpp
   src/voronoi_nodes.cpp)
 add_library(tacit::core_geometry ALIAS tacit_core_geometry)

@@ -1,9 +1,10 @@
 #pragma once
 // Internal to core/geometry: the ELVD builder, which runs the steps of docs/geometry.md "ELVD"
-// over its parts: the sites and their evaluation budget (elvd_site_set.hpp), the seeds
-// (elvd_seeds.cpp), the boundary scan (elvd_boundary_scan.hpp), the arc tracer
-// (elvd_arc_tracer.hpp) and the completeness certificate of ElvdMode::certified
-// (elvd_certify.cpp); elvd.cpp checks the input and writes the output.
+// over its parts: the sites and their evaluation budget (elvd_site_set.hpp), the triple solver
+// (elvd_triple_solver.hpp), the seeds (elvd_seeds.cpp), the boundary scan
+// (elvd_boundary_scan.hpp), the arc tracer (elvd_arc_tracer.hpp) and the completeness
+// certificate of ElvdMode::certified (elvd_certify.cpp, elvd_pair_ends.hpp); elvd.cpp checks the
+// input and writes the output.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -24,6 +25,7 @@
 #include "elvd_site.hpp"
 #include "elvd_site_set.hpp"
 #include "elvd_tolerances.hpp"
+#include "elvd_triple_solver.hpp"
 #include "elvd_triple_table.hpp"
 #include "geometry_util.hpp"
 #include "tacit/core/elvd.hpp"
@@ -51,12 +53,11 @@ class Builder {
   const ElvdOptions& options() const { return opt_; }
   const Node& node(std::size_t i) const { return nodes_[i]; }
   const BNode& bnode(std::size_t i) const { return bnodes_[i]; }
-  /// Newton on d_a = d_b = d_c from seed; nullopt if it does not converge, or leaves the bounds
-  /// by more than twice the seed margin, or ends farther than `radius` from the seed (iterates
-  /// beyond 2 x radius are abandoned early), or a step halved kNewtonHalvings times still does
-  /// not lower the residual.
+  /// TripleSolver::solve.
   std::optional<Vec2> solve_triple(const Triple& t, Vec2 seed,
-                                   double radius = std::numeric_limits<double>::infinity());
+                                   double radius = std::numeric_limits<double>::infinity()) {
+    return solver_.solve(t, seed, radius);
+  }
   /// kNone if p is a valid node of t (no site nearer), else the nearest intruding site.
   std::size_t intruder(Vec2 p, const Triple& t);
   /// Adds (or merges) a validated node whose nearest sites are at distance dist.
@@ -151,6 +152,7 @@ class Builder {
   SiteSet s_;
   Bounds b_;
   ElvdOptions opt_;
+  TripleSolver solver_{s_, b_};
   bool complete_ = true;
   std::vector<Node> nodes_;
   std::vector<BNode> bnodes_;
@@ -178,14 +180,6 @@ class Builder {
   };
   std::vector<Solution> solutions_;
   std::set<Triple> concurrent_tried_;  // triples probe_concurrent_crossings() solved again
-  double seed_margin_ = 2.0;           // seeds farther outside the bounds than this are skipped
-  /// Newton iterates farther outside the bounds than twice the seed margin are abandoned: a
-  /// node must lie inside the bounds, and the solutions used to seed flips come from seeds
-  /// within seed_margin_ of them (a diverging solve walks off at 2 m per iteration otherwise).
-  bool inside_solve_box(Vec2 p) const {
-    const double m = 8.0 * seed_margin_;
-    return p.x >= b_.xmin - m && p.x <= b_.xmax + m && p.y >= b_.ymin - m && p.y <= b_.ymax + m;
-  }
   struct Arc {
     Pair pair;
     std::size_t from_node, to_node;
