@@ -2,7 +2,8 @@
 # their arguments: no I/O, no clock, no global state.
 add_library(tacit_core_codec STATIC
   src/codec.cpp
-  src/fixed_point.cpp)
+  src/fixed_point.cpp
+  src/game_controller.cpp)
 add_library(tacit::core_codec ALIAS tacit_core_codec)
 target_include_directories(tacit_core_codec PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

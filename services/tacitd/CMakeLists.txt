@@ -9,6 +9,7 @@ add_library(tacit_daemon STATIC
   src/daemon.cpp
   src/daemon_core.cpp
   src/daemon_stats.cpp
+  src/game_controller_input.cpp
   src/deserialize_failure_log.cpp
   src/domain_ports.cpp
   src/io.cpp

@@ -2,3 +2,5 @@ tacit_add_test(test_codec_roundtrip SOURCES test_codec_roundtrip.cpp LIBS tacit_
 tacit_add_test(test_codec_encode SOURCES test_codec_encode.cpp LIBS tacit_core_codec)
 tacit_add_test(test_codec_reject SOURCES test_codec_reject.cpp LIBS tacit_core_codec)
 tacit_add_test(test_codec_fuzz SOURCES test_codec_fuzz.cpp LIBS tacit_core_codec)
+tacit_add_test(test_game_controller SOURCES test_game_controller.cpp LIBS tacit_core_codec)
+target_include_directories(test_game_controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -225,3 +225,67 @@ TEST_CASE("simulated match / lagging view: the team floating limit alone overspe
   const SimResult small_lag = simulate(spl(BudgetSharing::team), View::lagging, 0.01, 0.0, 22);
   CHECK(small_lag.max_total_seen <= 1200);
 }
+
+TEST_CASE("budget: the GameController's count stops normal sends at the reserve, all at zero") {
+  for (BudgetSharing sharing : {BudgetSharing::team, BudgetSharing::per_robot}) {
+    BudgetManager m(spl(sharing), 0);
+    // At the end of the match, so the floating limits allow everything the report leaves.
+    const double t = 1200.0;
+    REQUIRE(m.may_send(t, Priority::normal, 0));
+    m.set_reported_remaining(31);  // just above R_n = 30
+    CHECK(m.may_send(t, Priority::normal, 0));
+    m.set_reported_remaining(30);  // at the normal reserve
+    CHECK_FALSE(m.may_send(t, Priority::normal, 0));
+    CHECK(m.may_send(t, Priority::priority, 0));
+    m.set_reported_remaining(15);  // at the priority reserve: the margin for N − 1 teammates
+    CHECK_FALSE(m.may_send(t, Priority::priority, 0));
+    m.set_reported_remaining(0);
+    CHECK_FALSE(m.may_send(t, Priority::normal, 0));
+    CHECK_FALSE(m.may_send(t, Priority::priority, 0));
+    // Without a priority reserve priority sends go on to zero, and not one further.
+    BudgetParams p = spl(sharing);
+    p.priority_reserve = 0;
+    BudgetManager z(p, 0);
+    z.set_reported_remaining(2);
+    CHECK(z.may_send(t, Priority::priority, 0));
+    z.on_sent(t);  // b = 1: own sends since the report are subtracted
+    CHECK(z.reported_remaining() == 1);
+    CHECK(z.may_send(t, Priority::priority, 0));
+    z.on_sent(t);
+    CHECK(z.reported_remaining() == 0);
+    CHECK_FALSE(z.may_send(t, Priority::priority, 0));
+    // The GameController gone: the mode's own rule alone.
+    z.clear_reported_remaining();
+    CHECK_FALSE(z.reported_remaining());
+    CHECK(z.may_send(t, Priority::priority, 0));
+  }
+}
+
+TEST_CASE("budget: team sharing takes the team's usage from the GameController's count") {
+  BudgetManager m(spl(BudgetSharing::team), 0);
+  // Halfway: L = 30 + 1170 · 0.5 = 615. Heard counts say 100 used; the GameController counted
+  // 700 (the lost packets too): 500 left, below the limit, so normal sends wait.
+  CHECK(m.may_send(600.0, Priority::normal, 100));
+  m.set_reported_remaining(500);
+  CHECK_FALSE(m.may_send(600.0, Priority::normal, 100));
+  m.clear_reported_remaining();
+  CHECK(m.may_send(600.0, Priority::normal, 100));
+}
+
+TEST_CASE("budget: overtime extensions follow from the GameController's budget") {
+  BudgetManager m(spl(BudgetSharing::per_robot), 2);
+  CHECK(m.own_quota() == 172);  // 1200 = 7 · 171 + 3: robots 0..2 hold one more
+  m.set_reported_remaining(100);
+  CHECK(m.extension() == 0);
+  // One extra minute: +60; meanwhile 2 messages were sent by the team (58 seen).
+  m.set_reported_remaining(158);
+  CHECK(m.extension() == 60);
+  CHECK(m.total_budget() == 1260);
+  CHECK(m.total_duration() == Approx(1260.0));
+  CHECK(m.own_quota() == 180);  // 1260 / 7
+  // Falling reports (messages sent) add nothing.
+  m.set_reported_remaining(150);
+  CHECK(m.extension() == 60);
+  m.clear_reported_remaining();
+  CHECK(m.extension() == 60);  // kept
+}

@@ -56,3 +56,7 @@ if(TARGET tacit_daemon)
     endif()
   endforeach()
 endif()
+# tacitd's GameController link on loopback (kernel-chosen ports) and DaemonCore under it.
+if(TARGET tacit_daemon)
+  tacit_add_test(test_tacitd_gc SOURCES test_tacitd_gc.cpp LIBS tacit_daemon)
+endif()

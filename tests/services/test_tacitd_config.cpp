@@ -333,6 +333,26 @@ TEST_CASE("the example configs in deploy/config are valid") {
   }
 }
 
+TEST_CASE("game_controller keys are read strictly") {
+  const DaemonConfig off = parse_daemon_config(kMinimal, "robot.yaml");
+  CHECK_FALSE(off.game_controller.enabled);
+  const DaemonConfig gc = parse_daemon_config(
+      kMinimal + "game_controller: {port: 4000, return_address: 10.0.0.1, timeout: 3}\n", "r.yaml");
+  CHECK(gc.game_controller.enabled);  // the key alone enables it
+  CHECK(gc.game_controller.port == 4000);
+  CHECK(gc.game_controller.return_address == "10.0.0.1");
+  CHECK(gc.game_controller.return_port == 3939);
+  CHECK(gc.game_controller.timeout == 3.0);
+  CHECK_FALSE(parse_daemon_config(kMinimal + "game_controller: {enabled: false}\n", "r.yaml")
+                  .game_controller.enabled);
+  CHECK(contains(error_of(kMinimal + "game_controller: {prot: 1}\n").what(),
+                 "game_controller.prot: unknown key"));
+  CHECK(contains(error_of(kMinimal + "game_controller: {return_rate: 5}\n").what(),
+                 "out of range"));  // the GameController wants 0.5..2 Hz
+  CHECK(contains(error_of(kMinimal + "game_controller: {address: field}\n").what(),
+                 "not an IPv4 address"));
+}
+
 TEST_CASE("a domain whose RTPS ports lie in the ephemeral port range is recognised") {
   using tacit::PortRange;
   const PortRange d0 = tacit::rtps_domain_ports(0);

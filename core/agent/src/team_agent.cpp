@@ -515,13 +515,19 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
 std::optional<TeamEvent> TeamAgent::decide_send(double now, GameState game_state,
                                                 int team_packets_used, const LocalModel& lm,
                                                 const TeammateModel& as_seen) {
+  // The GameController's budget bounds every mode, also those that ignore the budget manager
+  // (every tick: the paper's unlimited baseline; fixed rate): its normal reserve holds.
+  const std::optional<int> reported = budget_.reported_remaining();
+  const bool reported_allows = !reported || *reported > budget_.params().normal_reserve;
   switch (traits_.send) {
     case SendPolicy::every_tick:
-      return make_event(now, game_state, kReasonPeriodic);
+      if (reported_allows) return make_event(now, game_state, kReasonPeriodic);
+      ++counters_.sends_held_by_budget;
+      return std::nullopt;
     case SendPolicy::fixed_rate:
       if (!fixed_rate_->due(played_)) return std::nullopt;
       ++counters_.sends_wanted;
-      if (team_packets_used < config_.team_budget)
+      if (team_packets_used < config_.team_budget && reported_allows)
         return make_event(now, game_state, kReasonPeriodic);
       ++counters_.sends_held_by_budget;
       return std::nullopt;

@@ -18,6 +18,8 @@ void validate(const BudgetParams& p) {
   if (p.team_size <= 0) throw std::invalid_argument("BudgetParams: team_size must be > 0");
   if (p.priority_credit < 0)
     throw std::invalid_argument("BudgetParams: priority_credit must be >= 0");
+  if (p.messages_per_extra_minute <= 0)
+    throw std::invalid_argument("BudgetParams: messages_per_extra_minute must be > 0");
   if (p.start_packets < 0) throw std::invalid_argument("BudgetParams: start_packets must be >= 0");
   if (p.priority_reserve < 0 || p.priority_reserve > p.normal_reserve ||
       p.normal_reserve >= p.team_budget) {
@@ -41,9 +43,30 @@ BudgetManager::BudgetManager(const BudgetParams& params, int robot_index)
 }
 
 int BudgetManager::own_quota() const {
-  if (params_.sharing == BudgetSharing::team) return params_.team_budget;
+  const int b = total_budget();
+  if (params_.sharing == BudgetSharing::team) return b;
   const int n = params_.team_size;
-  return params_.team_budget / n + (robot_index_ < params_.team_budget % n ? 1 : 0);
+  return b / n + (robot_index_ < b % n ? 1 : 0);
+}
+
+double BudgetManager::total_duration() const {
+  return params_.match_duration +
+         60.0 * static_cast<double>(extension_) / params_.messages_per_extra_minute;
+}
+
+void BudgetManager::set_reported_remaining(int remaining) {
+  remaining = std::max(0, remaining);
+  if (last_report_ && remaining > *last_report_) {
+    const int per = params_.messages_per_extra_minute;
+    extension_ += (remaining - *last_report_ + per - 1) / per * per;
+  }
+  last_report_ = remaining;
+  reported_ = Report{remaining, own_sent_};
+}
+
+std::optional<int> BudgetManager::reported_remaining() const {
+  if (!reported_) return std::nullopt;
+  return reported_->remaining - (own_sent_ - reported_->own_sent_at);
 }
 
 int BudgetManager::normal_reserve() const {
@@ -53,12 +76,12 @@ int BudgetManager::normal_reserve() const {
 }
 
 double BudgetManager::remaining_fraction(double now) const {
-  return std::clamp(1.0 - now / params_.match_duration, 0.0, 1.0);
+  return std::clamp(1.0 - now / total_duration(), 0.0, 1.0);
 }
 
 int BudgetManager::paced() const {
   const int n = params_.team_size;
-  return std::max(1, params_.team_budget / n - normal_reserve());
+  return std::max(1, total_budget() / n - normal_reserve());
 }
 
 int BudgetManager::start_packets() const {
@@ -81,8 +104,14 @@ bool BudgetManager::may_send(double now, Priority p, int team_packets_used) cons
   if (team_packets_used < 0) {
     throw std::invalid_argument("BudgetManager: team_packets_used must be >= 0");
   }
-  const int team_used = std::max(team_packets_used, own_sent_);
-  if (team_used >= params_.team_budget) return false;
+  int team_used = std::max(team_packets_used, own_sent_);
+  if (const std::optional<int> b = reported_remaining()) {
+    if (*b <= 0) return false;
+    if (*b <= (p == Priority::priority ? params_.priority_reserve : params_.normal_reserve))
+      return false;
+    team_used = std::max(team_used, total_budget() - *b);
+  }
+  if (team_used >= total_budget()) return false;
   const int used = params_.sharing == BudgetSharing::team ? team_used : own_sent_;
   const int remaining = own_quota() - used;
   if (p == Priority::priority) {

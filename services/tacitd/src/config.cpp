@@ -136,10 +136,71 @@ std::string resolve_relative(const std::string& origin, const std::string& path)
 }
 
 const std::vector<std::string> kTopKeys = {
-    "team",      "robot",      "team_size",      "transport",   "domain",
-    "interface", "topic",      "shaper_profile", "mode",        "roles",
-    "tick_rate", "log_level",  "match_duration", "team_budget", "initial_pose",
-    "seed",      "stats_file", "perception",     "state_file",  "team_key_file"};
+    "team",           "robot",          "team_size",      "transport", "domain",     "interface",
+    "topic",          "shaper_profile", "mode",           "roles",     "tick_rate",  "log_level",
+    "match_duration", "team_budget",    "initial_pose",   "seed",      "stats_file", "perception",
+    "state_file",     "team_key_file",  "game_controller"};
+
+void check_ipv4(const Reader& r, const YAML::Node& n, const std::string& key,
+                const std::string& text) {
+  in_addr addr{};
+  if (inet_pton(AF_INET, text.c_str(), &addr) != 1)
+    r.fail(n, key, "'" + text + "' is not an IPv4 address (dotted quad)");
+}
+
+GameControllerConfig parse_game_controller(const Reader& r, const YAML::Node& n) {
+  const std::string k = "game_controller";
+  if (!n.IsMap()) r.fail(n, k, "expected a mapping (enabled, address, port, ...)");
+  r.only_keys(n, k,
+              {"enabled", "address", "port", "return_address", "return_port", "return_rate",
+               "timeout", "max_packets_per_tick"});
+  GameControllerConfig g;
+  g.enabled = true;
+  if (n["enabled"]) {
+    const std::string v = r.one_of(n["enabled"], k + ".enabled", {"true", "false"}, "value");
+    g.enabled = v == "true";
+  }
+  if (n["address"]) {
+    g.address = r.string(n["address"], k + ".address");
+    check_ipv4(r, n["address"], k + ".address", g.address);
+  }
+  if (n["port"]) g.port = static_cast<std::uint16_t>(r.integer(n["port"], k + ".port", 1, 65535));
+  if (n["return_address"]) {
+    g.return_address = r.string(n["return_address"], k + ".return_address");
+    check_ipv4(r, n["return_address"], k + ".return_address", g.return_address);
+  }
+  if (n["return_port"])
+    g.return_port =
+        static_cast<std::uint16_t>(r.integer(n["return_port"], k + ".return_port", 1, 65535));
+  if (n["return_rate"]) g.return_rate = r.number(n["return_rate"], k + ".return_rate", 0.5, 2.0);
+  if (n["timeout"]) g.timeout = r.number(n["timeout"], k + ".timeout", 0.5, 60.0);
+  if (n["max_packets_per_tick"])
+    g.max_packets_per_tick = static_cast<int>(
+        r.integer(n["max_packets_per_tick"], k + ".max_packets_per_tick", 1, 4096));
+  return g;
+}
+
+/// The attack context's field-role priority order: all six field roles once each.
+std::vector<Role> parse_roles(const Reader& r, const YAML::Node& n) {
+  std::vector<Role> roles;
+  if (!n.IsSequence()) r.fail(n, "roles", "expected a list of the six field roles");
+  std::vector<std::string> field_names;
+  for (Role role : kAllRoles)
+    if (role != Role::goalie) field_names.emplace_back(to_string(role));
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string key = "roles[" + std::to_string(i) + "]";
+    const std::string name = r.one_of(n[i], key, field_names, "field role");
+    const Role role = *role_from_string(name);
+    if (std::find(roles.begin(), roles.end(), role) != roles.end())
+      r.fail(n[i], key, "role '" + name + "' listed twice");
+    roles.push_back(role);
+  }
+  if (roles.size() != kRoleCount - 1)
+    r.fail(n, "roles",
+           "expected all six field roles in priority order (" + join(field_names) + "), got " +
+               std::to_string(roles.size()));
+  return roles;
+}
 
 }  // namespace
 
@@ -231,25 +292,7 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
     for (CoordinationMode m : all_coordination_modes()) names.emplace_back(to_string(m));
     c.mode = *mode_from_string(r.one_of(root["mode"], "mode", names, "mode"));
   }
-  if (root["roles"]) {
-    const YAML::Node n = root["roles"];
-    if (!n.IsSequence()) r.fail(n, "roles", "expected a list of the six field roles");
-    std::vector<std::string> field_names;
-    for (Role role : kAllRoles)
-      if (role != Role::goalie) field_names.emplace_back(to_string(role));
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      const std::string key = "roles[" + std::to_string(i) + "]";
-      const std::string name = r.one_of(n[i], key, field_names, "field role");
-      const Role role = *role_from_string(name);
-      if (std::find(c.roles.begin(), c.roles.end(), role) != c.roles.end())
-        r.fail(n[i], key, "role '" + name + "' listed twice");
-      c.roles.push_back(role);
-    }
-    if (c.roles.size() != kRoleCount - 1)
-      r.fail(n, "roles",
-             "expected all six field roles in priority order (" + join(field_names) + "), got " +
-                 std::to_string(c.roles.size()));
-  }
+  if (root["roles"]) c.roles = parse_roles(r, root["roles"]);
   if (root["tick_rate"]) c.tick_rate = r.number(root["tick_rate"], "tick_rate", 0.0, 1000.0, true);
   if (root["log_level"])
     c.log_level = r.one_of(root["log_level"], "log_level", known_log_levels(), "log level");
@@ -288,6 +331,9 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
       r.fail(root["state_file"], "state_file", "empty path (omit the key for none)");
     c.state_file = resolve_relative(origin, given);
   }
+
+  if (root["game_controller"])
+    c.game_controller = parse_game_controller(r, root["game_controller"]);
 
   if (!c.shaper_profile) c.shaper_profile = std::make_shared<const ShaperProfile>();
   try {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <optional>
 
@@ -66,6 +67,11 @@ Daemon::Daemon(const DaemonConfig& config, const RunOptions& options)
     source_ = std::make_unique<LocalPerceptionSource>(*local_, static_cast<RobotId>(config_.robot));
   else
     source_ = std::make_unique<StaticPoseSource>(config_.initial_pose);
+  if (config_.game_controller.enabled)
+    gc_ = build_or_throw("cannot open the GameController socket", [&] {
+      return std::make_unique<GameControllerInput>(
+          config_.game_controller, static_cast<std::uint8_t>(config_.team), config_.robot);
+    });
   sink_ =
       std::make_unique<LocalOutputSink>(*local_, config_.team, std::string(to_string(config_.mode)),
                                         link_->transport().backend_name());
@@ -164,8 +170,8 @@ int Daemon::run() {
                core_->counters().events_decoded, core_->counters().heard_from.size(),
                role_name(core_->role()));
   if (!stats_file_.empty() &&
-      !write_json_file(stats_file_,
-                       stats_json(config_, *core_, *link_, run_, match_time_, shaper_path_)))
+      !write_json_file(stats_file_, stats_json(config_, *core_, *link_, run_, match_time_,
+                                               shaper_path_, gc_.get())))
     spdlog::error("cannot write the statistics file {}", stats_file_);
   return exit_code;
 }
@@ -186,10 +192,12 @@ bool Daemon::tick(Clock::time_point now) {
                  config_.robot);
     waiting_logged_ = true;
   }
+  // The GameController, while live, wins over the game state relayed with perception.
+  const std::optional<GameControllerView> gc = poll_game_controller(steady);
+  const GameState state = effective_game_state(gc, source_->game_state());
   try {
-    if (!waiting)
-      core_->step(match_time_, source_->game_state().value_or(GameState::playing),
-                  source_->team_packets_used());
+    if (!waiting) core_->step(match_time_, state, source_->team_packets_used());
+    if (gc_) send_game_controller_return(steady);
   } catch (const std::exception& e) {
     spdlog::critical("tick failed: {}", e.what());
     return false;
@@ -202,8 +210,56 @@ bool Daemon::tick(Clock::time_point now) {
   return true;
 }
 
+std::optional<GameControllerView> Daemon::poll_game_controller(double steady) {
+  if (!gc_) return std::nullopt;
+  gc_->poll(steady);
+  std::optional<GameControllerView> view = gc_->view(steady);
+  core_->set_game_controller(view);
+  const std::string status = gc_->status(steady);
+  if (status != gc_status_) {
+    if (status == "live")
+      spdlog::info(
+          "GameController live (control data version {}): its game state, penalties "
+          "and message budget are used",
+          kGcDataVersion);
+    else
+      spdlog::warn(
+          "GameController lost: no valid control data for {} s; game state from "
+          "perception, budget from the daemon's own count",
+          config_.game_controller.timeout);
+    gc_status_ = status;
+  }
+  return view;
+}
+
+void Daemon::send_game_controller_return(double steady) {
+  const LocalModel& lm = core_->agent().local_model();
+  GcReturnData r;
+  r.player_num = static_cast<std::uint8_t>(config_.robot);
+  r.team_num = static_cast<std::uint8_t>(config_.team);
+  r.fallen = lm.self.fallen;
+  // Field frame in m → mm; tacit's +x points at the goal the team attacks, as the header's.
+  r.pose = {static_cast<float>(lm.self.pose.position.x * 1000.0),
+            static_cast<float>(lm.self.pose.position.y * 1000.0),
+            static_cast<float>(lm.self.pose.heading)};
+  if (lm.ball.valid && lm.ball.last_seen > kNever) {
+    const double dx = lm.ball.position.x - lm.self.pose.position.x;
+    const double dy = lm.ball.position.y - lm.self.pose.position.y;
+    const double c = std::cos(lm.self.pose.heading), sn = std::sin(lm.self.pose.heading);
+    r.ball = {static_cast<float>((c * dx + sn * dy) * 1000.0),
+              static_cast<float>((-sn * dx + c * dy) * 1000.0)};
+    r.ball_age = static_cast<float>(std::max(0.0, match_time_ - lm.ball.last_seen));
+  }
+  gc_->maybe_send_return(steady, r);
+}
+
 void Daemon::publish_status(Clock::time_point now) {
   DaemonStatus s = core_->status(match_time_);
+  if (gc_) {
+    const double steady = std::chrono::duration<double>(now - start_).count();
+    s.game_controller = gc_->status(steady);
+    for (const auto& [cause, n] : gc_->rejects()) s.rejects[cause] += n;
+  }
   for (const auto& [name, n] : link_->auth_counters())
     if (name.rfind("rejected_", 0) == 0 && n > 0) s.rejects["packet.auth_" + name.substr(9)] += n;
   s.waiting_for_input = source_->needs_input() && !source_->clock_reference();
@@ -218,8 +274,8 @@ void Daemon::publish_status(Clock::time_point now) {
 }
 
 void Daemon::write_stats_file() const {
-  if (!write_json_file(stats_file_,
-                       stats_json(config_, *core_, *link_, run_, match_time_, shaper_path_)))
+  if (!write_json_file(stats_file_, stats_json(config_, *core_, *link_, run_, match_time_,
+                                               shaper_path_, gc_.get())))
     spdlog::warn("cannot write the statistics file {}", stats_file_);
 }
 

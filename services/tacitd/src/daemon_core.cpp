@@ -34,6 +34,7 @@ AgentOutput DaemonCore::step(double now, GameState game_state,
     frame->penalized = penalized_;
   }
   frame->time = now;
+  if (gc_ && gc_->penalized) frame->penalized = true;
   const std::uint64_t used = budget_.used();
   int team_used = static_cast<int>(
       std::min<std::uint64_t>(used, static_cast<std::uint64_t>(std::numeric_limits<int>::max())));
@@ -47,16 +48,29 @@ AgentOutput DaemonCore::step(double now, GameState game_state,
   return out;
 }
 
+void DaemonCore::set_game_controller(const std::optional<GameControllerView>& view) {
+  gc_ = view;
+  if (view)
+    agent_.set_reported_budget(view->message_budget);
+  else
+    agent_.clear_reported_budget();
+}
+
 DaemonStatus DaemonCore::status(double now) const {
   const PacketPathCounters& c = path_.counters();
   DaemonStatus s;
   s.match_time = now;
   s.robot = agent_.config().robot;
   s.role = role_;
-  s.body = penalized_ ? BodyState::penalized : fallen_ ? BodyState::fallen : BodyState::active;
+  const bool penalized = penalized_ || (gc_ && gc_->penalized);
+  s.body = penalized ? BodyState::penalized : fallen_ ? BodyState::fallen : BodyState::active;
   s.target = target_;
   s.budget_used = budget_.used();
   s.budget_remaining = budget_.remaining();
+  if (const auto left = agent_.budget().reported_remaining()) {
+    s.budget_remaining = static_cast<std::uint64_t>(std::max(0, *left));
+    s.gc_message_budget = gc_ ? gc_->message_budget : -1;
+  }
   s.events_sent = c.events_published;
   s.events_received = c.events_decoded;
   s.events_applied = agent_.counters().events_applied;

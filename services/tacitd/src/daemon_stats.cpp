@@ -13,14 +13,17 @@
 namespace tacit {
 
 std::string status_line(const DaemonStatus& s) {
-  return "role " + role_name(s.role) + ", budget left " + std::to_string(s.budget_remaining) +
-         ", sent " + std::to_string(s.events_sent) + ", heard " +
-         std::to_string(s.events_received) + ", peers " + std::to_string(s.matched_peers);
+  std::string line =
+      "role " + role_name(s.role) + ", budget left " + std::to_string(s.budget_remaining) +
+      ", sent " + std::to_string(s.events_sent) + ", heard " + std::to_string(s.events_received) +
+      ", peers " + std::to_string(s.matched_peers);
+  if (s.game_controller != "off") line += ", GameController " + s.game_controller;
+  return line;
 }
 
 nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
                           const ShapedLink& link, const RunCounters& run, double now,
-                          const std::string& shaper_path) {
+                          const std::string& shaper_path, const GameControllerInput* gc) {
   const PacketPathCounters& c = core.counters();
   const AgentCounters& a = core.agent().counters();
   const TeamTableCounters& t = core.agent().table().counters();
@@ -70,7 +73,18 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   j["watchdog_pings"] = run.watchdog_pings;
   j["late_ticks"] = run.late_ticks;
   const DaemonStatus status = core.status(now);
-  j["rejects"] = status.rejects;
+  std::map<std::string, std::uint64_t> rejects = status.rejects;
+  if (gc != nullptr) {
+    for (const auto& [cause, n] : gc->rejects()) rejects[cause] += n;
+    const auto left = core.agent().budget().reported_remaining();
+    j["game_controller"] = {{"accepted", gc->accepted()},
+                            {"returns_sent", gc->returns_sent()},
+                            {"losses", gc->losses()},
+                            {"capped_polls", gc->capped_polls()},
+                            {"budget_remaining", left ? *left : -1},
+                            {"extension", core.agent().budget().extension()}};
+  }
+  j["rejects"] = rejects;
   j["sends_held_for_discovery"] = c.sends_held_for_discovery;
   j["sends_in_match"] = core.own_sends_in_match();
   j["silence_hellos"] = c.silence_hellos;

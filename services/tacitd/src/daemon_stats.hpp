@@ -7,6 +7,7 @@
 
 #include "tacit/daemon/config.hpp"
 #include "tacit/daemon/daemon_core.hpp"
+#include "tacit/daemon/game_controller_input.hpp"
 #include "tacit/daemon/run.hpp"
 #include "tacit/daemon/shaped_link.hpp"
 
@@ -15,7 +16,7 @@ namespace tacit {
 /// The statistics file's content (docs/tacitd.md, "Statistics file") at match time `now`.
 nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
                           const ShapedLink& link, const RunCounters& run, double now,
-                          const std::string& shaper_path);
+                          const std::string& shaper_path, const GameControllerInput* gc = nullptr);
 
 /// "role striker, budget left 160, sent 12, heard 40, peers 4" (sd_notify STATUS=).
 std::string status_line(const DaemonStatus& s);

@@ -198,6 +198,12 @@ class TeamAgent {
 
   /// After a restart mid-match: the packets this robot had already sent (BudgetManager::resume).
   void resume_own_sends(int own_sent) { budget_.resume(own_sent); }
+  /// The GameController's remaining team budget (TeamInfo.messageBudget), heard now: it bounds
+  /// every later send until the next report (BudgetManager::set_reported_remaining).
+  void set_reported_budget(int remaining) { budget_.set_reported_remaining(remaining); }
+  /// The GameController is gone: the budget manager's own rule alone.
+  void clear_reported_budget() { budget_.clear_reported_remaining(); }
+  const BudgetManager& budget() const { return budget_; }
 
   const AgentConfig& config() const { return config_; }
   const LocalModel& local_model() const { return estimator_.model(); }

@@ -41,9 +41,25 @@
 // then nothing for D/S seconds, and a start packet lost to one robot waited that long for a
 // repair.
 // In both modes nothing is allowed once the known team usage u >= B.
+//
+// The GameController's count (set_reported_remaining). On an SPL field the GameController counts
+// every team message it hears on the team port, lost ones included, and broadcasts the team's
+// remaining messages g (TeamInfo.messageBudget) twice a second. While a report is known, with
+// b = g − (own sends since the report):
+//   nothing        allowed iff b <= 0;
+//   normal         needs b > R_n   (the team's normal reserve);
+//   priority       needs b > R_p   (R_p >= N − 1 covers the teammates deciding from the same,
+//                                   up to 0.5 s old, figure);
+// on top of the mode's own rule, where team sharing takes u = max(u, B' − b). Overtime: the
+// GameController adds messagesPerTeamPerExtraMinute (60) per extra minute; a report that rises
+// by x adds ⌈x / 60⌉·60 messages to B' = B + extensions and 60 s per 60 messages to D' (the
+// floating limits and the per-robot shares are taken over B' and D'), so the added messages are
+// paced over the added time instead of being spent at once. Without a report, B' = B + the
+// extensions seen so far, D' likewise.
 // Guarantee: s_i <= q_i always, hence Σ s_i <= B whatever the robots hear (lag, loss, or no
 // network at all). The price: a quiet robot's share is not used by the others.
 #include <algorithm>
+#include <optional>
 #include <string_view>
 
 #include "tacit/core/event_policy.hpp"
@@ -68,6 +84,8 @@ struct BudgetParams {
   /// A: per_robot sharing only, packets of a robot's reserve it may send at the start of the
   /// match on top of its pace (file comment), >= 0; at most ρ_n are used.
   int start_packets = 0;
+  /// Messages the GameController adds per extra minute of overtime (SPL: 60), > 0.
+  int messages_per_extra_minute = 60;
 };
 
 /// Throws std::invalid_argument unless B > 0, D > 0 (finite), N > 0, 0 <= R_p <= R_n < B.
@@ -90,6 +108,19 @@ class BudgetManager {
   void on_sent(double now);
 
   int own_sent() const { return own_sent_; }
+
+  /// The GameController's remaining team budget g (>= 0; negative counts as 0), heard now: the
+  /// own sends from here on are subtracted until the next report (file comment).
+  void set_reported_remaining(int remaining);
+  /// No GameController (any more): the mode's own rule alone; extensions seen are kept.
+  void clear_reported_remaining() { reported_.reset(); }
+  /// b = g − own sends since the report, or std::nullopt without a report.
+  std::optional<int> reported_remaining() const;
+  /// Messages the GameController added for overtime (multiples of messages_per_extra_minute).
+  int extension() const { return extension_; }
+  /// B' = B + extension(); D' = D + 60 s per messages_per_extra_minute of extension.
+  int total_budget() const { return params_.team_budget + extension_; }
+  double total_duration() const;
   /// A restarted robot resumes the count of packets it sent earlier in the match (from its
   /// state file), so its share still bounds it. Negative values count as 0.
   void resume(int own_sent) { own_sent_ = std::max(own_sent_, std::max(0, own_sent)); }
@@ -116,6 +147,13 @@ class BudgetManager {
   int robot_index_;
   double phase_ = 0.0;
   int own_sent_ = 0;
+  struct Report {
+    int remaining = 0;
+    int own_sent_at = 0;
+  };
+  std::optional<Report> reported_;
+  std::optional<int> last_report_;  ///< the previous g (extension tracking)
+  int extension_ = 0;
 };
 
 }  // namespace tacit

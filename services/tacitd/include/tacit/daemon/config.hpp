@@ -47,6 +47,20 @@ const std::vector<std::string>& known_log_levels();
 /// cannot cross processes).
 std::vector<std::string> daemon_transport_backends();
 
+/// The GameController input (docs/tacitd.md, "On an SPL field"): the key `game_controller`.
+struct GameControllerConfig {
+  bool enabled = false;
+  /// Address the control data socket binds (0.0.0.0: the field's broadcast on any interface).
+  std::string address = "0.0.0.0";
+  std::uint16_t port = 3838;  ///< GAMECONTROLLER_DATA_PORT
+  /// Where the return data goes; empty: the sender of the newest control data.
+  std::string return_address;
+  std::uint16_t return_port = 3939;  ///< GAMECONTROLLER_RETURN_PORT
+  double return_rate = 1.0;          ///< Hz, [0.5, 2] (GameController3 README)
+  double timeout = 2.0;              ///< s without valid control data: "lost", back to perception
+  int max_packets_per_tick = 32;     ///< read at most this many datagrams per tick (a flood)
+};
+
 struct DaemonConfig {
   std::string origin;      ///< where it was read from (file path or given name)
   std::uint16_t team = 0;  ///< team number, 0..255
@@ -85,6 +99,7 @@ struct DaemonConfig {
   std::string team_key_file;
   /// Loaded from team_key_file at parse time (null without one).
   std::shared_ptr<const TeamKey> team_key;
+  GameControllerConfig game_controller;
 
   /// The seed actually used: `seed` or 1000·team + robot.
   std::uint64_t effective_seed() const;

@@ -15,6 +15,7 @@
 
 #include "tacit/daemon/config.hpp"
 #include "tacit/daemon/daemon_core.hpp"
+#include "tacit/daemon/game_controller_input.hpp"
 #include "tacit/daemon/io.hpp"
 #include "tacit/daemon/local_io.hpp"
 #include "tacit/daemon/notify.hpp"
@@ -74,6 +75,10 @@ class Daemon {
   bool wait();
   void log_started() const;
   void write_stats_file() const;
+  /// Polls the GameController link and hands its view to the core; logs live/lost changes.
+  std::optional<GameControllerView> poll_game_controller(double steady);
+  /// The return data (RoboCupGameControlReturnData) of this tick, sent at the configured rate.
+  void send_game_controller_return(double steady);
 
   DaemonConfig config_;
   RunOptions options_;
@@ -85,6 +90,7 @@ class Daemon {
   std::unique_ptr<ShapedLink> link_;
   std::unique_ptr<LocalChannel> local_;
   std::unique_ptr<PerceptionSource> source_;
+  std::unique_ptr<GameControllerInput> gc_;  ///< null unless game_controller.enabled
   std::unique_ptr<LocalOutputSink> sink_;
   std::unique_ptr<DaemonCore> core_;
   std::unique_ptr<DeserializeFailureLog> team_deserialize_;
@@ -101,6 +107,7 @@ class Daemon {
   std::uint64_t saved_sends_ = 0;
   double match_time_ = 0.0;
   bool waiting_logged_ = false;
+  std::string gc_status_ = "waiting";  ///< the link's status at the last tick (change log)
 };
 
 }  // namespace tacit

@@ -11,6 +11,7 @@
 
 #include "tacit/core/team_agent.hpp"
 #include "tacit/daemon/budget_view.hpp"
+#include "tacit/daemon/game_controller_input.hpp"
 #include "tacit/daemon/io.hpp"
 #include "tacit/netem/budget_ledger.hpp"
 #include "tacit/packet_path/packet_path.hpp"
@@ -51,6 +52,11 @@ class DaemonCore {
   /// once; the discovery grace still ends the hold). Negative counts as 0.
   void set_discovery_settle(double seconds) { path_.set_discovery_settle(seconds); }
 
+  /// The GameController's view for the following steps (std::nullopt: none, or lost). While
+  /// set, our player's penalty counts as penalised whatever perception says, and the team's
+  /// messageBudget bounds the agent's sends (TeamAgent::set_reported_budget).
+  void set_game_controller(const std::optional<GameControllerView>& view);
+
   /// Status for sd_notify / the status sink.
   DaemonStatus status(double now) const;
 
@@ -73,6 +79,7 @@ class DaemonCore {
   bool fallen_ = false;     ///< as the last perception frame reported
   bool penalized_ = false;  ///< as the last perception frame reported
   std::uint64_t resumed_sends_ = 0;
+  std::optional<GameControllerView> gc_;
   Vec2 target_;
   std::vector<std::pair<RobotId, RoleId>> team_roles_;
 };

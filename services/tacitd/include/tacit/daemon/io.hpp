@@ -98,6 +98,12 @@ struct DaemonStatus {
   std::vector<std::pair<RobotId, RoleId>> team_roles;
   std::map<std::string, std::uint64_t> rejects;  ///< rejected input by cause, non-zero only
   bool waiting_for_input = false;  ///< no perception has arrived yet (the agent does not tick)
+  /// The GameController link: "off" (not configured), "waiting" (no control data yet), "live"
+  /// (its game state, penalties and budget are used) or "lost" (none within the timeout: the
+  /// perception input's game state and the daemon's own budget count again).
+  std::string game_controller = "off";
+  /// Our team's messageBudget as the GameController last reported it, −1 unknown.
+  int gc_message_budget = -1;
 };
 
 /// Sink of the role output and of the status.
