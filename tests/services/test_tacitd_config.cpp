@@ -319,7 +319,7 @@ TEST_CASE("shaper profile is relative to the config folder and validated at load
 }
 
 TEST_CASE("the example configs in deploy/config are valid") {
-  for (const char* name : {"robot-1.yaml", "robot-2.yaml", "robot-3.yaml"}) {
+  for (const char* name : {"robot-1.yaml", "robot-2.yaml", "robot-3.yaml", "robot-spl-3.yaml"}) {
     INFO(name);
     std::ifstream in(std::string(TACIT_SOURCE_DIR) + "/deploy/config/" + name);
     REQUIRE(in);
@@ -333,7 +333,7 @@ TEST_CASE("the example configs in deploy/config are valid") {
   }
 }
 
-TEST_CASE("game_controller keys are read strictly") {
+TEST_CASE("game_controller and spl_udp keys are read strictly") {
   const DaemonConfig off = parse_daemon_config(kMinimal, "robot.yaml");
   CHECK_FALSE(off.game_controller.enabled);
   const DaemonConfig gc = parse_daemon_config(
@@ -351,6 +351,21 @@ TEST_CASE("game_controller keys are read strictly") {
                  "out of range"));  // the GameController wants 0.5..2 Hz
   CHECK(contains(error_of(kMinimal + "game_controller: {address: field}\n").what(),
                  "not an IPv4 address"));
+  const DaemonConfig spl = parse_daemon_config(
+      "team: 33\nrobot: 2\ntransport: spl-udp\n"
+      "spl_udp: {broadcast_address: 10.0.255.255, port: 0, local_transport: fastdds}\n",
+      "r.yaml");
+  CHECK(spl.transport == "spl-udp");
+  const tacit::TransportConfig tc = tacit::to_transport_config(spl);
+  CHECK(tc.broadcast_address == "10.0.255.255");
+  CHECK(tc.team_port == 0);
+  CHECK(tc.local_backend == "fastdds");
+  CHECK(contains(error_of(kMinimal + "spl_udp: {port: 1}\n").what(),
+                 "only meaningful with transport: spl-udp"));
+  CHECK(contains(error_of("team: 1\nrobot: 1\ntransport: spl-udp\nspl_udp: {local_transport: "
+                          "inproc}\n")
+                     .what(),
+                 "unknown local transport"));
 }
 
 TEST_CASE("a domain whose RTPS ports lie in the ephemeral port range is recognised") {

@@ -193,7 +193,7 @@ TEST_CASE("bad config files exit 2 with the reason on stderr and start nothing")
                        "team_budget: expected an integer");
   require_config_error(dir, "missing.yaml", "", "cannot open the file");
   require_config_error(dir, "transport.yaml", config_text(1, "zenoh", 90),
-                       "unknown transport 'zenoh' (known: cyclonedds, fastdds)");
+                       "unknown transport 'zenoh' (known: cyclonedds, fastdds, spl-udp)");
   require_config_error(dir, "range.yaml", config_text(1, "fastdds", 300), "out of range [0, 232]");
 }
 

@@ -9,6 +9,8 @@ tacit_add_test(test_sequence_window SOURCES test_sequence_window.cpp LIBS tacit_
 tacit_add_test(test_receive_queue SOURCES test_receive_queue.cpp LIBS tacit_transport)
 tacit_add_test(test_auth_channel SOURCES test_auth_channel.cpp LIBS tacit_transport)
 tacit_add_test(test_auth_key SOURCES test_auth_key.cpp LIBS tacit_transport)
+# The spl-udp backend on loopback (kernel-chosen free ports per test case).
+tacit_add_test(test_spl_udp SOURCES test_spl_udp.cpp LIBS tacit_transport)
 if(TARGET tacit_netem)
   tacit_add_test(test_auth_shaped SOURCES test_auth_shaped.cpp LIBS tacit_netem tacit_transport)
 endif()

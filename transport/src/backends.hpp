@@ -24,6 +24,9 @@ std::unique_ptr<Transport> make_fastdds_transport(const TransportConfig& config,
                                                   const TransportContext& context);
 #endif
 
+std::unique_ptr<Transport> make_spl_udp_transport(const TransportConfig& config,
+                                                  const TransportContext& context);
+
 /// Largest DDS domain id whose RTPS ports (7400 + 250·d + offsets) still fit in 16 bits.
 inline constexpr std::uint32_t kMaxDdsDomainId = 232;
 

@@ -71,7 +71,7 @@ std::unique_ptr<LocalChannel> Transport::open_local(const LocalChannelConfig&) {
 }
 
 const std::vector<std::string>& known_transport_backends() {
-  static const std::vector<std::string> names{"cyclonedds", "fastdds", "inproc"};
+  static const std::vector<std::string> names{"cyclonedds", "fastdds", "inproc", "spl-udp"};
   return names;
 }
 
@@ -80,6 +80,7 @@ std::unique_ptr<Transport> make_transport(const TransportConfig& config,
   if (context.clock == nullptr) throw TransportError("make_transport: no clock given");
   const std::string& name = config.backend;
   if (name == "inproc") return make_inproc_transport(config, context);
+  if (name == "spl-udp") return detail::make_spl_udp_transport(config, context);
   if (name == "cyclonedds") {
 #ifdef TACIT_HAVE_CYCLONEDDS
     return detail::make_cyclonedds_transport(config, context);

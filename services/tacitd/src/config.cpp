@@ -135,11 +135,14 @@ std::string resolve_relative(const std::string& origin, const std::string& path)
   return (fs::path(origin).parent_path() / p).string();
 }
 
-const std::vector<std::string> kTopKeys = {
-    "team",           "robot",          "team_size",      "transport", "domain",     "interface",
-    "topic",          "shaper_profile", "mode",           "roles",     "tick_rate",  "log_level",
-    "match_duration", "team_budget",    "initial_pose",   "seed",      "stats_file", "perception",
-    "state_file",     "team_key_file",  "game_controller"};
+const std::vector<std::string> kTopKeys = {"team",           "robot",          "team_size",
+                                           "transport",      "domain",         "interface",
+                                           "topic",          "shaper_profile", "mode",
+                                           "roles",          "tick_rate",      "log_level",
+                                           "match_duration", "team_budget",    "initial_pose",
+                                           "seed",           "stats_file",     "perception",
+                                           "state_file",     "team_key_file",  "game_controller",
+                                           "spl_udp"};
 
 void check_ipv4(const Reader& r, const YAML::Node& n, const std::string& key,
                 const std::string& text) {
@@ -178,6 +181,22 @@ GameControllerConfig parse_game_controller(const Reader& r, const YAML::Node& n)
     g.max_packets_per_tick = static_cast<int>(
         r.integer(n["max_packets_per_tick"], k + ".max_packets_per_tick", 1, 4096));
   return g;
+}
+
+SplUdpConfig parse_spl_udp(const Reader& r, const YAML::Node& n) {
+  const std::string k = "spl_udp";
+  if (!n.IsMap()) r.fail(n, k, "expected a mapping (broadcast_address, port)");
+  r.only_keys(n, k, {"broadcast_address", "port", "local_transport"});
+  SplUdpConfig s;
+  if (n["broadcast_address"]) {
+    s.broadcast_address = r.string(n["broadcast_address"], k + ".broadcast_address");
+    check_ipv4(r, n["broadcast_address"], k + ".broadcast_address", s.broadcast_address);
+  }
+  if (n["port"]) s.port = static_cast<std::uint16_t>(r.integer(n["port"], k + ".port", 0, 65535));
+  if (n["local_transport"])
+    s.local_transport = r.one_of(n["local_transport"], k + ".local_transport",
+                                 {"cyclonedds", "fastdds"}, "local transport");
+  return s;
 }
 
 /// The attack context's field-role priority order: all six field roles once each.
@@ -334,6 +353,11 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
 
   if (root["game_controller"])
     c.game_controller = parse_game_controller(r, root["game_controller"]);
+  if (root["spl_udp"]) {
+    if (c.transport != "spl-udp")
+      r.fail(root["spl_udp"], "spl_udp", "only meaningful with transport: spl-udp");
+    c.spl_udp = parse_spl_udp(r, root["spl_udp"]);
+  }
 
   if (!c.shaper_profile) c.shaper_profile = std::make_shared<const ShaperProfile>();
   try {
@@ -371,6 +395,9 @@ TransportConfig to_transport_config(const DaemonConfig& config) {
   t.backend = config.transport;
   t.domain_id = config.domain;
   t.interface_address = config.interface_address;
+  t.broadcast_address = config.spl_udp.broadcast_address;
+  t.team_port = config.spl_udp.port;
+  t.local_backend = config.spl_udp.local_transport;
   return t;
 }
 

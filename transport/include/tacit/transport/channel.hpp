@@ -1,7 +1,8 @@
 #pragma once
 // The one narrow interface between tacit and a network (in the spirit of ROS 2's rmw.h).
 // A Channel is one topic of team packets, opened by a Transport. Backends: cyclonedds, fastdds,
-// inproc; the netem shaper is a Channel that decorates another Channel.
+// inproc, spl-udp (spl_udp.hpp: the SPL's UDP broadcasts; only the payload is on the wire); the
+// netem shaper is a Channel that decorates another Channel.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -85,7 +86,7 @@ class Channel {
 
   virtual ChannelCounters counters() const = 0;
 
-  /// Name of the backend ("cyclonedds", "fastdds", "inproc", or "netem(<inner>)").
+  /// Name of the backend ("cyclonedds", "fastdds", "inproc", "spl-udp", or "netem(<inner>)").
   virtual std::string backend_name() const = 0;
 
  protected:

@@ -25,6 +25,13 @@ struct TransportConfig {
   std::vector<std::string> peers;  ///< extra unicast discovery peers (addresses)
   std::string vendor_xml;  ///< optional vendor config file (Cyclone XML / Fast DDS XML profile);
                            ///< empty: settings above are applied in code
+  // --- spl-udp only (the DDS settings above do not apply to it) ---
+  /// Destination of the team messages (IPv4): the field network's broadcast address.
+  std::string broadcast_address = "127.255.255.255";
+  /// UDP port of the team messages; 0: 10000 + ChannelConfig::team (the SPL rule).
+  std::uint16_t team_port = 0;
+  /// The DDS backend the local topics (perception, role, status) are opened on.
+  std::string local_backend = "cyclonedds";
 };
 
 /// Everything a backend may need from its host process, injected (no globals).

@@ -43,8 +43,8 @@ class ConfigError : public std::runtime_error {
 /// spdlog's level names accepted by `log_level` (trace debug info warn error critical off).
 const std::vector<std::string>& known_log_levels();
 
-/// Transport backends a daemon may use: the DDS ones of known_transport_backends() (inproc
-/// cannot cross processes).
+/// Transport backends a daemon may use: those of known_transport_backends() but inproc (it
+/// cannot cross processes): the DDS ones and spl-udp.
 std::vector<std::string> daemon_transport_backends();
 
 /// The GameController input (docs/tacitd.md, "On an SPL field"): the key `game_controller`.
@@ -59,6 +59,16 @@ struct GameControllerConfig {
   double return_rate = 1.0;          ///< Hz, [0.5, 2] (GameController3 README)
   double timeout = 2.0;              ///< s without valid control data: "lost", back to perception
   int max_packets_per_tick = 32;     ///< read at most this many datagrams per tick (a flood)
+};
+
+/// The spl-udp team transport (key `spl_udp`).
+struct SplUdpConfig {
+  /// Destination of team messages: the field network's broadcast (10.0.255.255 on an SPL field
+  /// 10.0.<team>.x/16), or 127.255.255.255 for a team on one host.
+  std::string broadcast_address = "127.255.255.255";
+  std::uint16_t port = 0;  ///< 0: 10000 + team (the SPL rule); tests choose their own
+  /// DDS backend of the local topics (perception in, role and status out): cyclonedds, fastdds.
+  std::string local_transport = "cyclonedds";
 };
 
 struct DaemonConfig {
@@ -100,6 +110,7 @@ struct DaemonConfig {
   /// Loaded from team_key_file at parse time (null without one).
   std::shared_ptr<const TeamKey> team_key;
   GameControllerConfig game_controller;
+  SplUdpConfig spl_udp;
 
   /// The seed actually used: `seed` or 1000·team + robot.
   std::uint64_t effective_seed() const;
