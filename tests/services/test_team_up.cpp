@@ -177,3 +177,45 @@ TEST_CASE("tacit status shows every daemon of a running team with its role") {
   CHECK(table.out.find("robots heard") != std::string::npos);
   CHECK(team["exit_code"] == 0);
 }
+
+// The SPL team channel: the daemons' team messages are UDP broadcasts on loopback
+// (127.255.255.255), the payload alone, on a port of this test case's own (UDP ports above
+// Linux's ephemeral range and the DDS test domains' RTPS ports: 61000 + 100·k + domain).
+TEST_CASE("team-up over spl-udp: three daemons agree over loopback broadcasts") {
+  const auto j = team_up({"--robots", "3", "--transport", "spl-udp", "--duration", "12", "--domain",
+                          "68", "--shaper", "clean", "--team-port", "61068"});
+  require_clean_team(j);
+  for (const auto& d : j["daemons"]) CHECK(d["transport"] == "spl-udp");
+  INFO(j.dump(2));
+  CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
+
+// The simulator plays the GameController: the daemons take its game state and messageBudget;
+// it counts the team's messages on the team port as GameController3 does. It may count fewer
+// than tacit sent (messages in the initial state, or before its socket was bound, do not count),
+// never more, and nothing illegal (oversize or over budget).
+TEST_CASE("team-up over spl-udp with the GameController stand-in: its count beside ours") {
+  const auto j = team_up({"--robots", "3", "--transport", "spl-udp", "--game-controller",
+                          "--duration", "12", "--domain", "69", "--shaper", "clean", "--team-port",
+                          "61069", "--gc-port", "61169", "--gc-return-port", "61269"});
+  require_clean_team(j);
+  INFO(j.dump(2));
+  REQUIRE(j.contains("game_controller"));
+  const auto& gc = j["game_controller"];
+  CHECK(gc["illegal_communication"] == false);
+  CHECK(gc["oversize"] == 0);
+  CHECK(gc["over_budget"] == 0);
+  CHECK(gc["team_messages_counted"].get<int>() > 0);
+  CHECK(gc["team_messages_heard"].get<int>() <= j["team_packets"].get<int>());
+  CHECK(gc["budget_left"].get<int>() ==
+        gc["budget_start"].get<int>() - gc["team_messages_counted"].get<int>());
+  CHECK(gc["control_data_sent"].get<int>() >= 20);  // 2 Hz for 12 s
+  // Every daemon answered with return data (1 Hz) and heard the control data.
+  for (int r = 1; r <= 3; ++r) CHECK(gc["returns_by_player"][std::to_string(r)].get<int>() >= 5);
+  for (const auto& d : j["daemons"]) {
+    REQUIRE(d.contains("game_controller"));
+    CHECK(d["game_controller"]["accepted"].get<int>() >= 20);
+    CHECK(d["game_controller"]["losses"] == 0);
+  }
+  CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}

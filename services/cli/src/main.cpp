@@ -106,8 +106,21 @@ int main(int argc, char** argv) {
       "team-up", "Run N tacitd and the live simulator on this host over DDS; print the result");
   team_up->add_option("--robots", tu.robots, "number of robots, each a tacitd (1..7)")
       ->check(CLI::Range(1, 7));
-  team_up->add_option("--transport", tu.transport, "cyclonedds | fastdds | mixed (alternating)")
-      ->check(CLI::IsMember({"cyclonedds", "fastdds", "mixed"}));
+  team_up
+      ->add_option("--transport", tu.transport,
+                   "cyclonedds | fastdds | mixed (alternating) | spl-udp (SPL broadcasts)")
+      ->check(CLI::IsMember({"cyclonedds", "fastdds", "mixed", "spl-udp"}));
+  team_up->add_flag("--game-controller", tu.game_controller,
+                    "the simulator plays the GameController; the daemons take its game state "
+                    "and budget, and its team message count is printed beside tacit's");
+  team_up
+      ->add_option("--team-port", tu.team_port,
+                   "spl-udp: UDP port of the team messages (0: 10000 + team 1)")
+      ->check(CLI::Range(0, 65535));
+  team_up->add_option("--gc-port", tu.gc_port, "GameController control data port")
+      ->check(CLI::Range(1, 65535));
+  team_up->add_option("--gc-return-port", tu.gc_return_port, "GameController return data port")
+      ->check(CLI::Range(1, 65535));
   team_up->add_option("--duration", tu.duration, "seconds of wall time")
       ->check(CLI::Range(2.0, 7200.0));
   team_up->add_option("--shaper", tu.shaper, "shaper profile: a name in deploy/shaper or a path");

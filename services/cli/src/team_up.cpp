@@ -1,5 +1,7 @@
-// `tacit team-up`: N tacitd processes and the live simulator on this host, over DDS through the
-// daemons' shapers; stops them all with SIGTERM and prints what the team did (docs/cli.md).
+// `tacit team-up`: N tacitd processes and the live simulator on this host, over DDS (or the SPL's
+// UDP broadcasts: --transport spl-udp) through the daemons' shapers, optionally with the
+// simulator playing the GameController (--game-controller); stops them all with SIGTERM and
+// prints what the team did (docs/cli.md).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -181,129 +183,165 @@ Fault parse_fault(const std::string& spec) {
   return f;
 }
 
-int run_team_up(const TeamUpOptions& o) {
-  // Arguments.
-  if (o.robots < 1 || o.robots > 7) {
-    std::cerr << "tacit team-up: --robots must be 1..7\n";
-    return 2;
-  }
-  if (o.transport != "cyclonedds" && o.transport != "fastdds" && o.transport != "mixed") {
-    std::cerr << "tacit team-up: --transport must be cyclonedds, fastdds or mixed\n";
-    return 2;
-  }
-  if (!mode_from_string(o.mode)) {
-    std::cerr << "tacit team-up: unknown --mode '" << o.mode << "'\n";
-    return 2;
-  }
+namespace {
+
+/// Checks the options; returns 2 (and says why) when they are unusable.
+std::optional<int> check_options(const TeamUpOptions& o) {
+  auto bad = [](const std::string& why) {
+    std::cerr << "tacit team-up: " << why << "\n";
+    return std::optional<int>(2);
+  };
+  if (o.robots < 1 || o.robots > 7) return bad("--robots must be 1..7");
+  if (o.transport != "cyclonedds" && o.transport != "fastdds" && o.transport != "mixed" &&
+      o.transport != "spl-udp")
+    return bad("--transport must be cyclonedds, fastdds, mixed or spl-udp");
+  if (!mode_from_string(o.mode)) return bad("unknown --mode '" + o.mode + "'");
   for (const Fault& f : o.faults)
-    if (f.robot < 1 || f.robot > o.robots) {
-      std::cerr << "tacit team-up: a fault names robot " << f.robot << " outside 1.." << o.robots
-                << "\n";
-      return 2;
-    }
-  const std::string bin_dir = o.bin_dir.empty() ? self_dir() : o.bin_dir;
-  const std::string tacitd = bin_dir + "/tacitd", sim = bin_dir + "/tacit-sim-live";
-  for (const std::string& b : {tacitd, sim})
+    if (f.robot < 1 || f.robot > o.robots)
+      return bad("a fault names robot " + std::to_string(f.robot) + " outside 1.." +
+                 std::to_string(o.robots));
+  return std::nullopt;
+}
+
+/// The run directory and what is in it before anything starts.
+struct RunSetup {
+  std::string bin_dir, tacitd, sim;
+  int budget = 0;
+  std::string profile_path;
+  fs::path dir;
+};
+
+/// The DDS vendor of the local topics (and of the simulator): spl-udp keeps them on Cyclone.
+std::string local_vendor(const TeamUpOptions& o) {
+  return o.transport == "mixed" || o.transport == "spl-udp" ? "cyclonedds" : o.transport;
+}
+
+/// One robot's config file.
+void write_robot_config(const TeamUpOptions& o, const RunSetup& run, int r) {
+  std::ofstream c(run.dir / ("robot-" + std::to_string(r) + ".yaml"));
+  c << "team: 1\nrobot: " << r << "\nteam_size: " << o.robots
+    << "\ntransport: " << robot_transport(o, r) << "\ndomain: " << o.domain
+    << "\ninterface: 127.0.0.1\nshaper_profile: shaper.yaml\nmode: " << o.mode
+    << "\ntick_rate: 30\nlog_level: " << o.log_level << "\nmatch_duration: " << o.duration
+    << "\nteam_budget: " << run.budget << "\nperception: dds\nseed: " << (o.seed * 100 + r)
+    << "\nstate_file: state-" << r << ".json\n";
+  if (o.transport == "spl-udp")
+    c << "spl_udp:\n  broadcast_address: 127.255.255.255\n  port: " << o.team_port << "\n";
+  if (o.game_controller)
+    c << "game_controller:\n  enabled: true\n  address: 0.0.0.0\n  port: " << o.gc_port
+      << "\n  return_port: " << o.gc_return_port << "\n";
+}
+
+/// Finds the programs and the profile, makes the run directory and writes the configs.
+/// Returns the exit code on failure.
+std::optional<int> prepare_run(const TeamUpOptions& o, RunSetup& run) {
+  run.bin_dir = o.bin_dir.empty() ? self_dir() : o.bin_dir;
+  run.tacitd = run.bin_dir + "/tacitd";
+  run.sim = run.bin_dir + "/tacit-sim-live";
+  for (const std::string& b : {run.tacitd, run.sim})
     if (access(b.c_str(), X_OK) != 0) {
       std::cerr << "tacit team-up: cannot run " << b << " (build it, or give --bin-dir)\n";
       return 2;
     }
-  const int budget =
-      o.budget > 0 ? o.budget : std::max(10, static_cast<int>(std::ceil(o.duration)));
+  run.budget = o.budget > 0 ? o.budget : std::max(10, static_cast<int>(std::ceil(o.duration)));
   YAML::Node profile;
-  std::string profile_path;
   try {
-    profile_path = find_profile(o.shaper, bin_dir);
-    profile = YAML::LoadFile(profile_path);
+    run.profile_path = find_profile(o.shaper, run.bin_dir);
+    profile = YAML::LoadFile(run.profile_path);
   } catch (const std::exception& e) {
     std::cerr << "tacit team-up: --shaper: " << e.what() << "\n";
     return 2;
   }
-
   // The run directory: configs, the shaper profile with the run's budget, logs, results.
-  fs::path dir;
   if (!o.keep_dir.empty()) {
-    dir = o.keep_dir;
-    fs::create_directories(dir);
+    run.dir = o.keep_dir;
+    fs::create_directories(run.dir);
   } else {
     std::string tmpl = (fs::temp_directory_path() / "tacit-team-up-XXXXXX").string();
     if (!mkdtemp(tmpl.data())) {
       std::cerr << "tacit team-up: cannot make a temporary directory\n";
       return 1;
     }
-    dir = tmpl;
+    run.dir = tmpl;
   }
   profile["budget"]["enabled"] = true;
-  profile["budget"]["packets"] = budget;
+  profile["budget"]["packets"] = run.budget;
   {
-    std::ofstream(dir / "shaper.yaml") << "# " << profile_path << " with this run's budget\n"
-                                       << profile << "\n";
+    std::ofstream(run.dir / "shaper.yaml")
+        << "# " << run.profile_path << " with this run's budget\n"
+        << profile << "\n";
   }
-  for (int r = 1; r <= o.robots; ++r) {
-    std::ofstream c(dir / ("robot-" + std::to_string(r) + ".yaml"));
-    c << "team: 1\nrobot: " << r << "\nteam_size: " << o.robots
-      << "\ntransport: " << robot_transport(o, r) << "\ndomain: " << o.domain
-      << "\ninterface: 127.0.0.1\nshaper_profile: shaper.yaml\nmode: " << o.mode
-      << "\ntick_rate: 30\nlog_level: " << o.log_level << "\nmatch_duration: " << o.duration
-      << "\nteam_budget: " << budget << "\nperception: dds\nseed: " << (o.seed * 100 + r)
-      << "\nstate_file: state-" << r << ".json\n";
-  }
+  for (int r = 1; r <= o.robots; ++r) write_robot_config(o, run, r);
+  return std::nullopt;
+}
 
-  std::signal(SIGINT, on_team_up_interrupt);
-  std::signal(SIGTERM, on_team_up_interrupt);
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Child> daemons(static_cast<std::size_t>(o.robots));
-  std::vector<bool> killed(daemons.size(), false);
-  auto start_daemon = [&](int r) {
+/// The processes of one run: the daemons (with their fault state) and the simulator.
+struct TeamProcesses {
+  std::vector<Child> daemons;
+  std::vector<bool> killed;
+  Child simulator;
+
+  bool start_daemon(const RunSetup& run, int r) {
     const std::string n = std::to_string(r);
     return daemons[static_cast<std::size_t>(r - 1)].start(
-        {tacitd, "--config", (dir / ("robot-" + n + ".yaml")).string(), "--stats-file",
-         (dir / ("stats-" + n + ".json")).string()},
-        (dir / ("robot-" + n + ".log")).string());
-  };
-  for (int r = 1; r <= o.robots; ++r) {
-    if (!start_daemon(r)) {
-      std::cerr << "tacit team-up: cannot start tacitd " << r << "\n";
-      return 1;
-    }
+        {run.tacitd, "--config", (run.dir / ("robot-" + n + ".yaml")).string(), "--stats-file",
+         (run.dir / ("stats-" + n + ".json")).string()},
+        (run.dir / ("robot-" + n + ".log")).string());
   }
-  Child simulator;
-  const std::string sim_transport = o.transport == "mixed" ? "cyclonedds" : o.transport;
-  if (!simulator.start(
-          {sim, "--robots", std::to_string(o.robots), "--duration", std::to_string(o.duration),
-           "--transport", sim_transport, "--domain", std::to_string(o.domain), "--seed",
-           std::to_string(o.seed), "--out", (dir / "summary.json").string()},
-          (dir / "sim.log").string())) {
-    std::cerr << "tacit team-up: cannot start tacit-sim-live\n";
-    return 1;
-  }
-  if (!o.json)
-    std::cerr << "tacit team-up: " << o.robots << " robots (" << o.transport << "), mode " << o.mode
-              << ", " << o.duration << " s, budget " << budget << " packets, shaper "
-              << profile_path << "; files in " << dir.string() << "\n";
 
-  // Faults, in time order, while the simulator runs.
+  bool start_simulator(const TeamUpOptions& o, const RunSetup& run) {
+    std::vector<std::string> argv = {run.sim,
+                                     "--robots",
+                                     std::to_string(o.robots),
+                                     "--duration",
+                                     std::to_string(o.duration),
+                                     "--transport",
+                                     local_vendor(o),
+                                     "--domain",
+                                     std::to_string(o.domain),
+                                     "--seed",
+                                     std::to_string(o.seed),
+                                     "--out",
+                                     (run.dir / "summary.json").string()};
+    if (o.game_controller) {
+      const std::uint16_t team_port = o.team_port != 0 ? o.team_port : 10001;
+      for (const std::string& a :
+           {std::string("--game-controller"), std::string("--gc-team"), std::string("1"),
+            std::string("--gc-port"), std::to_string(o.gc_port), std::string("--gc-team-port"),
+            std::to_string(team_port), std::string("--gc-return-port"),
+            std::to_string(o.gc_return_port), std::string("--gc-budget"),
+            std::to_string(run.budget)})
+        argv.push_back(a);
+    }
+    return simulator.start(argv, (run.dir / "sim.log").string());
+  }
+};
+
+/// Applies the faults in time order while the simulator runs; returns what was done.
+nlohmann::json run_faults(const TeamUpOptions& o, const RunSetup& run, TeamProcesses& p,
+                          SteadyTime t0) {
   std::vector<Fault> faults = o.faults;
   std::stable_sort(faults.begin(), faults.end(),
                    [](const Fault& a, const Fault& b) { return a.at < b.at; });
   std::size_t next_fault = 0;
   nlohmann::json fault_log = nlohmann::json::array();
-  while (simulator.running() && !g_interrupted) {
+  while (p.simulator.running() && !g_interrupted) {
     const double t = seconds_since(t0);
     while (next_fault < faults.size() && faults[next_fault].at <= t) {
       const Fault& f = faults[next_fault++];
-      Child& d = daemons[static_cast<std::size_t>(f.robot - 1)];
+      const auto i = static_cast<std::size_t>(f.robot - 1);
+      Child& d = p.daemons[i];
       const char* what = "";
       switch (f.kind) {
         case Fault::kill:
           d.signal(SIGKILL);
           d.wait_for(2.0);
-          killed[static_cast<std::size_t>(f.robot - 1)] = true;
+          p.killed[i] = true;
           what = "kill";
           break;
         case Fault::restart:
-          if (!d.running()) start_daemon(f.robot);
-          killed[static_cast<std::size_t>(f.robot - 1)] = false;
+          if (!d.running()) p.start_daemon(run, f.robot);
+          p.killed[i] = false;
           what = "restart";
           break;
         case Fault::stop:
@@ -323,37 +361,45 @@ int run_team_up(const TeamUpOptions& o) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  simulator.signal(SIGTERM);
-  const bool sim_done = simulator.wait_for(10.0);
-  if (!sim_done) simulator.signal(SIGKILL);
+  return fault_log;
+}
 
-  // Stop every daemon with SIGTERM; each must exit 0 within 2 s (tacitd's contract).
-  nlohmann::json robots = nlohmann::json::array();
-  bool all_clean = true;
-  for (auto& d : daemons) d.signal(SIGCONT);  // a stopped daemon cannot handle SIGTERM
-  std::vector<double> stop_s(daemons.size(), 0.0);
-  for (auto& d : daemons) d.signal(SIGTERM);
+/// Stops every daemon with SIGTERM (each must exit 0 within 2 s: tacitd's contract); returns
+/// how long each took.
+std::vector<double> stop_daemons(TeamProcesses& p) {
+  for (auto& d : p.daemons) d.signal(SIGCONT);  // a stopped daemon cannot handle SIGTERM
+  std::vector<double> stop_s(p.daemons.size(), 0.0);
+  for (auto& d : p.daemons) d.signal(SIGTERM);
   const auto stop_t0 = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < daemons.size(); ++i) {
-    const bool exited = daemons[i].wait_for(std::max(0.1, 5.0 - seconds_since(stop_t0)));
+  for (std::size_t i = 0; i < p.daemons.size(); ++i) {
+    const bool exited = p.daemons[i].wait_for(std::max(0.1, 5.0 - seconds_since(stop_t0)));
     stop_s[i] = seconds_since(stop_t0);
     if (!exited) {
-      daemons[i].signal(SIGKILL);
-      daemons[i].wait_for(2.0);
+      p.daemons[i].signal(SIGKILL);
+      p.daemons[i].wait_for(2.0);
     }
   }
-  const nlohmann::json summary = read_json(dir / "summary.json");
-  std::uint64_t packets = 0;
-  for (std::size_t i = 0; i < daemons.size(); ++i) {
+  return stop_s;
+}
+
+/// One row per daemon (exit, stop time, packets, rejects); `packets` = the team's total and
+/// `all_clean` false when a daemon not killed by a fault did not stop cleanly.
+nlohmann::json daemon_rows(const TeamUpOptions& o, const RunSetup& run, TeamProcesses& p,
+                           const std::vector<double>& stop_s, const nlohmann::json& summary,
+                           std::uint64_t& packets, bool& all_clean) {
+  nlohmann::json robots = nlohmann::json::array();
+  packets = 0;
+  all_clean = true;
+  for (std::size_t i = 0; i < p.daemons.size(); ++i) {
     const int r = static_cast<int>(i) + 1;
-    const nlohmann::json stats = read_json(dir / ("stats-" + std::to_string(r) + ".json"));
-    const bool ok = daemons[i].exited_zero() && stop_s[i] <= 2.5;
-    if (!killed[i] && !ok) all_clean = false;
+    const nlohmann::json stats = read_json(run.dir / ("stats-" + std::to_string(r) + ".json"));
+    const bool ok = p.daemons[i].exited_zero() && stop_s[i] <= 2.5;
+    if (!p.killed[i] && !ok) all_clean = false;
     nlohmann::json row{{"robot", r},
                        {"transport", robot_transport(o, r)},
-                       {"exit", daemons[i].outcome()},
+                       {"exit", p.daemons[i].outcome()},
                        {"stopped_in_s", stop_s[i]},
-                       {"killed_by_fault", static_cast<bool>(killed[i])}};
+                       {"killed_by_fault", static_cast<bool>(p.killed[i])}};
     // Packets: the last incarnation's own count at exit (stats file) plus what earlier ones
     // sent (the simulator's view of the status records); the status alone if it left none.
     std::uint64_t sent = 0, earlier = 0;
@@ -366,72 +412,132 @@ int run_team_up(const TeamUpOptions& o) {
                  ? stats.value("sends_in_match", std::uint64_t{0})
                  : earlier + stats.value("events_published", std::uint64_t{0});
       row["rejects"] = stats.value("rejects", nlohmann::json::object());
+      if (stats.contains("game_controller")) row["game_controller"] = stats["game_controller"];
     }
     row["packets_sent"] = sent;
     packets += sent;
     robots.push_back(row);
   }
+  return robots;
+}
 
-  nlohmann::json out{{"robots", o.robots},  {"transport", o.transport},
-                     {"mode", o.mode},      {"duration_s", o.duration},
-                     {"budget", budget},    {"shaper", profile_path},
-                     {"dir", dir.string()}, {"daemons", robots},
-                     {"faults", fault_log}, {"simulator", simulator.outcome()}};
-  bool ok = sim_done && simulator.exited_zero() && summary.is_object() && all_clean;
+void print_text(const TeamUpOptions& o, const nlohmann::json& out, const nlohmann::json& summary,
+                const RunSetup& run) {
+  std::cout << "team-up: " << o.robots << " tacitd (" << o.transport << "), mode " << o.mode << ", "
+            << o.duration << " s wall";
+  if (summary.is_object())
+    std::cout << ", " << summary["playing_seconds"].get<double>() << " s of play";
+  std::cout << "\n";
   if (summary.is_object()) {
-    out["playing_seconds"] = summary["playing_seconds"];
-    out["roles"] = summary["roles"];
-    out["overlap_total_s_per_min"] = summary["overlap_total_s_per_min"];
-    out["agreement"] = summary["agreement"];
-    out["agreement_last_10s"] = summary["agreement_last_10s"];
-    out["first_agreement_at"] = summary["first_agreement_at"];
-    out["rejoins"] = summary["rejoins"];
-    out["outages"] = summary["outages"];
+    std::cout << "role overlap (s per minute of play, two or more robots holding one role):\n";
+    for (const auto& [role, v] : summary["roles"].items())
+      std::cout << "  " << role << ": " << v.get<double>() << "\n";
+    std::cout << "  total: " << summary["overlap_total_s_per_min"].get<double>() << "\n";
+    std::cout << "agreement (all daemons computed the same assignment): "
+              << summary["agreement"].get<double>() << " of play, "
+              << summary["agreement_last_10s"].get<double>() << " in the last 10 s\n";
+    for (const auto& j : summary["rejoins"])
+      std::cout << "robot " << j["robot"] << " back at " << j["back_at"] << " s, agreed after "
+                << j["agreed_after_s"] << " s\n";
+  } else {
+    std::cout << "no summary from the simulator (see " << (run.dir / "sim.log").string() << ")\n";
+  }
+  const std::uint64_t packets = out["team_packets"].get<std::uint64_t>();
+  std::cout << "packets used: " << packets << " of " << run.budget
+            << (out["within_budget"].get<bool>() ? " (within budget)" : " (OVER BUDGET)") << "\n";
+  if (out.contains("game_controller")) {
+    const nlohmann::json& g = out["game_controller"];
+    std::cout << "GameController count: " << g.value("team_messages_counted", 0) << " of "
+              << g.value("team_messages_heard", 0) << " heard (counted in standby, ready, set, "
+              << "playing), " << g.value("oversize", 0) << " oversize, "
+              << g.value("over_budget", 0) << " over budget, messageBudget left "
+              << g.value("budget_left", 0) << " of " << g.value("budget_start", 0)
+              << "; tacit's count " << packets << "\n";
+  }
+  for (const auto& r : out["daemons"])
+    std::cout << "  robot " << r["robot"] << " " << r["transport"].get<std::string>() << ": "
+              << r["packets_sent"] << " sent, " << r["exit"].get<std::string>()
+              << (r["killed_by_fault"].get<bool>() ? " (killed by a fault)" : "") << "\n";
+  std::cout << (out["ok"].get<bool>() ? "ok" : "FAILED") << "\n";
+}
+
+/// The result document (the JSON of --json) from the run's outcome.
+nlohmann::json result_json(const TeamUpOptions& o, const RunSetup& run, TeamProcesses& p,
+                           const nlohmann::json& summary, const nlohmann::json& fault_log,
+                           const std::vector<double>& stop_s, bool sim_done) {
+  std::uint64_t packets = 0;
+  bool all_clean = true;
+  const nlohmann::json robots = daemon_rows(o, run, p, stop_s, summary, packets, all_clean);
+  nlohmann::json out{{"robots", o.robots},      {"transport", o.transport},
+                     {"mode", o.mode},          {"duration_s", o.duration},
+                     {"budget", run.budget},    {"shaper", run.profile_path},
+                     {"dir", run.dir.string()}, {"daemons", robots},
+                     {"faults", fault_log},     {"simulator", p.simulator.outcome()}};
+  bool ok = sim_done && p.simulator.exited_zero() && summary.is_object() && all_clean;
+  if (summary.is_object()) {
+    for (const char* k :
+         {"playing_seconds", "roles", "overlap_total_s_per_min", "agreement", "agreement_last_10s",
+          "first_agreement_at", "rejoins", "outages", "goals_for", "goals_against"})
+      out[k] = summary[k];
     out["disagreements"] = summary.value("disagreements", nlohmann::json::array());
-    out["goals_for"] = summary["goals_for"];
-    out["goals_against"] = summary["goals_against"];
+    if (summary.contains("game_controller")) out["game_controller"] = summary["game_controller"];
   }
   out["team_packets"] = packets;
-  out["within_budget"] = packets <= static_cast<std::uint64_t>(budget);
-  ok = ok && packets <= static_cast<std::uint64_t>(budget);
+  out["within_budget"] = packets <= static_cast<std::uint64_t>(run.budget);
+  ok = ok && packets <= static_cast<std::uint64_t>(run.budget);
+  // With the GameController: it must not have seen an illegal message (oversize, over budget).
+  if (o.game_controller)
+    ok = ok && out.contains("game_controller") &&
+         !out["game_controller"].value("illegal_communication", true);
   out["ok"] = ok;
+  return out;
+}
 
-  if (o.json) {
-    std::cout << out.dump(2) << "\n";
-  } else {
-    std::cout << "team-up: " << o.robots << " tacitd (" << o.transport << "), mode " << o.mode
-              << ", " << o.duration << " s wall";
-    if (summary.is_object())
-      std::cout << ", " << summary["playing_seconds"].get<double>() << " s of play";
-    std::cout << "\n";
-    if (summary.is_object()) {
-      std::cout << "role overlap (s per minute of play, two or more robots holding one role):\n";
-      for (const auto& [role, v] : summary["roles"].items())
-        std::cout << "  " << role << ": " << v.get<double>() << "\n";
-      std::cout << "  total: " << summary["overlap_total_s_per_min"].get<double>() << "\n";
-      std::cout << "agreement (all daemons computed the same assignment): "
-                << summary["agreement"].get<double>() << " of play, "
-                << summary["agreement_last_10s"].get<double>() << " in the last 10 s\n";
-      for (const auto& j : summary["rejoins"])
-        std::cout << "robot " << j["robot"] << " back at " << j["back_at"] << " s, agreed after "
-                  << j["agreed_after_s"] << " s\n";
-    } else {
-      std::cout << "no summary from the simulator (see " << (dir / "sim.log").string() << ")\n";
+}  // namespace
+
+int run_team_up(const TeamUpOptions& o) {
+  if (const auto rc = check_options(o)) return *rc;
+  RunSetup run;
+  if (const auto rc = prepare_run(o, run)) return *rc;
+
+  std::signal(SIGINT, on_team_up_interrupt);
+  std::signal(SIGTERM, on_team_up_interrupt);
+  const auto t0 = std::chrono::steady_clock::now();
+  TeamProcesses p;
+  p.daemons.resize(static_cast<std::size_t>(o.robots));
+  p.killed.assign(p.daemons.size(), false);
+  for (int r = 1; r <= o.robots; ++r) {
+    if (!p.start_daemon(run, r)) {
+      std::cerr << "tacit team-up: cannot start tacitd " << r << "\n";
+      return 1;
     }
-    std::cout << "packets used: " << packets << " of " << budget
-              << (packets <= static_cast<std::uint64_t>(budget) ? " (within budget)"
-                                                                : " (OVER BUDGET)")
-              << "\n";
-    for (const auto& r : robots)
-      std::cout << "  robot " << r["robot"] << " " << r["transport"].get<std::string>() << ": "
-                << r["packets_sent"] << " sent, " << r["exit"].get<std::string>()
-                << (r["killed_by_fault"].get<bool>() ? " (killed by a fault)" : "") << "\n";
-    std::cout << (ok ? "ok" : "FAILED") << "\n";
   }
+  if (!p.start_simulator(o, run)) {
+    std::cerr << "tacit team-up: cannot start tacit-sim-live\n";
+    return 1;
+  }
+  if (!o.json)
+    std::cerr << "tacit team-up: " << o.robots << " robots (" << o.transport << "), mode " << o.mode
+              << ", " << o.duration << " s, budget " << run.budget << " packets, shaper "
+              << run.profile_path << (o.game_controller ? ", GameController stand-in" : "")
+              << "; files in " << run.dir.string() << "\n";
+
+  const nlohmann::json fault_log = run_faults(o, run, p, t0);
+  p.simulator.signal(SIGTERM);
+  const bool sim_done = p.simulator.wait_for(10.0);
+  if (!sim_done) p.simulator.signal(SIGKILL);
+  const std::vector<double> stop_s = stop_daemons(p);
+  const nlohmann::json summary = read_json(run.dir / "summary.json");
+  const nlohmann::json out = result_json(o, run, p, summary, fault_log, stop_s, sim_done);
+  const bool ok = out["ok"].get<bool>();
+  if (o.json)
+    std::cout << out.dump(2) << "\n";
+  else
+    print_text(o, out, summary, run);
   if (o.keep_dir.empty() && ok)
-    fs::remove_all(dir);
+    fs::remove_all(run.dir);
   else if (!ok)
-    std::cerr << "tacit team-up: files kept in " << dir.string() << "\n";
+    std::cerr << "tacit team-up: files kept in " << run.dir.string() << "\n";
   return ok ? 0 : 1;
 }
 

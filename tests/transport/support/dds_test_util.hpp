@@ -15,8 +15,9 @@ namespace tacit::test {
 /// Domain ids of the DDS tests: every test case takes its own (base + n) so that CTest can run
 /// them in parallel. Bases: channel tests 10 (10..27), process tests 30 (30..43), scale tests 44
 /// (44..46), DDS Security tests 50 (50..55), local-topic tests 70 (70..83), deserialization tests
-/// 84 (84..89). The daemon tests use 61..67 (test_team_up) and 90..96 (test_tacitd_process),
-/// the hostile-input tests 58 and 59 (test_hostile).
+/// 84 (84..89). The daemon tests use 61..69 (test_team_up; 68 and 69 the spl-udp cases, whose
+/// team, GameController and return UDP ports are 61000 + 100·k + domain) and 90..96
+/// (test_tacitd_process), the hostile-input tests 58 and 59 (test_hostile).
 ///
 /// Every id is at most kMaxTestDomain: the RTPS well-known ports of domain d start at
 /// 7400 + 250·d, and above d = 100 they fall into Linux's ephemeral range (32768..60999). There a

@@ -43,7 +43,7 @@ Fault parse_fault(const std::string& spec);
 
 struct TeamUpOptions {
   int robots = 5;
-  std::string transport = "cyclonedds";  ///< cyclonedds | fastdds | mixed
+  std::string transport = "cyclonedds";  ///< cyclonedds | fastdds | mixed | spl-udp
   double duration = 60.0;                ///< s of wall time
   std::string shaper = "spl";            ///< profile name in deploy/shaper or a path
   std::string mode = "tacit";
@@ -55,6 +55,12 @@ struct TeamUpOptions {
   std::string log_level = "info";  ///< of every daemon (debug: every event sent and heard)
   bool json = false;
   std::vector<Fault> faults;
+  /// tacit-sim-live plays the GameController (control data, the team message count) and the
+  /// daemons read it.
+  bool game_controller = false;
+  std::uint16_t team_port = 0;          ///< spl-udp: 0 = 10000 + team (team-up's team is 1)
+  std::uint16_t gc_port = 3838;         ///< control data
+  std::uint16_t gc_return_port = 3939;  ///< return data
 };
 
 /// Runs `tacit team-up`. Returns 0 when the run completed, every daemon not killed by a fault
