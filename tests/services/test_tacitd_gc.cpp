@@ -137,7 +137,7 @@ TEST_CASE("gc link: a flood is read at most max_packets_per_tick per poll") {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   CHECK(in.rejects().at("gc.bad_header") == 32);
   CHECK(in.capped_polls() == 1);
-  CHECK(ms < 5.0);  // 32 recvfrom calls; measured about 0.05 ms here
+  CHECK(ms < 5.0);  // 32 recvfrom calls: a median of 40 us here (docs/tacitd.md)
 }
 
 TEST_CASE("gc link: return data goes to the GameController's address at the configured rate") {

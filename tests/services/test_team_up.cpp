@@ -215,7 +215,9 @@ TEST_CASE("team-up over spl-udp with the GameController stand-in: its count besi
   for (const auto& d : j["daemons"]) {
     REQUIRE(d.contains("game_controller"));
     CHECK(d["game_controller"]["accepted"].get<int>() >= 20);
-    CHECK(d["game_controller"]["losses"] == 0);
+    // At exit (after the simulator, and so the stand-in, stopped) it may already be "lost".
+    CHECK(d["game_controller"]["losses"].get<int>() <= 1);
+    CHECK(d["game_controller"]["status"] != "waiting");
   }
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
 }

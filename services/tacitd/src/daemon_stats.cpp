@@ -77,7 +77,8 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   if (gc != nullptr) {
     for (const auto& [cause, n] : gc->rejects()) rejects[cause] += n;
     const auto left = core.agent().budget().reported_remaining();
-    j["game_controller"] = {{"accepted", gc->accepted()},
+    j["game_controller"] = {{"status", gc->last_status()},
+                            {"accepted", gc->accepted()},
                             {"returns_sent", gc->returns_sent()},
                             {"losses", gc->losses()},
                             {"capped_polls", gc->capped_polls()},

@@ -102,6 +102,7 @@ void GameControllerInput::poll(double steady) {
     handle(buf.data(), static_cast<std::size_t>(got), from.sin_addr.s_addr, steady);
   }
   if (n == config_.max_packets_per_tick) ++capped_polls_;
+  last_poll_ = steady;
   const bool now_live = live(steady);
   if (was_live_ && !now_live) ++losses_;
   was_live_ = now_live;

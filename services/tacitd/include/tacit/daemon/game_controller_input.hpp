@@ -58,6 +58,8 @@ class GameControllerInput {
   std::optional<GameControllerView> view(double steady) const;
   /// "live", "lost" (had control data, none within the timeout) or "waiting" (never had any).
   std::string status(double steady) const;
+  /// status() at the time of the last poll.
+  std::string last_status() const { return status(last_poll_); }
 
   /// Sends `data` to the GameController when one is known and return_rate allows (sends
   /// nothing before the first control data unless return_address is set). Returns whether it
@@ -84,6 +86,7 @@ class GameControllerInput {
   std::uint16_t local_port_ = 0;
   std::optional<GameControllerView> latest_;
   double last_valid_ = -1e9;
+  double last_poll_ = 0.0;
   bool was_live_ = false;
   std::uint32_t gc_addr_ = 0;  ///< network byte order; 0 unknown
   double last_return_ = -1e9;
