@@ -14,6 +14,7 @@ add_library(tacit_soccer STATIC
   src/snapshot_svg.cpp
   src/trace.cpp
   src/match.cpp
+  src/team_runtime.cpp
   src/team_agent_adapter.cpp
   src/report.cpp
   src/parallel.cpp

@@ -10,11 +10,12 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586;
 }
 
-PerceptionModel::PerceptionModel(const SimParams& params, int number, std::uint64_t seed)
-    : params_(params), number_(number), rng_(seed) {
+PerceptionModel::PerceptionModel(const SimParams& params, int number, std::uint64_t seed, Side side)
+    : params_(params), number_(number), side_(side), rng_(seed) {
   params_.validate();
-  if (number < 1 || number > params_.own_players) {
-    throw std::invalid_argument("PerceptionModel: no own player " + std::to_string(number));
+  const int team = side == Side::own ? params_.own_players : params_.opponent_players;
+  if (number < 1 || number > team) {
+    throw std::invalid_argument("PerceptionModel: no player " + std::to_string(number));
   }
   landmarks_ = field_landmarks(params_.field);
   scan_phase_ = kTwoPi * (number - 1) / kMaxPlayers;
@@ -57,7 +58,8 @@ Vec2 PerceptionModel::random_in_view(double range) {
 const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
                                                 std::optional<double> head_target) {
   const PerceptionParams& p = params_.perception;
-  const RobotBody& me = world.robot(Side::own, number_);
+  const RobotBody& me = world.robot(side_, number_);
+  const bool flipped = world.attack_sign(side_) < 0.0;  // team frame = field frame turned by pi
   const double now = world.time();
   const bool first = !has_last_;
   const double dt = first ? 0.0 : std::max(0.0, now - last_time_);
@@ -107,7 +109,8 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
   if (me.placements != last_placements_) {
     last_placements_ = me.placements;
     if (p.placement_hint_confidence > 0.0 && !frame_.penalized) {
-      frame_.external_pose = ExternalPose{me.pose, p.placement_hint_confidence};
+      frame_.external_pose =
+          ExternalPose{world.to_team_frame(side_, me.pose), p.placement_hint_confidence};
     }
   }
   if (frame_.fallen || frame_.penalized) return frame_;
@@ -135,7 +138,7 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
   // Robots of both teams.
   for (Side s : {Side::own, Side::opponent}) {
     for (const RobotBody& r : world.robots(s)) {
-      if (!r.on_field() || (s == Side::own && r.number == number_)) continue;
+      if (!r.on_field() || (s == side_ && r.number == number_)) continue;
       const Vec2 rel = to_local(r.pose.position);
       if (!in_view(rel, p.obstacle_range)) continue;
       const double range = rel.norm();
@@ -147,7 +150,7 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
       o.relative = noisy(rel, p.obstacle_range_noise_base, p.obstacle_range_noise_per_metre,
                          p.obstacle_bearing_noise);
       if (range <= p.kind_range && rng_.uniform() < p.kind_correct_probability) {
-        o.kind = s == Side::own ? ObstacleKind::teammate : ObstacleKind::opponent;
+        o.kind = s == side_ ? ObstacleKind::teammate : ObstacleKind::opponent;
       }
       if (r.upright() && range <= p.facing_range && rng_.uniform() < p.facing_probability) {
         o.facing =
@@ -162,7 +165,7 @@ const PerceptionFrame& PerceptionModel::observe(const SoccerWorld& world,
 
   // Landmarks.
   for (const Landmark& l : landmarks_) {
-    const Vec2 rel = to_local(l.position);
+    const Vec2 rel = to_local(flipped ? -l.position : l.position);
     const double range = l.kind == LandmarkKind::goal_post ? p.goal_post_range : p.landmark_range;
     if (!in_view(rel, range) || rng_.uniform() >= p.landmark_detect) continue;
     const Vec2 m = noisy(rel, p.landmark_range_noise_base, p.landmark_range_noise_per_metre,

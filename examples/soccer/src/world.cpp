@@ -115,8 +115,47 @@ Pose2 SoccerWorld::kickoff_pose(Side s, int number) const {
     const auto& slot = kKickoffSlots[static_cast<std::size_t>(number - 1)];
     p = {slot[0] * f.half_length(), slot[1] * f.half_width()};
   }
-  if (s == Side::own) return {p, 0.0};
+  if (attack_sign(s) > 0.0) return {p, 0.0};
   return {-p, kPi};
+}
+
+Pose2 SoccerWorld::to_team_frame(Side s, const Pose2& p) const {
+  if (attack_sign(s) > 0.0) return p;
+  return {-p.position, normalize_angle(p.heading + kPi)};
+}
+
+double SoccerWorld::to_team_frame(Side s, double direction) const {
+  return attack_sign(s) > 0.0 ? direction : normalize_angle(direction + kPi);
+}
+
+void SoccerWorld::swap_ends() {
+  swapped_ = !swapped_;
+  for (auto& team : robots_) {
+    for (RobotBody& r : team) {
+      r.pose = {-r.pose.position, normalize_angle(r.pose.heading + kPi)};
+      r.velocity = {};
+      r.turn_rate = 0.0;
+    }
+  }
+  ball_.position = -ball_.position;
+  ball_.velocity = {};
+}
+
+bool SoccerWorld::is_shot(const RobotBody& r, Vec2 velocity) const {
+  const FieldDimensions& f = params_.field;
+  const double line = attack_sign(r.side) * f.half_length();
+  const Vec2 from = ball_.position;
+  if (velocity.x * attack_sign(r.side) <= 0.0) return false;
+  const double t = (line - from.x) / velocity.x;  // > 0: the line is ahead along x
+  if (!(t > 0.0)) return false;
+  const double y = from.y + velocity.y * t;
+  if (std::abs(y) >= f.goal_width / 2.0) return false;
+  const double path = t * velocity.norm();
+  const double speed = velocity.norm();
+  const double reach = params_.ball.deceleration > 0.0
+                           ? speed * speed / (2.0 * params_.ball.deceleration)
+                           : path + 1.0;
+  return reach >= path;
 }
 
 void SoccerWorld::emit(WorldEventKind kind, Side side, int number) {
@@ -220,7 +259,7 @@ void SoccerWorld::penalise(RobotBody& r) {
   r.velocity = {};
   r.turn_rate = 0.0;
   // Off the carpet, out of everyone's way (it is neither simulated nor perceived there).
-  const double side_sign = r.side == Side::own ? 1.0 : -1.0;
+  const double side_sign = attack_sign(r.side);
   r.pose.position = {side_sign * (-f.half_length() + 0.5 * r.number),
                      side_sign * (f.half_width() + f.border + 1.0)};
   ++r.penalties;
@@ -229,8 +268,8 @@ void SoccerWorld::penalise(RobotBody& r) {
 
 void SoccerWorld::unpenalise(RobotBody& r) {
   const FieldDimensions& f = params_.field;
-  const double x = r.side == Side::own ? -f.half_length() + f.penalty_mark_distance
-                                       : f.half_length() - f.penalty_mark_distance;
+  const double x = attack_sign(r.side) > 0.0 ? -f.half_length() + f.penalty_mark_distance
+                                             : f.half_length() - f.penalty_mark_distance;
   const double y_sign = ball_.position.y > 0.0 ? -1.0 : 1.0;  // the touch line farther away
   r.pose = {{x, y_sign * f.half_width()}, -y_sign * kPi / 2.0};
   ++r.placements;
@@ -288,6 +327,7 @@ void SoccerWorld::resolve_kick(RobotBody& r) {
   ball_.velocity = Vec2::from_polar(speed, dir);
   ball_.last_touch = r.side;
   ++r.kicks_connected;
+  if (is_shot(r, ball_.velocity)) ++r.shots;
   emit(WorldEventKind::kick, r.side, r.number);
 }
 
@@ -391,16 +431,17 @@ void SoccerWorld::referee_ball() {
   const Vec2 p = ball_.position;
   const double hl = f.half_length(), hw = f.half_width();
   if (std::abs(p.x) > hl + r) {
-    const bool at_opponent_goal = p.x > 0.0;
+    const bool at_opponent_goal = p.x > 0.0;  // the goal at +x (the opponents' without a swap)
+    const Side plus = attack_sign(Side::own) > 0.0 ? Side::own : Side::opponent;
     if (std::abs(p.y) < f.goal_width / 2.0) {
-      const Side scorer = at_opponent_goal ? Side::own : Side::opponent;
+      const Side scorer = at_opponent_goal ? plus : other(plus);
       ++score_[index(scorer)];
       emit(WorldEventKind::goal, scorer, 0);
       start_ready(other(scorer));
       return;
     }
     // Over the goal line outside the posts.
-    const Side defender = at_opponent_goal ? Side::opponent : Side::own;
+    const Side defender = at_opponent_goal ? other(plus) : plus;
     const double sx = at_opponent_goal ? 1.0 : -1.0;
     const double sy = p.y >= 0.0 ? 1.0 : -1.0;
     if (ball_.last_touch != defender) {  // goal kick
@@ -413,7 +454,7 @@ void SoccerWorld::referee_ball() {
     return;
   }
   if (std::abs(p.y) > hw + r) {
-    const double back = ball_.last_touch == Side::own ? -1.0 : 1.0;
+    const double back = -attack_sign(ball_.last_touch);
     const double x = std::clamp(p.x + back, -hl + 0.1, hl - 0.1);
     ball_.position = {x, (p.y > 0.0 ? 1.0 : -1.0) * (hw - 0.1)};
     ball_.velocity = {};
@@ -506,6 +547,7 @@ void SoccerWorld::step(std::span<const RobotCommand> own, std::span<const RobotC
       half_playing_ticks_ = 0;
       if (half_ + 1 < params_.game.halves) {
         ++half_;
+        if (params_.game.swap_sides) swap_ends();
         const bool own_first = params_.game.own_kickoff_first;
         const bool own_kicks = (half_ % 2 == 0) == own_first;
         start_ready(own_kicks ? Side::own : Side::opponent);

@@ -23,6 +23,9 @@
 //  - Referee placements (penalty re-entry, stragglers placed at the end of ready): the first
 //    frame after one carries the placement pose as ExternalPose (confidence
 //    placement_hint_confidence): the robot knows from the rules where it is put.
+// Frames: everything in the frame is robot-relative (invariant under the team frame) except the
+// landmark ids and the placement pose, which are the team frame's (SoccerWorld::to_team_frame):
+// a robot of a team attacking -x sees the field turned by pi, its own goal at -x.
 // One model per robot, each with its own random stream; the frame object is reused between
 // calls (its vectors keep their capacity), so a tick allocates nothing once warmed up.
 #include <cstdint>
@@ -39,9 +42,9 @@ namespace tacit::soccer {
 
 class PerceptionModel {
  public:
-  /// Model for our robot `number` (1..own_players). `seed` seeds this robot's random stream.
-  /// Throws std::invalid_argument if params are invalid or the number is out of range.
-  PerceptionModel(const SimParams& params, int number, std::uint64_t seed);
+  /// Model for robot `number` of `side` (1..team size). `seed` seeds this robot's random
+  /// stream. Throws std::invalid_argument if params are invalid or the number is out of range.
+  PerceptionModel(const SimParams& params, int number, std::uint64_t seed, Side side = Side::own);
 
   /// The frame of this robot at world.time(). `head_target` is a requested head yaw (robot
   /// frame, clamped to +-head_scan_amplitude); std::nullopt scans. The reference stays valid
@@ -60,6 +63,7 @@ class PerceptionModel {
 
   SimParams params_;
   int number_;
+  Side side_;
   Rng rng_;
   std::vector<Landmark> landmarks_;
   PerceptionFrame frame_;

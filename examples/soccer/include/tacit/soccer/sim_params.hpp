@@ -68,6 +68,9 @@ struct GameParams {
   double placement_tolerance = 0.3;  ///< m: a robot this close to its kick-off spot is placed
   double set_s = 5.0;                ///< s in set before the whistle
   bool own_kickoff_first = true;     ///< who kicks off the first half (alternates)
+  /// Teams change ends at half time (SPL rule; tacit-sim duel). false keeps every team on its
+  /// end for the whole match (the paper's setting against the scripted opponents).
+  bool swap_sides = false;
 };
 
 /// Camera and sensor model of an own robot (perception.hpp).

@@ -7,7 +7,14 @@
 // the stragglers) -> set (set_s, nobody moves) -> playing -> ... A goal sends both teams back to
 // ready with the kick-off for the team that conceded. Halves last half_minutes of *playing*
 // time (the clock stops outside playing), then the next half starts with ready and the other
-// team's kick-off; after the last half the state is finished. Sides are not swapped at half time.
+// team's kick-off; after the last half the state is finished. With game.swap_sides the teams
+// change ends at every half time: every robot is carried to the point-mirrored spot (x, y) ->
+// (-x, -y), heading + pi, so each team stands where it stood relative to its own goal, and from
+// then on the team attacks the other goal (attack_sign). Without it sides never change.
+//
+// Team frame: the field as a team sees it, its own goal at -x (what its robots' perception and
+// agents use). For a team attacking +x it is the field frame; for a team attacking -x it is the
+// field frame turned by pi (to_team_frame / from_team_frame).
 //
 // Simplified rules (docs/simulator.md):
 //  - ball over a touch line: placed 1 m back towards the goal of the team that touched it last,
@@ -34,7 +41,8 @@
 
 namespace tacit::soccer {
 
-/// Which team: ours (attacking +x, running tacit) or the scripted opponents (attacking -x).
+/// Which team: ours (attacking +x in the first half, running tacit) or the other one (attacking
+/// -x first: the scripted opponents, or the away team of a duel).
 enum class Side : std::uint8_t { own = 0, opponent = 1 };
 
 inline constexpr Side other(Side s) {
@@ -86,6 +94,9 @@ struct RobotBody {
   int penalties = 0;
   int kicks = 0;
   int kicks_connected = 0;
+  /// Connected kicks whose ball would cross the goal line the robot attacks between the posts
+  /// (straight line, rolling far enough with the ball's deceleration): shots on goal.
+  int shots = 0;
 
   bool on_field() const { return status != BodyStatus::penalized; }
   bool upright() const { return status == BodyStatus::active || status == BodyStatus::kicking; }
@@ -138,6 +149,14 @@ class SoccerWorld {
   /// Side that kicks off (or kicked off) the current play period.
   Side kickoff_side() const { return kickoff_; }
   int score(Side s) const { return score_[static_cast<int>(s)]; }
+  /// +1 if side `s` attacks the goal at +x now, -1 if it attacks the goal at -x.
+  double attack_sign(Side s) const { return (s == Side::own) != swapped_ ? 1.0 : -1.0; }
+  /// Whether the sides have been swapped (odd halves with game.swap_sides).
+  bool sides_swapped() const { return swapped_; }
+  /// Field frame -> team frame of side `s` (and back: the map is its own inverse).
+  Vec2 to_team_frame(Side s, Vec2 p) const { return attack_sign(s) > 0.0 ? p : -p; }
+  Pose2 to_team_frame(Side s, const Pose2& p) const;
+  double to_team_frame(Side s, double direction) const;
 
   const BallState& ball() const { return ball_; }
   std::span<const RobotBody> robots(Side s) const { return robots_[static_cast<int>(s)]; }
@@ -176,6 +195,8 @@ class SoccerWorld {
   bool everyone_placed() const;
   void place_stragglers();
   void emit(WorldEventKind kind, Side side, int number);
+  void swap_ends();
+  bool is_shot(const RobotBody& r, Vec2 velocity) const;
 
   SimParams params_;
   Rng rng_;
@@ -188,6 +209,7 @@ class SoccerWorld {
   std::int64_t playing_ticks_ = 0;
   std::int64_t half_playing_ticks_ = 0;
   Side kickoff_ = Side::own;
+  bool swapped_ = false;
   std::array<int, 2> score_{0, 0};
   BallState ball_;
   std::array<std::vector<RobotBody>, 2> robots_;
