@@ -15,6 +15,8 @@ add_library(tacit_soccer STATIC
   src/trace.cpp
   src/match.cpp
   src/team_runtime.cpp
+  src/duel.cpp
+  src/league.cpp
   src/team_agent_adapter.cpp
   src/report.cpp
   src/parallel.cpp

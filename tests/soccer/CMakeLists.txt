@@ -1,6 +1,6 @@
 # Tests of examples/soccer (simulator, perception, behaviour, metrics, reports, match runner).
 # Deterministic: fixed seeds, statistical bounds where random, no timing assertions.
-foreach(t world perception behaviour opponents metrics report snapshot_svg match sweep)
+foreach(t world perception behaviour opponents metrics report snapshot_svg match sweep duel)
   tacit_add_test(test_soccer_${t} SOURCES test_${t}.cpp LIBS tacit_soccer LABELS soccer)
 endforeach()
 
@@ -46,3 +46,43 @@ set_tests_properties(tacit_sim_sweep_files PROPERTIES FIXTURES_REQUIRED tacit_sw
 set_tests_properties(tacit_sim_sweep_burst_smoke PROPERTIES LABELS soccer)
 set_tests_properties(tacit_sim_sweep_bad_loss tacit_sim_sweep_bad_burst PROPERTIES WILL_FAIL TRUE
                      LABELS soccer)
+
+# tacit-sim duel and league end to end: tiny series (12 s of play); the files must exist, duel.json
+# must be byte-identical for --jobs 1 and --jobs 2, and bad arguments must exit with 2.
+set(_duel_out ${CMAKE_CURRENT_BINARY_DIR}/tacit_sim_duel_smoke)
+add_test(NAME tacit_sim_duel_jobs1
+         COMMAND tacit-sim duel --home tacit --away event --matches 2 --minutes 0.2 --jobs 1
+                 --seed 5 --out ${_duel_out}/j1)
+add_test(NAME tacit_sim_duel_jobs2
+         COMMAND tacit-sim duel --home tacit --away event --matches 2 --minutes 0.2 --jobs 2
+                 --seed 5 --out ${_duel_out}/j2)
+add_test(NAME tacit_sim_duel_same_for_any_jobs
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${_duel_out}/j1/duel.json
+                 ${_duel_out}/j2/duel.json)
+add_test(NAME tacit_sim_duel_files
+         COMMAND ${CMAKE_COMMAND} -E cat ${_duel_out}/j1/duel.md)
+add_test(NAME tacit_sim_league_smoke
+         COMMAND tacit-sim league --modes event,tacit,perfect --matches 2 --minutes 0.2 --jobs 2
+                 --seed 5 --out ${_duel_out}/league)
+add_test(NAME tacit_sim_league_files
+         COMMAND ${CMAKE_COMMAND} -E cat ${_duel_out}/league/league.json
+                 ${_duel_out}/league/league.md ${_duel_out}/league/league.svg)
+set_tests_properties(tacit_sim_duel_jobs1 tacit_sim_duel_jobs2 PROPERTIES
+                     FIXTURES_SETUP tacit_duel_files LABELS soccer)
+set_tests_properties(tacit_sim_duel_same_for_any_jobs tacit_sim_duel_files PROPERTIES
+                     FIXTURES_REQUIRED tacit_duel_files LABELS soccer)
+set_tests_properties(tacit_sim_league_smoke PROPERTIES FIXTURES_SETUP tacit_league_files
+                     LABELS soccer)
+set_tests_properties(tacit_sim_league_files PROPERTIES FIXTURES_REQUIRED tacit_league_files
+                     LABELS soccer)
+# Usage errors exit with 2 (not a crash, not 1): an odd K, an unknown mode, an unknown option.
+foreach(_bad "duel --home tacit --away event --matches 3 --out ${_duel_out}/bad"
+             "duel --home tacit --away no-such-mode --out ${_duel_out}/bad"
+             "league --modes event --matches 2 --out ${_duel_out}/bad"
+             "league --no-such-option --out ${_duel_out}/bad")
+  string(MAKE_C_IDENTIFIER "${_bad}" _name)
+  string(SUBSTRING "${_name}" 0 40 _name)
+  add_test(NAME tacit_sim_exit2_${_name}
+           COMMAND sh -c "\"$<TARGET_FILE:tacit-sim>\" ${_bad}; test $? -eq 2")
+  set_tests_properties(tacit_sim_exit2_${_name} PROPERTIES LABELS soccer)
+endforeach()

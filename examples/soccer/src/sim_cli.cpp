@@ -8,7 +8,10 @@
 #include <set>
 #include <thread>
 
+#include "tacit/core/codec.hpp"
 #include "tacit/netem/profile.hpp"
+#include "tacit/soccer/duel.hpp"
+#include "tacit/soccer/league.hpp"
 #include "tacit/soccer/parallel.hpp"
 #include "tacit/soccer/report.hpp"
 #include "tacit/soccer/snapshot_svg.hpp"
@@ -84,7 +87,194 @@ std::string fmt(double v, int decimals = 2) {
   return buf;
 }
 
+DuelConfig duel_base(const CommonOptions& c) {
+  DuelConfig d;
+  d.sim = sim_params(c);
+  d.sim.opponent_players = d.sim.own_players;
+  d.team_budget = c.budget;
+  if (!c.shaper_path.empty()) {
+    d.shaper = std::make_shared<const ShaperProfile>(load_shaper_profile(c.shaper_path));
+  }
+  return d;
+}
+
+/// CommonOptions::agent_threads = 0: the cores left to each of the duels running at once.
+int duel_threads(int requested, int jobs, std::size_t duels) {
+  if (requested > 0) return requested;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int running = std::max(1, std::min(jobs, static_cast<int>(duels)));
+  return std::clamp(cores / running, 1, 2 * kMaxPlayers);
+}
+
+nlohmann::json duel_config_json(const CommonOptions& c, std::uint64_t seed, int matches,
+                                const std::vector<std::string>& modes) {
+  nlohmann::json j = common_config(
+      c, seed, matches, modes,
+      "match k: derive_seed(seed, k / 2); even k: first mode home, odd k: first mode away");
+  j.erase("opponents");
+  j["sides"] = "home starts at -x with the kick-off; sides and kick-off swap at half time";
+  j["teams"] = {5, 6};
+  return j;
+}
+
+void print_duel(std::size_t done, std::size_t total, const DuelResult& r) {
+  const DuelTeamResult& h = r.teams[0];
+  const DuelTeamResult& a = r.teams[1];
+  const auto striker = static_cast<std::size_t>(Role::striker);
+  std::cerr << "[" << done << "/" << total << "] " << h.mode << " vs " << a.mode << " seed "
+            << r.seed << ": goals " << h.goals << ":" << a.goals << ", shots " << h.shots << ":"
+            << a.shots << ", possession " << fmt(h.possession, 2) << ", striker overlap "
+            << fmt(h.roles.overlap_s_per_min[striker], 3) << " / "
+            << fmt(a.roles.overlap_s_per_min[striker], 3) << " s/min, agreement "
+            << fmt(h.roles.agreement, 3) << " / " << fmt(a.roles.agreement, 3) << ", packets "
+            << h.packets_sent << " / " << a.packets_sent << ", " << fmt(r.sim_seconds, 1)
+            << " s simulated, " << fmt(r.wall_seconds, 2) << " s wall ("
+            << (r.wall_seconds > 0.0 ? fmt(r.sim_seconds / r.wall_seconds, 0) : "-")
+            << "x real time)\n";
+}
+
+/// Refuses a duel series whose budgeted team used more packets than the budget or handed a
+/// payload over the codec's limit to its channel (must never happen).
+void check_bounds(std::span<const DuelResult> results, int budget) {
+  for (const DuelResult& r : results) {
+    for (const DuelTeamResult& t : r.teams) {
+      if (t.budgeted && t.packets_sent > static_cast<std::uint64_t>(budget)) {
+        throw std::logic_error("duel " + std::to_string(r.index) + ": " + t.mode + " sent " +
+                               std::to_string(t.packets_sent) + " packets, over the budget");
+      }
+      if (t.max_payload_bytes > kEventMaxBytes) {
+        throw std::logic_error("duel " + std::to_string(r.index) + ": " + t.mode +
+                               " published a payload over " + std::to_string(kEventMaxBytes) +
+                               " bytes");
+      }
+    }
+  }
+}
+
 }  // namespace
+
+int run_duel_command(const DuelCommandOptions& o) {
+  std::vector<DuelConfig> configs;
+  try {
+    configs = duel_schedule(duel_base(o.common), parse_mode(o.home), parse_mode(o.away), o.matches,
+                            o.seed);
+    const int threads = duel_threads(o.common.agent_threads, o.jobs, configs.size());
+    for (DuelConfig& c : configs) {
+      c.agent_threads = threads;
+      c.validate();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim duel: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    std::filesystem::create_directories(o.out_dir);
+    std::cerr << "tacit-sim duel: " << o.home << " vs " << o.away << ", " << configs.size()
+              << " matches, " << o.common.minutes << " min, budget " << o.common.budget
+              << " per team, jobs " << o.jobs << ", agent threads " << configs.front().agent_threads
+              << "\n";
+    // A mode against itself: the exchanged match has the same seed and the same modes, so it is
+    // the same match; it is played once and reported twice (from the other side).
+    const bool mirror = o.home == o.away;
+    std::vector<DuelConfig> to_run;
+    for (const DuelConfig& c : configs) {
+      if (!mirror || c.index % 2 == 0) to_run.push_back(c);
+    }
+    std::vector<DuelResult> results = run_duels(to_run, team_agent_factory(), o.jobs, print_duel);
+    if (mirror) {
+      std::vector<DuelResult> both;
+      for (const DuelResult& r : results) {
+        both.push_back(r);
+        both.push_back(r);
+        both.back().index = r.index + 1;
+      }
+      results = std::move(both);
+    }
+    check_bounds(results, o.common.budget);
+    const DuelSummary summary = summarize_duels(o.home, o.away, results);
+    const std::filesystem::path out(o.out_dir);
+    const nlohmann::json config = duel_config_json(o.common, o.seed, o.matches, {o.home, o.away});
+    write_text_file((out / "duel.json").string(),
+                    duel_json(config, results, summary, o.common.budget).dump(2) + "\n");
+    const std::string title = o.home + " vs " + o.away + ", " + fmt(o.common.minutes, 0) +
+                              " min, budget " + std::to_string(o.common.budget) + " per team";
+    write_text_file((out / "duel.md").string(), duel_markdown(results, summary, title));
+    std::cerr << "tacit-sim: " << o.home << " - " << o.away << " goal difference "
+              << fmt(summary.goal_difference.mean, 2) << " ± "
+              << fmt(summary.goal_difference.ci95, 2) << " per match (W/D/L " << summary.wins << "/"
+              << summary.draws << "/" << summary.losses << "); wrote "
+              << (out / "duel.json").string() << ", duel.md\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim duel: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int run_league_command(const LeagueCommandOptions& o) {
+  std::vector<DuelConfig> configs;
+  std::vector<std::pair<std::string, std::string>> pairs;
+  try {
+    if (o.modes.size() < 2) throw std::invalid_argument("--modes: give at least two modes");
+    std::set<std::string> unique(o.modes.begin(), o.modes.end());
+    if (unique.size() != o.modes.size()) throw std::invalid_argument("--modes: a mode is repeated");
+    const DuelConfig base = duel_base(o.common);
+    for (std::size_t i = 0; i < o.modes.size(); ++i) {
+      for (std::size_t j = i + 1; j < o.modes.size(); ++j) {
+        pairs.emplace_back(o.modes[i], o.modes[j]);
+        for (DuelConfig& c : duel_schedule(base, parse_mode(o.modes[i]), parse_mode(o.modes[j]),
+                                           o.matches, o.seed)) {
+          configs.push_back(std::move(c));
+        }
+      }
+    }
+    const int threads = duel_threads(o.common.agent_threads, o.jobs, configs.size());
+    for (DuelConfig& c : configs) {
+      c.agent_threads = threads;
+      c.validate();
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim league: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    std::filesystem::create_directories(o.out_dir);
+    std::cerr << "tacit-sim league: " << o.modes.size() << " modes, " << pairs.size() << " pairs x "
+              << o.matches << " matches, " << o.common.minutes << " min, budget " << o.common.budget
+              << " per team, jobs " << o.jobs << "\n";
+    const std::vector<DuelResult> results =
+        run_duels(configs, team_agent_factory(), o.jobs, print_duel);
+    check_bounds(results, o.common.budget);
+    std::vector<LeaguePair> league;
+    const auto k = static_cast<std::size_t>(o.matches);
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      LeaguePair lp;
+      lp.a = pairs[p].first;
+      lp.b = pairs[p].second;
+      lp.results.assign(results.begin() + static_cast<std::ptrdiff_t>(p * k),
+                        results.begin() + static_cast<std::ptrdiff_t>((p + 1) * k));
+      lp.summary = summarize_duels(lp.a, lp.b, lp.results);
+      league.push_back(std::move(lp));
+    }
+    const std::vector<LeagueRow> table = league_table(o.modes, league);
+    const std::filesystem::path out(o.out_dir);
+    const nlohmann::json config = duel_config_json(o.common, o.seed, o.matches, o.modes);
+    write_text_file((out / "league.json").string(),
+                    league_json(config, table, league, o.common.budget).dump(2) + "\n");
+    const std::string title =
+        "League, " + fmt(o.common.minutes, 0) + " min, budget " + std::to_string(o.common.budget) +
+        " per team, K = " + std::to_string(o.matches) + " per pair, " +
+        (o.common.shaper_path.empty() ? "clean channel" : o.common.shaper_path);
+    write_text_file((out / "league.md").string(), league_markdown(o.modes, table, league, title));
+    write_text_file((out / "league.svg").string(), league_svg(o.modes, league, title));
+    std::cerr << "tacit-sim: wrote " << (out / "league.json").string()
+              << ", league.md, league.svg\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim league: " << e.what() << "\n";
+    return 1;
+  }
+}
 
 int run_match_command(const MatchCommandOptions& o) {
   try {

@@ -49,10 +49,33 @@ struct SweepCommandOptions {
   std::string out_dir;
 };
 
+struct DuelCommandOptions {
+  CommonOptions common;
+  std::string home = "tacit";
+  std::string away = "event";
+  int matches = 20;  ///< even: each seed is played twice, home and away exchanged
+  std::uint64_t seed = 1;
+  int jobs = 1;
+  std::string out_dir;
+};
+
+struct LeagueCommandOptions {
+  CommonOptions common;
+  std::vector<std::string> modes;
+  int matches = 20;  ///< per pair, even
+  std::uint64_t seed = 1;
+  int jobs = 1;
+  std::string out_dir;
+};
+
 /// All return the process exit code (0 ok, 1 failure) and print errors on stderr.
 int run_match_command(const MatchCommandOptions& options);
 int run_snapshot_command(const SnapshotCommandOptions& options);
 /// Writes DIR/sweep.json and DIR/sweep.svg (sweep.hpp).
 int run_sweep_command(const SweepCommandOptions& options);
+/// Writes DIR/duel.json and DIR/duel.md (duel.hpp). Exit 2 on bad arguments.
+int run_duel_command(const DuelCommandOptions& options);
+/// Writes DIR/league.json, league.md and league.svg (league.hpp). Exit 2 on bad arguments.
+int run_league_command(const LeagueCommandOptions& options);
 
 }  // namespace tacit::soccer

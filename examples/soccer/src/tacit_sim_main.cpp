@@ -4,6 +4,10 @@
 //   tacit-sim snapshot --mode event-elvd --seed 1 --at 120 --robot 3 --out field.svg
 //   tacit-sim sweep --modes event,tacit --loss 0,20,40,60,80,95 [--burst r=0.25] --matches 3
 //     --out sweep/
+//   tacit-sim duel --home tacit --away event --matches 20 --minutes 20 --budget 1200 --seed 1
+//     --jobs 2 [--shaper deploy/shaper/spl.yaml] --out duel/
+//   tacit-sim league --modes fixed,event,event-vd,event-elvd,perfect,tacit --matches 20
+//     [--shaper FILE] --out league/
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
@@ -74,8 +78,42 @@ int main(int argc, char** argv) {
   w->add_option("--jobs", sweep.jobs, "parallel matches")->check(CLI::Range(1, 256));
   w->add_option("--out", sweep.out_dir, "output directory")->required();
 
-  CLI11_PARSE(app, argc, argv);
+  DuelCommandOptions duel;
+  duel.jobs = match.jobs;
+  CLI::App* d = app.add_subcommand(
+      "duel", "two tacit teams, one per mode, K matches (seeds paired home/away); duel.json");
+  add_common(d, duel.common);
+  d->add_option("--home", duel.home, "mode of the home team in even matches")->required();
+  d->add_option("--away", duel.away, "mode of the away team in even matches")->required();
+  d->add_option("--matches", duel.matches, "matches (K, even: each seed home and away)")
+      ->check(CLI::Range(2, 100000));
+  d->add_option("--seed", duel.seed, "base seed");
+  d->add_option("--jobs", duel.jobs, "parallel matches")->check(CLI::Range(1, 256));
+  d->add_option("--out", duel.out_dir, "output directory")->required();
+
+  LeagueCommandOptions league;
+  league.modes = match.modes;
+  league.jobs = match.jobs;
+  CLI::App* l = app.add_subcommand(
+      "league", "every pair of modes plays K duels; league.json, league.md, league.svg");
+  add_common(l, league.common);
+  l->add_option("--modes", league.modes, "comma-separated coordination modes")->delimiter(',');
+  l->add_option("--matches", league.matches, "duels per pair (K, even)")
+      ->check(CLI::Range(2, 100000));
+  l->add_option("--seed", league.seed, "base seed");
+  l->add_option("--jobs", league.jobs, "parallel matches")->check(CLI::Range(1, 256));
+  l->add_option("--out", league.out_dir, "output directory")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help / --version exit 0; every usage error (unknown option, bad value, missing
+    // argument) prints CLI11's message and exits 2.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   if (m->parsed()) return run_match_command(match);
+  if (d->parsed()) return run_duel_command(duel);
+  if (l->parsed()) return run_league_command(league);
   if (w->parsed()) return run_sweep_command(sweep);
   return run_snapshot_command(snap);
 }
