@@ -25,6 +25,66 @@ void ordered(double lo, double hi, const std::string& field) {
   if (lo > hi) fail(field, "min must not exceed max");
 }
 
+void validate_perception(const PerceptionParams& p) {
+  positive(p.camera_half_fov, "perception.camera_half_fov");
+  if (p.camera_half_fov > 3.15) fail("perception.camera_half_fov", "must be <= pi");
+  non_negative(p.head_scan_amplitude, "perception.head_scan_amplitude");
+  positive(p.head_scan_period, "perception.head_scan_period");
+  positive(p.head_max_speed, "perception.head_max_speed");
+  non_negative(p.head_track_ball_distance, "perception.head_track_ball_distance");
+  non_negative(p.min_range, "perception.min_range");
+  positive(p.ball_range, "perception.ball_range");
+  positive(p.obstacle_range, "perception.obstacle_range");
+  positive(p.landmark_range, "perception.landmark_range");
+  positive(p.goal_post_range, "perception.goal_post_range");
+  if (p.min_range >= p.ball_range || p.min_range >= p.obstacle_range ||
+      p.min_range >= p.landmark_range) {
+    fail("perception.min_range", "must be below every detection range");
+  }
+  unit(p.ball_detect_near, "perception.ball_detect_near");
+  unit(p.ball_detect_far, "perception.ball_detect_far");
+  unit(p.obstacle_detect_near, "perception.obstacle_detect_near");
+  unit(p.obstacle_detect_far, "perception.obstacle_detect_far");
+  unit(p.landmark_detect, "perception.landmark_detect");
+  non_negative(p.ball_range_noise_base, "perception.ball_range_noise_base");
+  non_negative(p.ball_range_noise_per_metre, "perception.ball_range_noise_per_metre");
+  non_negative(p.ball_bearing_noise, "perception.ball_bearing_noise");
+  non_negative(p.obstacle_range_noise_base, "perception.obstacle_range_noise_base");
+  non_negative(p.obstacle_range_noise_per_metre, "perception.obstacle_range_noise_per_metre");
+  non_negative(p.obstacle_bearing_noise, "perception.obstacle_bearing_noise");
+  non_negative(p.landmark_range_noise_base, "perception.landmark_range_noise_base");
+  non_negative(p.landmark_range_noise_per_metre, "perception.landmark_range_noise_per_metre");
+  non_negative(p.landmark_bearing_noise, "perception.landmark_bearing_noise");
+  unit(p.ball_false_positive_rate, "perception.ball_false_positive_rate");
+  unit(p.obstacle_false_positive_rate, "perception.obstacle_false_positive_rate");
+  non_negative(p.kind_range, "perception.kind_range");
+  unit(p.kind_correct_probability, "perception.kind_correct_probability");
+  non_negative(p.facing_range, "perception.facing_range");
+  unit(p.facing_probability, "perception.facing_probability");
+  non_negative(p.facing_noise, "perception.facing_noise");
+  non_negative(p.odometry_translation_noise, "perception.odometry_translation_noise");
+  non_negative(p.odometry_rotation_noise, "perception.odometry_rotation_noise");
+  non_negative(p.odometry_floor, "perception.odometry_floor");
+  unit(p.placement_hint_confidence, "perception.placement_hint_confidence");
+}
+
+void validate_skills(const SkillParams& s) {
+  non_negative(s.shot_range, "skills.shot_range");
+  positive(s.shot_speed, "skills.shot_speed");
+  non_negative(s.line_clearance, "skills.line_clearance");
+  non_negative(s.aim_inset, "skills.aim_inset");
+  non_negative(s.pass_min, "skills.pass_min");
+  non_negative(s.pass_max, "skills.pass_max");
+  ordered(s.pass_min, s.pass_max, "skills.pass_min");
+  non_negative(s.pass_arrival_speed, "skills.pass_arrival_speed");
+  non_negative(s.pass_gain, "skills.pass_gain");
+  non_negative(s.dribble_pressure, "skills.dribble_pressure");
+  non_negative(s.dribble_angle, "skills.dribble_angle");
+  positive(s.dribble_speed, "skills.dribble_speed");
+  non_negative(s.goalie_depth, "skills.goalie_depth");
+  non_negative(s.goalie_intercept_horizon, "skills.goalie_intercept_horizon");
+}
+
 }  // namespace
 
 int SimParams::cognition_every() const {
@@ -92,47 +152,7 @@ void SimParams::validate() const {
   non_negative(game.placement_tolerance, "game.placement_tolerance");
   non_negative(game.set_s, "game.set_s");
 
-  const PerceptionParams& p = perception;
-  positive(p.camera_half_fov, "perception.camera_half_fov");
-  if (p.camera_half_fov > 3.15) fail("perception.camera_half_fov", "must be <= pi");
-  non_negative(p.head_scan_amplitude, "perception.head_scan_amplitude");
-  positive(p.head_scan_period, "perception.head_scan_period");
-  positive(p.head_max_speed, "perception.head_max_speed");
-  non_negative(p.head_track_ball_distance, "perception.head_track_ball_distance");
-  non_negative(p.min_range, "perception.min_range");
-  positive(p.ball_range, "perception.ball_range");
-  positive(p.obstacle_range, "perception.obstacle_range");
-  positive(p.landmark_range, "perception.landmark_range");
-  positive(p.goal_post_range, "perception.goal_post_range");
-  if (p.min_range >= p.ball_range || p.min_range >= p.obstacle_range ||
-      p.min_range >= p.landmark_range) {
-    fail("perception.min_range", "must be below every detection range");
-  }
-  unit(p.ball_detect_near, "perception.ball_detect_near");
-  unit(p.ball_detect_far, "perception.ball_detect_far");
-  unit(p.obstacle_detect_near, "perception.obstacle_detect_near");
-  unit(p.obstacle_detect_far, "perception.obstacle_detect_far");
-  unit(p.landmark_detect, "perception.landmark_detect");
-  non_negative(p.ball_range_noise_base, "perception.ball_range_noise_base");
-  non_negative(p.ball_range_noise_per_metre, "perception.ball_range_noise_per_metre");
-  non_negative(p.ball_bearing_noise, "perception.ball_bearing_noise");
-  non_negative(p.obstacle_range_noise_base, "perception.obstacle_range_noise_base");
-  non_negative(p.obstacle_range_noise_per_metre, "perception.obstacle_range_noise_per_metre");
-  non_negative(p.obstacle_bearing_noise, "perception.obstacle_bearing_noise");
-  non_negative(p.landmark_range_noise_base, "perception.landmark_range_noise_base");
-  non_negative(p.landmark_range_noise_per_metre, "perception.landmark_range_noise_per_metre");
-  non_negative(p.landmark_bearing_noise, "perception.landmark_bearing_noise");
-  unit(p.ball_false_positive_rate, "perception.ball_false_positive_rate");
-  unit(p.obstacle_false_positive_rate, "perception.obstacle_false_positive_rate");
-  non_negative(p.kind_range, "perception.kind_range");
-  unit(p.kind_correct_probability, "perception.kind_correct_probability");
-  non_negative(p.facing_range, "perception.facing_range");
-  unit(p.facing_probability, "perception.facing_probability");
-  non_negative(p.facing_noise, "perception.facing_noise");
-  non_negative(p.odometry_translation_noise, "perception.odometry_translation_noise");
-  non_negative(p.odometry_rotation_noise, "perception.odometry_rotation_noise");
-  non_negative(p.odometry_floor, "perception.odometry_floor");
-  unit(p.placement_hint_confidence, "perception.placement_hint_confidence");
+  validate_perception(perception);
 
   const OpponentParams& o = opponents;
   if (o.chasers < 1 || o.chasers > 2) fail("opponents.chasers", "must be 1 or 2");
@@ -156,6 +176,10 @@ void SimParams::validate() const {
   positive(b.kick_distance_tolerance, "behaviour.kick_distance_tolerance");
   positive(b.kick_angle_tolerance, "behaviour.kick_angle_tolerance");
   non_negative(b.approach_detour, "behaviour.approach_detour");
+  validate_skills(skills);
+  if (skills.aim_inset > field.goal_width / 2.0) {
+    fail("skills.aim_inset", "must be at most half the goal width");
+  }
   if (b.kick_spot_gap + b.kick_distance_tolerance > kick.reach) {
     fail("behaviour.kick_spot_gap",
          "kick_spot_gap + kick_distance_tolerance must be <= kick.reach");

@@ -56,10 +56,14 @@ class TeamAgentAdapter final : public MatchAgent {
     if (lm.ball.valid) {
       b.ball_valid = true;
       b.ball = lm.ball.position;
+      b.ball_velocity = lm.ball.velocity;
     } else if (agent_.world().ball.valid) {  // the team ball when the own one is lost
       b.ball_valid = true;
       b.ball = agent_.world().ball.position;
+      b.ball_velocity = agent_.world().ball.velocity;
     }
+    b.obstacles = lm.obstacles;
+    b.team = agent_.world().team;
     return b;
   }
 

@@ -133,6 +133,10 @@ void TeamRuntime::step(const SoccerWorld& world, std::size_t i) {
   in.believed_pose = b.pose;
   in.ball_valid = b.ball_valid;
   in.believed_ball = b.ball;
+  in.believed_ball_velocity = b.ball_velocity;
+  in.obstacles = b.obstacles;
+  in.team = b.team;
+  in.number = number;
   in.game_state = state_;
   in.kickoff_pose = world.to_team_frame(side, world.kickoff_pose(side, number));
   commands_[i] = own_behaviour(in, sp);

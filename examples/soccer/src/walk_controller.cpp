@@ -67,4 +67,30 @@ RobotCommand approach_and_kick(const Pose2& pose, Vec2 ball, double direction,
   return out;
 }
 
+namespace {
+/// m from the kick spot within which a robot behind the ball keeps pushing it (the ball rolls a
+/// little ahead after every touch).
+constexpr double kDribbleReach = 0.3;
+}  // namespace
+
+RobotCommand approach_and_dribble(const Pose2& pose, Vec2 ball, double direction,
+                                  const SimParams& params) {
+  RobotCommand out = approach_and_kick(pose, ball, direction, params);
+  const Pose2 spot = kick_spot(ball, direction, params);
+  // Behind the ball and roughly facing the direction: push through it (wider tolerances than a
+  // kick: the push does not need the foot placed).
+  const double along = (ball - pose.position).dot(Vec2::from_polar(1.0, direction));
+  if (out.kick || (distance(pose.position, spot.position) <= kDribbleReach && along > 0.0 &&
+                   std::abs(normalize_angle(pose.heading - direction)) <=
+                       2.0 * params.behaviour.kick_angle_tolerance)) {
+    out.kick = false;
+    out.walk = {};
+    const double bearing = normalize_angle(direction - pose.heading);
+    out.walk.forward = params.skills.dribble_speed * std::cos(bearing);
+    out.walk.left = params.skills.dribble_speed * std::sin(bearing);
+    out.walk.turn = params.behaviour.turn_gain * bearing;
+  }
+  return out;
+}
+
 }  // namespace tacit::soccer

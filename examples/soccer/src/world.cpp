@@ -307,6 +307,7 @@ void SoccerWorld::start_kick(RobotBody& r, const RobotCommand& c) {
   r.status = BodyStatus::kicking;
   r.status_until = time_ + rng_.uniform(k.duration_min, k.duration_max);
   r.kick_direction = c.kick_direction;
+  r.kick_speed = std::isfinite(c.kick_speed) ? std::max(0.0, c.kick_speed) : 0.0;
   r.velocity = {};
   r.turn_rate = 0.0;
   ++r.kicks;
@@ -322,8 +323,9 @@ void SoccerWorld::resolve_kick(RobotBody& r) {
   const double offset = std::clamp(normalize_angle(r.kick_direction - r.pose.heading),
                                    -k.max_direction_offset, k.max_direction_offset);
   const double dir = r.pose.heading + offset + rng_.normal(0.0, k.direction_stddev);
-  const double speed =
-      std::clamp(rng_.normal(k.speed_mean, k.speed_stddev), 0.1, params_.ball.max_speed);
+  const double mean = r.kick_speed > 0.0 ? r.kick_speed : k.speed_mean;
+  const double sigma = r.kick_speed > 0.0 ? k.speed_stddev * mean / k.speed_mean : k.speed_stddev;
+  const double speed = std::clamp(rng_.normal(mean, sigma), 0.1, params_.ball.max_speed);
   ball_.velocity = Vec2::from_polar(speed, dir);
   ball_.last_touch = r.side;
   ++r.kicks_connected;

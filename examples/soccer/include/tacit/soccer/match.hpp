@@ -49,6 +49,12 @@ struct AgentBelief {
   Pose2 pose;
   bool ball_valid = false;
   Vec2 ball;
+  Vec2 ball_velocity;
+  /// The robot's own obstacle tracks (its local model: opponents and unknown robots) and the
+  /// team as its world model holds it (self included), both valid until the agent's next
+  /// tick / perceive; empty for agents without them.
+  std::span<const ObstacleBelief> obstacles;
+  std::span<const AgentState> team;
 };
 
 /// The coordination agent of one robot as the match runner drives it: a TeamAgent behind its

@@ -143,6 +143,26 @@ struct BehaviourParams {
   double approach_detour = 0.4;           ///< m: side step around the ball when on its wrong side
 };
 
+/// Ball skills of our robots (behaviour.hpp; docs/simulator.md "Skills"), the same for every
+/// mode and both teams of a duel. The scripted opponents keep their script.
+struct SkillParams {
+  double shot_range = 4.5;  ///< m from the goal centre: shoot when a line to the goal is open
+  double shot_speed = 2.6;  ///< m/s of a shot (a strong walk kick / long kick)
+  /// m: a line (ball -> aim) is open when no believed obstacle centre is closer to it than this
+  double line_clearance = 0.25;
+  double aim_inset = 0.25;  ///< m inside a post for the corner aims (the centre is aimed too)
+  double pass_min = 1.0;    ///< m: shortest pass (a walk kick of 1.0-4.0 m)
+  double pass_max = 4.0;    ///< m: longest pass
+  double pass_arrival_speed = 0.5;  ///< m/s the ball keeps at the receiver
+  double pass_gain = 0.5;           ///< m: a pass must bring the ball this much nearer the goal
+  double dribble_pressure = 1.0;  ///< m: an obstacle this near the ball, in front, is dribbled past
+  double dribble_angle = 0.7;     ///< rad off the goal direction to pass it
+  double dribble_speed = 0.2;     ///< m/s forward while pushing the ball
+  double goalie_depth = 0.5;  ///< m from the goal centre towards the ball where the goalie stands
+  /// s: a ball predicted to cross the goalie's line sooner than this is intercepted
+  double goalie_intercept_horizon = 3.0;
+};
+
 struct SimParams {
   FieldDimensions field;
   int own_players = 7;       ///< 1..7
@@ -163,6 +183,7 @@ struct SimParams {
   PerceptionParams perception;
   OpponentParams opponents;
   BehaviourParams behaviour;
+  SkillParams skills;
 
   double dt() const { return 1.0 / tick_hz; }
   /// Ticks per cognition step: round(tick_hz / cognition_hz), at least 1.

@@ -29,4 +29,10 @@ Pose2 kick_spot(Vec2 ball, double direction, const SimParams& params);
 RobotCommand approach_and_kick(const Pose2& pose, Vec2 ball, double direction,
                                const SimParams& params);
 
+/// Dribbling: approaches the ball like approach_and_kick, and once at the kick spot walks on
+/// through the ball in `direction` at skills.dribble_speed (the body pushes the ball ahead:
+/// the world's ball-robot bounce) instead of kicking.
+RobotCommand approach_and_dribble(const Pose2& pose, Vec2 ball, double direction,
+                                  const SimParams& params);
+
 }  // namespace tacit::soccer

@@ -62,6 +62,9 @@ struct RobotCommand {
   WalkCommand walk;
   bool kick = false;            ///< start a kick now (honoured only while playing and upright)
   double kick_direction = 0.0;  ///< field-frame direction of the kick (rad)
+  /// Requested ball speed of the kick (m/s); 0: KickParams::speed_mean (the scripted
+  /// opponents' kick). The world draws N(speed, speed_stddev * speed / speed_mean).
+  double kick_speed = 0.0;
 };
 
 enum class BodyStatus : std::uint8_t {
@@ -86,6 +89,7 @@ struct RobotBody {
   BodyStatus status = BodyStatus::active;
   double status_until = 0.0;    ///< end time of kicking / fallen / penalized
   double kick_direction = 0.0;  ///< field frame, while kicking
+  double kick_speed = 0.0;      ///< requested speed of the running kick (0: speed_mean)
   bool in_contact = false;      ///< touched another robot in the last step
   /// Referee placements so far (re-entry after a penalty, stragglers placed at the end of
   /// ready): the robot knows the pose it is placed at from the rules.
