@@ -4,6 +4,7 @@
 # one match (tacit-sim runs whole matches in parallel).
 add_library(tacit_soccer STATIC
   src/sim_params.cpp
+  src/sim_params_yaml.cpp
   src/world.cpp
   src/walk_controller.cpp
   src/behaviour.cpp
@@ -27,7 +28,7 @@ target_include_directories(tacit_soccer PUBLIC
 target_link_libraries(tacit_soccer
   PUBLIC tacit_core_world tacit_core_coordination tacit_core_codec tacit_core_agent tacit_netem
          tacit_transport tacit_packet_path nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE Boost::headers tacit_warnings)
+  PRIVATE Boost::headers yaml-cpp tacit_warnings)
 target_compile_features(tacit_soccer PUBLIC cxx_std_20)
 
 add_executable(tacit-sim src/tacit_sim_main.cpp src/sim_cli.cpp)

@@ -1,6 +1,6 @@
 # Tests of examples/soccer (simulator, perception, behaviour, metrics, reports, match runner).
 # Deterministic: fixed seeds, statistical bounds where random, no timing assertions.
-foreach(t world perception behaviour opponents metrics report snapshot_svg match sweep duel skills)
+foreach(t world perception behaviour opponents metrics report snapshot_svg match sweep duel skills params)
   tacit_add_test(test_soccer_${t} SOURCES test_${t}.cpp LIBS tacit_soccer LABELS soccer)
 endforeach()
 
@@ -76,7 +76,9 @@ set_tests_properties(tacit_sim_league_smoke PROPERTIES FIXTURES_SETUP tacit_leag
 set_tests_properties(tacit_sim_league_files PROPERTIES FIXTURES_REQUIRED tacit_league_files
                      LABELS soccer)
 # Usage errors exit with 2 (not a crash, not 1): an odd K, an unknown mode, an unknown option.
+file(WRITE ${_duel_out}/bad_params.yaml "ball:\n  bogus: 1\n")
 foreach(_bad "duel --home tacit --away event --matches 3 --out ${_duel_out}/bad"
+             "match --params ${_duel_out}/bad_params.yaml --matches 1 --out ${_duel_out}/bad"
              "duel --home tacit --away no-such-mode --out ${_duel_out}/bad"
              "league --modes event --matches 2 --out ${_duel_out}/bad"
              "league --no-such-option --out ${_duel_out}/bad")
@@ -86,3 +88,24 @@ foreach(_bad "duel --home tacit --away event --matches 3 --out ${_duel_out}/bad"
            COMMAND sh -c "\"$<TARGET_FILE:tacit-sim>\" ${_bad}; test $? -eq 2")
   set_tests_properties(tacit_sim_exit2_${_name} PROPERTIES LABELS soccer)
 endforeach()
+
+# --params with the defaults written by `tacit-sim params --defaults` gives the same match.
+add_test(NAME tacit_sim_params_defaults
+         COMMAND tacit-sim params --defaults --out ${_duel_out}/defaults.yaml)
+add_test(NAME tacit_sim_params_match
+         COMMAND tacit-sim match --modes event --matches 1 --minutes 0.2 --seed 5
+                 --params ${_duel_out}/defaults.yaml --out ${_duel_out}/with_params)
+add_test(NAME tacit_sim_params_match_plain
+         COMMAND tacit-sim match --modes event --matches 1 --minutes 0.2 --seed 5
+                 --out ${_duel_out}/without_params)
+add_test(NAME tacit_sim_params_same_results
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${_duel_out}/with_params/results.md
+                 ${_duel_out}/without_params/results.md)
+set_tests_properties(tacit_sim_params_defaults PROPERTIES FIXTURES_SETUP tacit_params_file
+                     LABELS soccer)
+set_tests_properties(tacit_sim_params_match PROPERTIES FIXTURES_REQUIRED tacit_params_file
+                     FIXTURES_SETUP tacit_params_runs LABELS soccer)
+set_tests_properties(tacit_sim_params_match_plain PROPERTIES FIXTURES_SETUP tacit_params_runs
+                     LABELS soccer)
+set_tests_properties(tacit_sim_params_same_results PROPERTIES FIXTURES_REQUIRED tacit_params_runs
+                     LABELS soccer)

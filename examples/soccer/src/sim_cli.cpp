@@ -14,6 +14,7 @@
 #include "tacit/soccer/league.hpp"
 #include "tacit/soccer/parallel.hpp"
 #include "tacit/soccer/report.hpp"
+#include "tacit/soccer/sim_params_yaml.hpp"
 #include "tacit/soccer/snapshot_svg.hpp"
 #include "tacit/soccer/sweep.hpp"
 #include "tacit/soccer/team_agent_adapter.hpp"
@@ -22,12 +23,16 @@ namespace tacit::soccer {
 namespace {
 
 SimParams sim_params(const CommonOptions& c) {
-  SimParams p;
-  p.own_players = c.team_size;
-  p.opponent_players = c.opponents;
-  p.tick_hz = c.tick_hz;
-  p.game.halves = 2;
-  p.game.half_minutes = c.minutes / 2.0;
+  SimParams p = c.base;
+  const bool file = !c.params_path.empty();
+  auto use = [&](const char* option) { return !file || c.given.count(option) > 0; };
+  if (use("--team-size")) p.own_players = c.team_size;
+  if (use("--opponents")) p.opponent_players = c.opponents;
+  if (use("--tick-hz")) p.tick_hz = c.tick_hz;
+  if (use("--minutes")) {
+    p.game.halves = 2;
+    p.game.half_minutes = c.minutes / 2.0;
+  }
   p.validate();
   return p;
 }
@@ -77,6 +82,7 @@ nlohmann::json common_config(const CommonOptions& c, std::uint64_t seed, int mat
           {"opponents", c.opponents},
           {"tick_hz", c.tick_hz},
           {"shaper", c.shaper_path.empty() ? "default" : c.shaper_path},
+          {"params", c.params_path.empty() ? "default" : c.params_path},
           {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
           {"match_seeds", match_seeds}};
 }
@@ -152,6 +158,29 @@ void check_bounds(std::span<const DuelResult> results, int budget) {
 }
 
 }  // namespace
+
+void resolve_params(CommonOptions& c) {
+  if (c.params_path.empty()) return;
+  c.base = load_sim_params(c.params_path);
+  if (!c.given.count("--team-size")) c.team_size = c.base.own_players;
+  if (!c.given.count("--opponents")) c.opponents = c.base.opponent_players;
+  if (!c.given.count("--tick-hz")) c.tick_hz = c.base.tick_hz;
+  if (!c.given.count("--minutes")) c.minutes = c.base.game.half_minutes * c.base.game.halves;
+}
+
+int run_params_command(bool defaults, const std::string& out_path) {
+  if (!defaults) {
+    std::cerr << "tacit-sim params: give --defaults\n";
+    return 2;
+  }
+  const std::string text = sim_params_yaml(SimParams{});
+  if (out_path.empty()) {
+    std::cout << text;
+  } else {
+    write_text_file(out_path, text);
+  }
+  return 0;
+}
 
 int run_duel_command(const DuelCommandOptions& o) {
   std::vector<DuelConfig> configs;

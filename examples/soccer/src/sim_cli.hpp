@@ -1,8 +1,11 @@
 #pragma once
 // The commands of tacit-sim (parsed in tacit_sim_main.cpp with CLI11).
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
+
+#include "tacit/soccer/sim_params.hpp"
 
 namespace tacit::soccer {
 
@@ -16,7 +19,19 @@ struct CommonOptions {
   /// Threads per match for the robots' steps (same results). 0: the cores left per running
   /// match, hardware_concurrency / min(jobs, matches), in 1..7 (one match on 2 cores: 2).
   int agent_threads = 0;
+  /// --params FILE: SimParams from YAML (sim_params_yaml.hpp); empty: the defaults. The options
+  /// above that the command line gives explicitly (in `given`) override the file's values.
+  std::string params_path;
+  SimParams base;               ///< the file's SimParams (resolve_params), else the defaults
+  std::set<std::string> given;  ///< options given on the command line ("--minutes", ...)
 };
+
+/// Loads --params into `c.base` and takes the file's team sizes, tick rate and minutes where
+/// the command line did not give them. Throws SimParamsError.
+void resolve_params(CommonOptions& c);
+
+/// `tacit-sim params --defaults`: the default SimParams as YAML on stdout.
+int run_params_command(bool defaults, const std::string& out_path);
 
 struct MatchCommandOptions {
   CommonOptions common;

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <iostream>
 #include <thread>
 
 #include "sim_cli.hpp"
@@ -37,6 +38,23 @@ int main(int argc, char** argv) {
                     "threads per match for the robots (results identical); 0 (default): the "
                     "cores left per running match")
         ->check(CLI::Range(0, 7));
+    cmd->add_option("--params", c.params_path,
+                    "YAML simulator parameters (tacit-sim params --defaults); command-line "
+                    "options given explicitly override the file")
+        ->check(CLI::ExistingFile);
+  };
+  // After parsing: which common options were given, then the --params file (exit 2 if bad).
+  auto resolve = [](CLI::App* cmd, CommonOptions& c) {
+    for (const char* o : {"--minutes", "--team-size", "--opponents", "--tick-hz"}) {
+      if (cmd->count(o) > 0) c.given.insert(o);
+    }
+    try {
+      resolve_params(c);
+    } catch (const std::exception& e) {
+      std::cerr << "tacit-sim " << cmd->get_name() << ": " << e.what() << "\n";
+      return false;
+    }
+    return true;
   };
 
   MatchCommandOptions match;
@@ -104,6 +122,12 @@ int main(int argc, char** argv) {
   l->add_option("--jobs", league.jobs, "parallel matches")->check(CLI::Range(1, 256));
   l->add_option("--out", league.out_dir, "output directory")->required();
 
+  bool defaults = false;
+  std::string params_out;
+  CLI::App* pa = app.add_subcommand("params", "write the simulator parameters as YAML");
+  pa->add_flag("--defaults", defaults, "the default SimParams (every field)");
+  pa->add_option("--out", params_out, "output file (default: stdout)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -111,9 +135,11 @@ int main(int argc, char** argv) {
     // argument) prints CLI11's message and exits 2.
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (m->parsed()) return run_match_command(match);
-  if (d->parsed()) return run_duel_command(duel);
-  if (l->parsed()) return run_league_command(league);
-  if (w->parsed()) return run_sweep_command(sweep);
+  if (pa->parsed()) return run_params_command(defaults, params_out);
+  if (m->parsed()) return resolve(m, match.common) ? run_match_command(match) : 2;
+  if (d->parsed()) return resolve(d, duel.common) ? run_duel_command(duel) : 2;
+  if (l->parsed()) return resolve(l, league.common) ? run_league_command(league) : 2;
+  if (w->parsed()) return resolve(w, sweep.common) ? run_sweep_command(sweep) : 2;
+  if (!resolve(s, snap.common)) return 2;
   return run_snapshot_command(snap);
 }
