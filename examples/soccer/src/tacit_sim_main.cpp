@@ -16,46 +16,51 @@
 
 #include "sim_cli.hpp"
 
+namespace {
+
+using namespace tacit::soccer;
+
+void add_common(CLI::App* cmd, CommonOptions& c) {
+  cmd->add_option("--minutes", c.minutes, "playing minutes per match (two halves)")
+      ->check(CLI::Range(0.1, 600.0));
+  cmd->add_option("--budget", c.budget, "team packets per match")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--team-size", c.team_size, "own players")->check(CLI::Range(1, 7));
+  cmd->add_option("--opponents", c.opponents, "opponent players")->check(CLI::Range(0, 7));
+  cmd->add_option("--tick-hz", c.tick_hz, "simulation / agent rate")->check(CLI::Range(1.0, 200.0));
+  cmd->add_option("--shaper", c.shaper_path, "YAML shaper profile (default: clean SPL channel)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--agent-threads", c.agent_threads,
+                  "threads per match for the robots (results identical); 0 (default): the "
+                  "cores left per running match")
+      ->check(CLI::Range(0, 7));
+  cmd->add_option("--params", c.params_path,
+                  "YAML simulator parameters (tacit-sim params --defaults); command-line "
+                  "options given explicitly override the file")
+      ->check(CLI::ExistingFile);
+}
+
+// After parsing: which common options were given, then the --params file (exit 2 if bad).
+bool resolve(CLI::App* cmd, CommonOptions& c) {
+  for (const char* o : {"--minutes", "--team-size", "--opponents", "--tick-hz"}) {
+    if (cmd->count(o) > 0) c.given.insert(o);
+  }
+  try {
+    resolve_params(c);
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim " << cmd->get_name() << ": " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace tacit::soccer;
   // The robots' packet paths log their hellos at info level, as a daemon's journal wants; here
   // stderr carries the progress lines, so only warnings and errors of the packet path show.
   spdlog::set_level(spdlog::level::warn);
   CLI::App app{"tacit-sim: 2-D SPL soccer simulator for tacit's coordination experiment"};
   app.require_subcommand(1);
-
-  auto add_common = [](CLI::App* cmd, CommonOptions& c) {
-    cmd->add_option("--minutes", c.minutes, "playing minutes per match (two halves)")
-        ->check(CLI::Range(0.1, 600.0));
-    cmd->add_option("--budget", c.budget, "team packets per match")->check(CLI::Range(1, 1000000));
-    cmd->add_option("--team-size", c.team_size, "own players")->check(CLI::Range(1, 7));
-    cmd->add_option("--opponents", c.opponents, "opponent players")->check(CLI::Range(0, 7));
-    cmd->add_option("--tick-hz", c.tick_hz, "simulation / agent rate")
-        ->check(CLI::Range(1.0, 200.0));
-    cmd->add_option("--shaper", c.shaper_path, "YAML shaper profile (default: clean SPL channel)")
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--agent-threads", c.agent_threads,
-                    "threads per match for the robots (results identical); 0 (default): the "
-                    "cores left per running match")
-        ->check(CLI::Range(0, 7));
-    cmd->add_option("--params", c.params_path,
-                    "YAML simulator parameters (tacit-sim params --defaults); command-line "
-                    "options given explicitly override the file")
-        ->check(CLI::ExistingFile);
-  };
-  // After parsing: which common options were given, then the --params file (exit 2 if bad).
-  auto resolve = [](CLI::App* cmd, CommonOptions& c) {
-    for (const char* o : {"--minutes", "--team-size", "--opponents", "--tick-hz"}) {
-      if (cmd->count(o) > 0) c.given.insert(o);
-    }
-    try {
-      resolve_params(c);
-    } catch (const std::exception& e) {
-      std::cerr << "tacit-sim " << cmd->get_name() << ": " << e.what() << "\n";
-      return false;
-    }
-    return true;
-  };
 
   MatchCommandOptions match;
   match.modes = {"fixed", "event", "event-vd", "event-elvd", "perfect", "tacit"};
