@@ -34,35 +34,16 @@ OpponentTeam::OpponentTeam(const SimParams& params) : params_(params) {
   order_.reserve(kMaxPlayers);
 }
 
-void OpponentTeam::decide(const SoccerWorld& world, std::span<RobotCommand> out) {
-  if (out.size() != intents_.size()) {
-    throw std::invalid_argument("OpponentTeam::decide: need one command per opponent");
-  }
-  for (RobotCommand& c : out) c = RobotCommand{};
-  const FieldDimensions& f = params_.field;
+int OpponentTeam::select_roles(const SoccerWorld& world) {
   const OpponentParams& op = params_.opponents;
   const std::span<const RobotBody> team = world.robots(Side::opponent);
   const Vec2 ball = world.ball().position;
-  const Vec2 their_goal = f.opponent_goal();  // they defend +x
-  const Vec2 our_goal = f.own_goal();
-
-  for (std::size_t i = 0; i < team.size(); ++i) {
-    intents_[i] = {};
-    const RobotBody& r = team[i];
-    if (world.game_state() == GameState::ready && r.on_field()) {
-      const Pose2 spot = world.kickoff_pose(Side::opponent, r.number);
-      intents_[i] = {OpponentRole::none, spot.position, spot.heading};
-      out[i].walk = walk_to(r.pose, spot.position, spot.heading, params_);
-    }
-  }
-  if (world.game_state() != GameState::playing) return;
-
+  const Vec2 their_goal = params_.field.opponent_goal();
   auto upright = [&](int number) { return team[static_cast<std::size_t>(number - 1)].upright(); };
-  std::array<double, kMaxPlayers> dist_to_ball{};
   for (std::size_t i = 0; i < team.size(); ++i) {
-    dist_to_ball[i] = distance(team[i].pose.position, ball);
+    dist_to_ball_[i] = distance(team[i].pose.position, ball);
   }
-  auto ball_dist = [&](int number) { return dist_to_ball[static_cast<std::size_t>(number - 1)]; };
+  auto ball_dist = [&](int number) { return dist_to_ball_[static_cast<std::size_t>(number - 1)]; };
 
   // Field players available for roles (player 1 is the keeper).
   order_.clear();
@@ -95,6 +76,34 @@ void OpponentTeam::decide(const SoccerWorld& world, std::span<RobotCommand> out)
     return distance(team[static_cast<std::size_t>(a - 1)].pose.position, their_goal) <
            distance(team[static_cast<std::size_t>(b - 1)].pose.position, their_goal);
   });
+  return second;
+}
+
+void OpponentTeam::decide(const SoccerWorld& world, std::span<RobotCommand> out) {
+  if (out.size() != intents_.size()) {
+    throw std::invalid_argument("OpponentTeam::decide: need one command per opponent");
+  }
+  for (RobotCommand& c : out) c = RobotCommand{};
+  const FieldDimensions& f = params_.field;
+  const OpponentParams& op = params_.opponents;
+  const std::span<const RobotBody> team = world.robots(Side::opponent);
+  const Vec2 ball = world.ball().position;
+  const Vec2 their_goal = f.opponent_goal();  // they defend +x
+  const Vec2 our_goal = f.own_goal();
+
+  for (std::size_t i = 0; i < team.size(); ++i) {
+    intents_[i] = {};
+    const RobotBody& r = team[i];
+    if (world.game_state() == GameState::ready && r.on_field()) {
+      const Pose2 spot = world.kickoff_pose(Side::opponent, r.number);
+      intents_[i] = {OpponentRole::none, spot.position, spot.heading};
+      out[i].walk = walk_to(r.pose, spot.position, spot.heading, params_);
+    }
+  }
+  if (world.game_state() != GameState::playing) return;
+
+  const int second = select_roles(world);
+  auto ball_dist = [&](int number) { return dist_to_ball_[static_cast<std::size_t>(number - 1)]; };
 
   const Vec2 goal_to_ball = (ball - their_goal).normalized();
   auto set_walk = [&](int number, OpponentRole role, Vec2 target) {

@@ -54,26 +54,8 @@ void field_lines(SvgWriter& svg, const FieldDimensions& f, const Mapper& m) {
   }
 }
 
-}  // namespace
-
-std::string snapshot_svg(const SnapshotScene& scene) {
-  const FieldDimensions& f = scene.field;
-  const double margin = f.border + 0.3;
-  const double title_h = 40.0, legend_h = 64.0;
-  const double w = (f.length + 2 * margin) * kScale;
-  const double h = (f.width + 2 * margin) * kScale + title_h + legend_h;
-  SvgWriter svg(w, h);
-  const Mapper m{w / 2.0, title_h + (f.width / 2 + margin) * kScale};
-
-  svg.text(w / 2, 27, scene.title, 20, "middle", R"(font-weight="bold")");
-  {
-    const auto a = m({-f.half_length() - f.border, f.half_width() + f.border});
-    svg.rect(a.x, a.y, (f.length + 2 * f.border) * kScale, (f.width + 2 * f.border) * kScale,
-             R"(fill="#3c8d3c")");
-  }
-  field_lines(svg, f, m);
-
-  // Areas of interest and ellipses under everything else.
+/// The opponents' areas of interest (wedges) and their ellipses.
+void opponent_areas(SvgWriter& svg, const SnapshotScene& scene, const Mapper& m) {
   svg.begin_group(R"(id="opponent-areas")");
   for (const SnapshotOpponent& o : scene.opponents) {
     const Vec2 f1 = is_finite(o.focus1) ? o.focus1 : Vec2{};
@@ -95,6 +77,58 @@ std::string snapshot_svg(const SnapshotScene& scene) {
                 R"(fill="#ffd23c" fill-opacity="0.35" stroke="#c89600" stroke-width="1")");
   }
   svg.end_group();
+}
+
+/// The legend from height `y` down (wraps to a second row).
+void legend(SvgWriter& svg, double w, double y) {
+  double ly = y;
+  double lx = 20;
+  auto entry = [&](const std::string& label, const std::string& shape_style, bool dot) {
+    const double wdt = 24 + 7.5 * static_cast<double>(label.size()) + 18;
+    if (lx + wdt > w - 10) {
+      lx = 20;
+      ly += 24;
+    }
+    if (dot) {
+      svg.circle(lx + 6, ly - 4, 6, shape_style);
+    } else {
+      svg.line(lx, ly - 4, lx + 18, ly - 4, shape_style);
+    }
+    svg.text(lx + 24, ly, label, 13, "start");
+    lx += wdt;
+  };
+  entry("teammate", R"(fill="#f0f0f0" stroke="black")", true);
+  entry("self", R"(fill="#ff5050" stroke="black")", true);
+  entry("opponent F_i", R"(fill="#1f3fbf")", true);
+  entry("F_i+1", R"(fill="#00d0e0")", true);
+  entry("ball", R"(fill="#ff8c00" stroke="black")", true);
+  entry("node", R"(fill="#e01010")", true);
+  entry("edge", R"(stroke="#e01010" stroke-width="2.5")", false);
+  entry("Delaunay", R"(stroke="black")", false);
+  entry("target", R"(fill="#ffef00" stroke="#c8b000")", true);
+  entry("truth", R"(fill="none" stroke="#bbbbbb" stroke-width="2")", true);
+}
+
+}  // namespace
+
+std::string snapshot_svg(const SnapshotScene& scene) {
+  const FieldDimensions& f = scene.field;
+  const double margin = f.border + 0.3;
+  const double title_h = 40.0, legend_h = 64.0;
+  const double w = (f.length + 2 * margin) * kScale;
+  const double h = (f.width + 2 * margin) * kScale + title_h + legend_h;
+  SvgWriter svg(w, h);
+  const Mapper m{w / 2.0, title_h + (f.width / 2 + margin) * kScale};
+
+  svg.text(w / 2, 27, scene.title, 20, "middle", R"(font-weight="bold")");
+  {
+    const auto a = m({-f.half_length() - f.border, f.half_width() + f.border});
+    svg.rect(a.x, a.y, (f.length + 2 * f.border) * kScale, (f.width + 2 * f.border) * kScale,
+             R"(fill="#3c8d3c")");
+  }
+  field_lines(svg, f, m);
+
+  opponent_areas(svg, scene, m);  // areas of interest and ellipses under everything else
 
   svg.begin_group(R"(id="delaunay")");
   for (const auto& e : scene.delaunay_edges) {
@@ -171,33 +205,7 @@ std::string snapshot_svg(const SnapshotScene& scene) {
     svg.circle(p.x, p.y, 0.07 * kScale, R"(fill="#ff8c00" stroke="black" stroke-width="1.5")");
   }
 
-  // Legend (wraps to a second row).
-  double ly = h - legend_h + 24;
-  double lx = 20;
-  auto entry = [&](const std::string& label, const std::string& shape_style, bool dot) {
-    const double wdt = 24 + 7.5 * static_cast<double>(label.size()) + 18;
-    if (lx + wdt > w - 10) {
-      lx = 20;
-      ly += 24;
-    }
-    if (dot) {
-      svg.circle(lx + 6, ly - 4, 6, shape_style);
-    } else {
-      svg.line(lx, ly - 4, lx + 18, ly - 4, shape_style);
-    }
-    svg.text(lx + 24, ly, label, 13, "start");
-    lx += wdt;
-  };
-  entry("teammate", R"(fill="#f0f0f0" stroke="black")", true);
-  entry("self", R"(fill="#ff5050" stroke="black")", true);
-  entry("opponent F_i", R"(fill="#1f3fbf")", true);
-  entry("F_i+1", R"(fill="#00d0e0")", true);
-  entry("ball", R"(fill="#ff8c00" stroke="black")", true);
-  entry("node", R"(fill="#e01010")", true);
-  entry("edge", R"(stroke="#e01010" stroke-width="2.5")", false);
-  entry("Delaunay", R"(stroke="black")", false);
-  entry("target", R"(fill="#ffef00" stroke="#c8b000")", true);
-  entry("truth", R"(fill="none" stroke="#bbbbbb" stroke-width="2")", true);
+  legend(svg, w, h - legend_h + 24);
   return svg.finish();
 }
 

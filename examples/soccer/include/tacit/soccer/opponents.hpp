@@ -14,6 +14,7 @@
 // Opponents see the true world (no perception model): they are scripted adversaries, not agents
 // under test. Their heading is the direction of their intent (kick direction for the chaser,
 // direction of motion while walking, else towards the ball). Deterministic: no randomness.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -47,8 +48,13 @@ class OpponentTeam {
   std::span<const OpponentIntent> intents() const { return intents_; }
 
  private:
+  /// Updates the chaser, fills order_ with the defenders / markers (nearest their goal first)
+  /// and returns the second chaser (0: none).
+  int select_roles(const SoccerWorld& world);
+
   SimParams params_;
-  int chaser_ = 0;  ///< number of the current chaser, 0 = none
+  std::array<double, kMaxPlayers> dist_to_ball_{};  ///< scratch: opponent i's distance to the ball
+  int chaser_ = 0;                                  ///< number of the current chaser, 0 = none
   std::vector<OpponentIntent> intents_;
   std::vector<int> order_;  ///< scratch
 };
