@@ -53,7 +53,7 @@ void fill_team(DuelTeamResult& out, const SoccerWorld& world, detail::TeamRuntim
   out.max_payload_bytes = p.max_payload_bytes;
 }
 
-std::string fmt(double v, int decimals) {
+std::string duel_fixed(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
@@ -332,19 +332,20 @@ std::string duel_markdown(std::span<const DuelResult> results, const DuelSummary
   std::string md = "# " + title + "\n\n";
   md += "| | " + s.a + " | " + s.b + " |\n|---|---:|---:|\n";
   const double k = static_cast<double>(std::max(1, s.matches));
-  md += "| goals per match | " + fmt(s.goals_for, 2) + " | " + fmt(s.goals_against, 2) + " |\n";
-  md += "| shots per match | " + fmt(s.mean[0].shots / k, 2) + " | " + fmt(s.mean[1].shots / k, 2) +
-        " |\n";
-  md += "| possession | " + fmt(s.mean[0].possession, 3) + " | " + fmt(s.mean[1].possession, 3) +
-        " |\n";
-  md += "| striker overlap (s/min) | " + fmt(striker_overlap(s.mean[0].roles), 3) + " | " +
-        fmt(striker_overlap(s.mean[1].roles), 3) + " |\n";
-  md += "| agreement | " + fmt(s.mean[0].roles.agreement, 3) + " | " +
-        fmt(s.mean[1].roles.agreement, 3) + " |\n";
-  md += "| packets per match | " + fmt(static_cast<double>(s.mean[0].packets_sent) / k, 0) + " | " +
-        fmt(static_cast<double>(s.mean[1].packets_sent) / k, 0) + " |\n\n";
+  md += "| goals per match | " + duel_fixed(s.goals_for, 2) + " | " +
+        duel_fixed(s.goals_against, 2) + " |\n";
+  md += "| shots per match | " + duel_fixed(s.mean[0].shots / k, 2) + " | " +
+        duel_fixed(s.mean[1].shots / k, 2) + " |\n";
+  md += "| possession | " + duel_fixed(s.mean[0].possession, 3) + " | " +
+        duel_fixed(s.mean[1].possession, 3) + " |\n";
+  md += "| striker overlap (s/min) | " + duel_fixed(striker_overlap(s.mean[0].roles), 3) + " | " +
+        duel_fixed(striker_overlap(s.mean[1].roles), 3) + " |\n";
+  md += "| agreement | " + duel_fixed(s.mean[0].roles.agreement, 3) + " | " +
+        duel_fixed(s.mean[1].roles.agreement, 3) + " |\n";
+  md += "| packets per match | " + duel_fixed(static_cast<double>(s.mean[0].packets_sent) / k, 0) +
+        " | " + duel_fixed(static_cast<double>(s.mean[1].packets_sent) / k, 0) + " |\n\n";
   md += s.a + " against " + s.b + ", K = " + std::to_string(s.matches) + ": goal difference " +
-        fmt(s.goal_difference.mean, 2) + " ± " + fmt(s.goal_difference.ci95, 2) +
+        duel_fixed(s.goal_difference.mean, 2) + " ± " + duel_fixed(s.goal_difference.ci95, 2) +
         " per match (95 % CI), won " + std::to_string(s.wins) + ", drawn " +
         std::to_string(s.draws) + ", lost " + std::to_string(s.losses) + ".\n\n";
   md +=
@@ -355,9 +356,10 @@ std::string duel_markdown(std::span<const DuelResult> results, const DuelSummary
     const DuelTeamResult& a = r.teams[1];
     md += "| " + std::to_string(r.index) + " | " + std::to_string(r.pair) + " | " + h.mode + " | " +
           a.mode + " | " + std::to_string(h.goals) + ":" + std::to_string(a.goals) + " | " +
-          std::to_string(h.shots) + ":" + std::to_string(a.shots) + " | " + fmt(h.possession, 2) +
-          " | " + fmt(striker_overlap(h.roles), 2) + " / " + fmt(striker_overlap(a.roles), 2) +
-          " | " + std::to_string(h.packets_sent) + " / " + std::to_string(a.packets_sent) + " |\n";
+          std::to_string(h.shots) + ":" + std::to_string(a.shots) + " | " +
+          duel_fixed(h.possession, 2) + " | " + duel_fixed(striker_overlap(h.roles), 2) + " / " +
+          duel_fixed(striker_overlap(a.roles), 2) + " | " + std::to_string(h.packets_sent) + " / " +
+          std::to_string(a.packets_sent) + " |\n";
   }
   return md;
 }

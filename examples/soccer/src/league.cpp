@@ -11,15 +11,15 @@
 namespace tacit::soccer {
 namespace {
 
-std::string fmt(double v, int decimals) {
+std::string league_fixed(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
 }
 
 std::string signed_fmt(double v, int decimals) {
-  const std::string s = fmt(v, decimals);
-  return v > 0.0 && s != fmt(0.0, decimals) ? "+" + s : s;
+  const std::string s = league_fixed(v, decimals);
+  return v > 0.0 && s != league_fixed(0.0, decimals) ? "+" + s : s;
 }
 
 /// Mean goal difference per match of `row` against `col` (row's goals - col's), if they met.
@@ -132,7 +132,7 @@ std::string league_markdown(std::span<const std::string> modes, std::span<const 
           " | " + std::to_string(r.won) + " | " + std::to_string(r.drawn) + " | " +
           std::to_string(r.lost) + " | " + std::to_string(r.goals_for) + ":" +
           std::to_string(r.goals_against) + " | " + signed_fmt(r.goal_difference.mean, 2) + " ± " +
-          fmt(r.goal_difference.ci95, 2) + " | " + std::to_string(r.points) + " |\n";
+          league_fixed(r.goal_difference.ci95, 2) + " | " + std::to_string(r.points) + " |\n";
   }
   md += "\nGoal difference per match, row against column (mean ± 95 % CI):\n\n|  |";
   for (const std::string& m : modes) md += " " + m + " |";
@@ -143,7 +143,7 @@ std::string league_markdown(std::span<const std::string> modes, std::span<const 
     md += "| " + row + " |";
     for (const std::string& col : modes) {
       const std::optional<MeanCi> c = row == col ? std::nullopt : cell(pairs, row, col);
-      md += c ? " " + signed_fmt(c->mean, 2) + " ± " + fmt(c->ci95, 2) + " |" : " — |";
+      md += c ? " " + signed_fmt(c->mean, 2) + " ± " + league_fixed(c->ci95, 2) + " |" : " — |";
     }
     md += "\n";
   }
@@ -190,7 +190,7 @@ std::string league_svg(std::span<const std::string> modes, std::span<const Leagu
                std::string("fill=\"") + colour + "\" stroke=\"" +
                    (significant ? "#000000\" stroke-width=\"3\"" : "#ffffff\" stroke-width=\"2\""));
       svg.text(x + cw / 2, y + ch / 2 - 2, signed_fmt(v->mean, 2), 15, "middle");
-      svg.text(x + cw / 2, y + ch / 2 + 16, "± " + fmt(v->ci95, 2), 11, "middle");
+      svg.text(x + cw / 2, y + ch / 2 + 16, "± " + league_fixed(v->ci95, 2), 11, "middle");
     }
   }
   svg.text(left, height - 25,
