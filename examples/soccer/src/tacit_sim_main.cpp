@@ -4,36 +4,63 @@
 //   tacit-sim snapshot --mode event-elvd --seed 1 --at 120 --robot 3 --out field.svg
 //   tacit-sim sweep --modes event,tacit --loss 0,20,40,60,80,95 [--burst r=0.25] --matches 3
 //     --out sweep/
+//   tacit-sim duel --home tacit --away event --matches 20 --minutes 20 --budget 1200 --seed 1
+//     --jobs 2 [--shaper deploy/shaper/spl.yaml] --out duel/
+//   tacit-sim league --modes fixed,event,event-vd,event-elvd,perfect,tacit --matches 20
+//     [--shaper FILE] --out league/
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
+#include <iostream>
 #include <thread>
 
 #include "sim_cli.hpp"
 
+namespace {
+
+using namespace tacit::soccer;
+
+void add_common(CLI::App* cmd, CommonOptions& c) {
+  cmd->add_option("--minutes", c.minutes, "playing minutes per match (two halves)")
+      ->check(CLI::Range(0.1, 600.0));
+  cmd->add_option("--budget", c.budget, "team packets per match")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--team-size", c.team_size, "own players")->check(CLI::Range(1, 7));
+  cmd->add_option("--opponents", c.opponents, "opponent players")->check(CLI::Range(0, 7));
+  cmd->add_option("--tick-hz", c.tick_hz, "simulation / agent rate")->check(CLI::Range(1.0, 200.0));
+  cmd->add_option("--shaper", c.shaper_path, "YAML shaper profile (default: clean SPL channel)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--agent-threads", c.agent_threads,
+                  "threads per match for the robots (results identical); 0 (default): the "
+                  "cores left per running match")
+      ->check(CLI::Range(0, 7));
+  cmd->add_option("--params", c.params_path,
+                  "YAML simulator parameters (tacit-sim params --defaults); command-line "
+                  "options given explicitly override the file")
+      ->check(CLI::ExistingFile);
+}
+
+// After parsing: which common options were given, then the --params file (exit 2 if bad).
+bool resolve(CLI::App* cmd, CommonOptions& c) {
+  for (const char* o : {"--minutes", "--team-size", "--opponents", "--tick-hz"}) {
+    if (cmd->count(o) > 0) c.given.insert(o);
+  }
+  try {
+    resolve_params(c);
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim " << cmd->get_name() << ": " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace tacit::soccer;
   // The robots' packet paths log their hellos at info level, as a daemon's journal wants; here
   // stderr carries the progress lines, so only warnings and errors of the packet path show.
   spdlog::set_level(spdlog::level::warn);
   CLI::App app{"tacit-sim: 2-D SPL soccer simulator for tacit's coordination experiment"};
   app.require_subcommand(1);
-
-  auto add_common = [](CLI::App* cmd, CommonOptions& c) {
-    cmd->add_option("--minutes", c.minutes, "playing minutes per match (two halves)")
-        ->check(CLI::Range(0.1, 600.0));
-    cmd->add_option("--budget", c.budget, "team packets per match")->check(CLI::Range(1, 1000000));
-    cmd->add_option("--team-size", c.team_size, "own players")->check(CLI::Range(1, 7));
-    cmd->add_option("--opponents", c.opponents, "opponent players")->check(CLI::Range(0, 7));
-    cmd->add_option("--tick-hz", c.tick_hz, "simulation / agent rate")
-        ->check(CLI::Range(1.0, 200.0));
-    cmd->add_option("--shaper", c.shaper_path, "YAML shaper profile (default: clean SPL channel)")
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--agent-threads", c.agent_threads,
-                    "threads per match for the robots (results identical); 0 (default): the "
-                    "cores left per running match")
-        ->check(CLI::Range(0, 7));
-  };
 
   MatchCommandOptions match;
   match.modes = {"fixed", "event", "event-vd", "event-elvd", "perfect", "tacit"};
@@ -74,8 +101,50 @@ int main(int argc, char** argv) {
   w->add_option("--jobs", sweep.jobs, "parallel matches")->check(CLI::Range(1, 256));
   w->add_option("--out", sweep.out_dir, "output directory")->required();
 
-  CLI11_PARSE(app, argc, argv);
-  if (m->parsed()) return run_match_command(match);
-  if (w->parsed()) return run_sweep_command(sweep);
+  DuelCommandOptions duel;
+  duel.jobs = match.jobs;
+  CLI::App* d = app.add_subcommand(
+      "duel", "two tacit teams, one per mode, K matches (seeds paired home/away); duel.json");
+  add_common(d, duel.common);
+  d->add_option("--home", duel.home, "mode of the home team in even matches")->required();
+  d->add_option("--away", duel.away, "mode of the away team in even matches")->required();
+  d->add_option("--matches", duel.matches, "matches (K, even: each seed home and away)")
+      ->check(CLI::Range(2, 100000));
+  d->add_option("--seed", duel.seed, "base seed");
+  d->add_option("--jobs", duel.jobs, "parallel matches")->check(CLI::Range(1, 256));
+  d->add_option("--out", duel.out_dir, "output directory")->required();
+
+  LeagueCommandOptions league;
+  league.modes = match.modes;
+  league.jobs = match.jobs;
+  CLI::App* l = app.add_subcommand(
+      "league", "every pair of modes plays K duels; league.json, league.md, league.svg");
+  add_common(l, league.common);
+  l->add_option("--modes", league.modes, "comma-separated coordination modes")->delimiter(',');
+  l->add_option("--matches", league.matches, "duels per pair (K, even)")
+      ->check(CLI::Range(2, 100000));
+  l->add_option("--seed", league.seed, "base seed");
+  l->add_option("--jobs", league.jobs, "parallel matches")->check(CLI::Range(1, 256));
+  l->add_option("--out", league.out_dir, "output directory")->required();
+
+  bool defaults = false;
+  std::string params_out;
+  CLI::App* pa = app.add_subcommand("params", "write the simulator parameters as YAML");
+  pa->add_flag("--defaults", defaults, "the default SimParams (every field)");
+  pa->add_option("--out", params_out, "output file (default: stdout)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help / --version exit 0; every usage error (unknown option, bad value, missing
+    // argument) prints CLI11's message and exits 2.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (pa->parsed()) return run_params_command(defaults, params_out);
+  if (m->parsed()) return resolve(m, match.common) ? run_match_command(match) : 2;
+  if (d->parsed()) return resolve(d, duel.common) ? run_duel_command(duel) : 2;
+  if (l->parsed()) return resolve(l, league.common) ? run_league_command(league) : 2;
+  if (w->parsed()) return resolve(w, sweep.common) ? run_sweep_command(sweep) : 2;
+  if (!resolve(s, snap.common)) return 2;
   return run_snapshot_command(snap);
 }
