@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tacit/core/roles.hpp"
+#include "tacit/core/splitmix64.hpp"
 #include "tacit/netem/shaper.hpp"
 #include "tacit/soccer/behaviour.hpp"
 #include "tacit/soccer/perception.hpp"
@@ -17,10 +18,9 @@
 namespace tacit::soccer {
 
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed ^ (0x9e3779b97f4a7c15ULL * (stream + 1));
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  // splitmix64's mix of the seed and the stream's golden-ratio multiple: every bit of both moves
+  // every bit of the result.
+  return splitmix64_mix(seed ^ (0x9e3779b97f4a7c15ULL * (stream + 1)));
 }
 
 SnapshotScene MatchAgent::scene(const FieldDimensions& field) const {
