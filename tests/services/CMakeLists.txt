@@ -7,7 +7,7 @@ foreach(t test_cli_solve test_cli_errors)
 endforeach()
 # tacit team-up: real tacitd processes and tacit-sim-live over DDS (both vendors, mixed, faults).
 if(TARGET tacitd AND TARGET tacit-sim-live AND TACIT_WITH_CYCLONEDDS AND TACIT_WITH_FASTDDS)
-  tacit_add_test(test_team_up SOURCES test_team_up.cpp LIBS nlohmann_json::nlohmann_json
+  tacit_add_test(test_team_up SOURCES test_team_up.cpp LIBS nlohmann_json::nlohmann_json tacit_core_agent
                  LABELS team)
   target_compile_definitions(test_team_up PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
   add_dependencies(test_team_up tacit tacitd tacit-sim-live)
