@@ -8,7 +8,7 @@ add_library(tacit_core_geometry STATIC
   src/elvd.cpp
   src/elvd_arc_tracer.cpp
   src/elvd_boundary_scan.cpp
-  src/elvd_certify.cpp
+  src/elvd_certificate.cpp
   src/elvd_seeds.cpp
   src/elvd_trace.cpp
   src/elvd_triple_solver.cpp

@@ -6,6 +6,7 @@
 
 #include "elvd_boundary_scan.hpp"
 #include "elvd_builder.hpp"
+#include "elvd_certificate.hpp"
 #include "tacit/core/point_voronoi.hpp"
 
 namespace tacit {
@@ -26,7 +27,7 @@ Elvd Builder::run(std::span<const AsymmetricSite> input) {
     if (opt_.mode == ElvdMode::traced) {
       trace_all();
     } else if (opt_.mode == ElvdMode::certified) {
-      certify();
+      Certificate(*this).run();
       arcs_.clear();  // a part of the arcs only: edges and polylines are for ElvdMode::traced
     }
   }

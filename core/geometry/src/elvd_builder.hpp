@@ -3,8 +3,8 @@
 // over its parts: the sites and their evaluation budget (elvd_site_set.hpp), the triple solver
 // (elvd_triple_solver.hpp), the seeds (elvd_seeds.cpp), the boundary scan
 // (elvd_boundary_scan.hpp), the arc tracer (elvd_arc_tracer.hpp) and the completeness
-// certificate of ElvdMode::certified (elvd_certify.cpp, elvd_pair_ends.hpp); elvd.cpp checks the
-// input and writes the output.
+// certificate of ElvdMode::certified (elvd_certificate.hpp); elvd.cpp checks the input and writes
+// the output.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -21,7 +21,6 @@
 #include "elvd_arc_tracer.hpp"
 #include "elvd_node_hash.hpp"
 #include "elvd_nodes.hpp"
-#include "elvd_pair_ends.hpp"
 #include "elvd_site.hpp"
 #include "elvd_site_set.hpp"
 #include "elvd_tolerances.hpp"
@@ -38,8 +37,8 @@ using geometry_detail::less_xy;
 
 /// Builds one ELVD: the seeds (elvd_seeds.cpp), the boundary scan (BoundaryScan), then, by
 /// mode, the tracing of every arc (trace_all, one ArcTracer per arc) or the completeness
-/// certificate (elvd_certify.cpp). Owns the diagram under construction (nodes, boundary nodes,
-/// arc ends); its public part is what the ArcTracer uses.
+/// certificate (Certificate). Owns the diagram under construction (nodes, boundary nodes, arc
+/// ends); its public part is what the ArcTracer and the Certificate use.
 class Builder {
  public:
   Builder(std::vector<Site> sites, const Bounds& bounds, const ElvdOptions& opt)
@@ -68,6 +67,36 @@ class Builder {
   /// known one of the pair nearby, or one added.
   std::size_t arrive_boundary(Vec2 inside, Vec2 outside, std::size_t a, std::size_t b);
 
+  // --- what the Certificate uses as well ------------------------------------------------------
+  std::size_t node_count() const { return nodes_.size(); }
+  std::size_t bnode_count() const { return bnodes_.size(); }
+  /// The arc ends of node i; valid after ensure_ends(i) (trace_all() makes them for every node).
+  const std::vector<std::size_t>& node_ends(std::size_t i) const { return node_ends_[i]; }
+  const End& end(std::size_t e) const { return ends_[e]; }
+  /// Makes the arc ends of node i (probing its branches) if not made yet.
+  void ensure_ends(std::size_t node);
+  /// add_node() for the point of the last intruder() call that found no intruder: the tie list
+  /// comes from the distances intruder() kept (close_).
+  std::size_t add_node_after_intruder(Vec2 p, double dist);
+  /// The lowest-index node within merge_distance of p, or kNone.
+  std::size_t find_node_within_merge(Vec2 p) const;
+  /// What correct_across() computed at its result: max(d_a, d_b) and site_grad(a) - site_grad(b).
+  struct AcrossResult {
+    double dab = 0.0;
+    Vec2 grad_diff;
+  };
+  /// Puts p back on the (a, b) bisector along the unit direction n, moving it at most h. With
+  /// `at`, also gives max(d_a, d_b) and site_grad(a) - site_grad(b) at the result (the values
+  /// the march would otherwise compute again there); with `dab`, max(d_a, d_b) alone. Newton
+  /// starts at p + s0 n (a prediction of where the bisector crosses the line).
+  bool correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
+                      AcrossResult* at = nullptr, double* dab = nullptr, double s0 = 0.0);
+  /// Traces every arc not traced yet, from every node and boundary node (new nodes included);
+  /// with `only`, just the arcs whose pair of sites is in it.
+  void trace_all(const std::unordered_set<std::uint64_t>* only = nullptr);
+  /// The diagram may miss nodes (Elvd::complete is false).
+  void mark_incomplete() { complete_ = false; }
+
  private:
   // --- evaluation -----------------------------------------------------------------------------
   bool budget_left() const { return s_.budget_left(); }
@@ -77,12 +106,7 @@ class Builder {
   double d(std::size_t i, Vec2 p) { return s_.d(i, p); }
 
   // --- nodes ----------------------------------------------------------------------------------
-  /// add_node() for the point of the last intruder() call that found no intruder: the tie list
-  /// comes from the distances intruder() kept (close_).
-  std::size_t add_node_after_intruder(Vec2 p, double dist);
   std::size_t push_node(Node n);
-  /// The lowest-index node within merge_distance of p, or kNone.
-  std::size_t find_node_within_merge(Vec2 p) const;
   void seed_nodes();
   void seed_triples(std::span<const std::size_t> labels, Vec2 seed);
   void try_triple(Triple t, Vec2 seed, int depth);
@@ -90,64 +114,7 @@ class Builder {
   // --- tracing --------------------------------------------------------------------------------
   void make_node_ends(std::size_t node);
   void make_bnode_end(std::size_t bnode);
-  /// Puts p back on the (a, b) bisector along the unit direction n, moving it at most h.
-  /// With `at`, also gives max(d_a, d_b) and site_grad(a) - site_grad(b) at the result (the
-  /// values the march would otherwise compute again there).
-  struct AcrossResult {
-    double dab = 0.0;
-    Vec2 grad_diff;
-  };
-  /// Newton starts at p + s0 n (a prediction of where the bisector crosses the line).
-  bool correct_across(Vec2& p, Vec2 n, double h, std::size_t a, std::size_t b,
-                      AcrossResult* at = nullptr, double* dab = nullptr, double s0 = 0.0);
   void mark_arrival(std::size_t node, Pair pair, Vec2 from);
-  /// Traces every arc not traced yet, from every node and boundary node (new nodes included);
-  /// with `only`, just the arcs whose pair of sites is in it.
-  void trace_all(const std::unordered_set<std::uint64_t>* only = nullptr);
-  void ensure_ends(std::size_t node);
-
-  // --- completeness certificate (ElvdMode::certified) ------------------------------------------
-  /// The pairs of sites with an odd number of arc ends (nodes and boundary nodes listing both),
-  /// sorted; fills pair_ends_.
-  void odd_pairs(std::vector<std::uint64_t>& odd);
-  struct ArcNeighbours {
-    std::size_t intruder = kNone;  // the nearest site nearer than a and b, or kNone
-    std::size_t m = kNone;         // else the nearest other site, if its gap is below the cap
-    double g = 0.0;                // its gap d_m - max(d_a, d_b), or the cap
-  };
-  /// The sites around a point q of the (a, b) bisector that matter to the march (grid query).
-  ArcNeighbours arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap);
-  /// The same with dab = max(d_a, d_b) at q already known.
-  ArcNeighbours arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap, double dab);
-  /// True if some site other than a and b is nearer at q than dab = max(d_a, d_b) (that is,
-  /// arc_neighbours(q, a, b, 0, dab).intruder != kNone; stops at the first one).
-  bool has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab);
-  /// A march from a crossing X of two site segments (probe_crossings) also stops where it comes
-  /// back to X: the arc is then a loop from X to X.
-  struct MarchHome {
-    Vec2 x;                 // the crossing
-    double radius = 0.0;    // no node within it of x
-    bool left = false;      // the march has been farther than radius from x
-    bool returned = false;  // it came back: a chord passed within radius of x
-    Vec2 arrival;           // the direction from x of the ray it came back on (when returned)
-  };
-  /// Follows the (a, b) arc from one of its ends with a cheap march and adds the node it ends at.
-  void probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h = 0.02,
-                 MarchHome* home = nullptr);
-  /// Newton on t from seed, re-solved with an intruder in place of t[2] (up to 3 times); adds the
-  /// node if valid. True if a node was added or found.
-  bool settle_node(Triple t, Vec2 seed);
-  /// certify(): more solves of a triple whose three segments cross almost at one point and whose
-  /// three pairs are all odd (each triple once per run). True if it added a node.
-  bool probe_concurrent_crossings(const std::vector<std::uint64_t>& odd);
-  /// Marches the four arcs leaving every crossing of two site segments inside the bounds.
-  void probe_crossings();
-  /// Marches the region boundary of every site inside the bounds with no node or boundary node.
-  void probe_lonely_sites();
-  /// True if the (a, b) arc leaving the crossing X along v seems to end at a known node.
-  bool arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, std::size_t b,
-                              const std::vector<std::size_t>& ends);
-  void certify();
 
   SiteSet s_;
   Bounds b_;
@@ -161,7 +128,6 @@ class Builder {
   std::vector<char> ends_made_;                      // ends_made_[i]: node_ends_[i] is filled
   std::size_t ends_made_for_ = 0;    // nodes_[0 .. ends_made_for_) were passed to ensure_ends
   std::size_t bnodes_with_end_ = 0;  // bnodes_[0 .. bnodes_with_end_) have their end
-  PairEnds pair_ends_;  // the arc ends of each pair of sites found by the last odd_pairs()
   // Nodes hashed for the merge test (above kNodeHashMin nodes): cells a little over twice
   // merge_distance, so that a query within merge_distance meets at most 2 x 2 cells.
   NodeCellHash node_hash_{2.0 * (1.0 + 1e-6) * opt_.merge_distance};
@@ -179,7 +145,6 @@ class Builder {
     std::size_t next;
   };
   std::vector<Solution> solutions_;
-  std::set<Triple> concurrent_tried_;  // triples probe_concurrent_crossings() solved again
   struct Arc {
     Pair pair;
     std::size_t from_node, to_node;

@@ -1,21 +1,15 @@
 // ELVD step 5: the completeness certificate of the seeds' nodes (ElvdMode::certified;
-// docs/geometry.md "ELVD").
+// docs/geometry.md "ELVD"), over the diagram the Builder holds.
+#include "elvd_certificate.hpp"
+
 #include "elvd_builder.hpp"
 
 namespace tacit::elvd_detail {
 
-// ------------------------------------------------------------------------------------------------
-// Completeness certificate of the seeds (ElvdMode::certified): every bisector arc of the diagram
-// has two ends, each a node or a boundary node listing its two sites (a closed loop has none;
-// where the two site segments cross, the singular point is the end of four arcs). So for every
-// pair of sites the ends found must be even in number. A missing node (a, b, c) makes the pairs
-// (a, b), (a, c) and (b, c) odd, unless other missing nodes make them even again (see
-// docs/geometry.md); an odd pair is repaired by following its arcs from their known ends.
-
-void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
+void Certificate::odd_pairs(std::vector<std::uint64_t>& odd) {
   pair_ends_.clear();
-  for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    const std::vector<std::size_t>& tie = nodes_[i].tie;
+  for (std::size_t i = 0; i < g_.node_count(); ++i) {
+    const std::vector<std::size_t>& tie = g_.node(i).tie;
     if (tie.size() == 3) {
       // A node of three sites: three arcs, one of each pair.
       pair_ends_.add(pair_key({tie[0], tie[1]}), i);
@@ -24,23 +18,24 @@ void Builder::odd_pairs(std::vector<std::uint64_t>& odd) {
     } else {
       // Four or more sites: only the pairs adjacent around the node have an arc; the branches
       // found by probing (make_node_ends) say which.
-      ensure_ends(i);
-      for (std::size_t e : node_ends_[i]) pair_ends_.add(pair_key(ends_[e].pair), i);
+      g_.ensure_ends(i);
+      for (std::size_t e : g_.node_ends(i)) pair_ends_.add(pair_key(g_.end(e).pair), i);
     }
   }
-  for (std::size_t j = 0; j < bnodes_.size(); ++j) {
-    pair_ends_.add(pair_key(bnodes_[j].pair), kBnodeFlag | j);
+  for (std::size_t j = 0; j < g_.bnode_count(); ++j) {
+    pair_ends_.add(pair_key(g_.bnode(j).pair), kBnodeFlag | j);
   }
   pair_ends_.odd_pairs(s_.size(), odd);
 }
 
-Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap) {
+Certificate::ArcNeighbours Certificate::arc_neighbours(Vec2 q, std::size_t a, std::size_t b,
+                                                       double cap) {
   const double da = d(a, q);
   return arc_neighbours(q, a, b, cap, std::max(da, d(b, q)));
 }
 
-Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_t b, double cap,
-                                               double dab) {
+Certificate::ArcNeighbours Certificate::arc_neighbours(Vec2 q, std::size_t a, std::size_t b,
+                                                       double cap, double dab) {
   ArcNeighbours r;
   r.g = cap;
   const double keep = dab + cap;
@@ -63,7 +58,7 @@ Builder::ArcNeighbours Builder::arc_neighbours(Vec2 q, std::size_t a, std::size_
   return r;
 }
 
-bool Builder::has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab) {
+bool Certificate::has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab) {
   // arc_neighbours() with cap 0 visits the same sites; its intruder exists iff one has dl < dab.
   bool found = false;
   s_.grid().for_within_tight(q, dab, [&](std::size_t l) {
@@ -73,14 +68,14 @@ bool Builder::has_intruder(Vec2 q, std::size_t a, std::size_t b, double dab) {
   return found;
 }
 
-bool Builder::settle_node(Triple t, Vec2 seed) {
+bool Certificate::settle_node(Triple t, Vec2 seed) {
   for (int k = 0; k < 3; ++k) {
-    const auto x = solve_triple(t, seed, 2.0);
+    const auto x = g_.solve_triple(t, seed, 2.0);
     if (!x) return false;
-    const std::size_t bad = intruder(*x, t);
+    const std::size_t bad = g_.intruder(*x, t);
     if (bad == kNone) {
       if (!b_.strictly_contains(*x)) return false;
-      add_node_after_intruder(*x, d(t[0], *x));
+      g_.add_node_after_intruder(*x, d(t[0], *x));
       return true;
     }
     // Another site is nearer there: the (a, b) arc ends at its node instead.
@@ -90,8 +85,8 @@ bool Builder::settle_node(Triple t, Vec2 seed) {
   return false;
 }
 
-void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h,
-                        MarchHome* home) {
+void Certificate::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, double h,
+                            MarchHome* home) {
   // March along the bisector d_a = d_b (tangent step, Newton back onto it) while a and b stay the
   // two nearest sites. With g the gap of the third-nearest site m and r its rate of decrease per
   // metre of arc (from the last step), the step is the larger of g / 4 (g is 4-Lipschitz, so no
@@ -110,11 +105,11 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     // back or jump to another branch (near a focus the bisector bends on the focus' scale).
     Vec2 q = p + t * h;
     Vec2 tn;
-    AcrossResult at;  // d and gradients at q from the correction (not evaluated again)
+    Builder::AcrossResult at;  // d and gradients at q from the correction (not evaluated again)
     // Newton starts where the arc would cross the correction line if it kept the curvature of
     // the last step (sin of its turn over its length); it ends at the same crossing.
     const double s0 = std::clamp(0.5 * bend * h * h, -0.5 * h, 0.5 * h);
-    bool ok = correct_across(q, perp(t), h, a, b, &at, nullptr, s0);
+    bool ok = g_.correct_across(q, perp(t), h, a, b, &at, nullptr, s0);
     if (ok) {
       const double cl = len(q - p);
       tn = unit_or_zero(perp(at.grad_diff));
@@ -158,11 +153,11 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
     if (rate > 0.0 && g < 1.5 * rate * next && newton_tries < 2) {
       // m's gap would vanish within the step: its node is near.
       ++newton_tries;
-      const auto x = solve_triple({a, b, m}, q, 2.0 * next + 0.05);
+      const auto x = g_.solve_triple({a, b, m}, q, 2.0 * next + 0.05);
       if (x && (*x - q).dot(t) > 0.0 && b_.strictly_contains(*x)) {
         const Triple tr{a, b, m};
-        if (intruder(*x, tr) == kNone) {
-          add_node_after_intruder(*x, d(a, *x));
+        if (g_.intruder(*x, tr) == kNone) {
+          g_.add_node_after_intruder(*x, d(a, *x));
           return;
         }
       }
@@ -176,8 +171,8 @@ void Builder::probe_arc(Vec2 start, Vec2 dir, std::size_t a, std::size_t b, doub
   }
 }
 
-bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, std::size_t b,
-                                     const std::vector<std::size_t>& ends) {
+bool Certificate::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, std::size_t b,
+                                         const std::vector<std::size_t>& ends) {
   // The known node N of (a, b) nearest to X roughly ahead along v (within ~45 deg) is accepted as
   // the arc's end when the bisector points at 1/4, 1/2 and 3/4 of the chord X -> N have a and b as
   // their two nearest sites. A heuristic like the march it replaces (a site entering and leaving
@@ -185,7 +180,7 @@ bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, s
   std::size_t best = kNone;
   double best_l = std::numeric_limits<double>::infinity();
   auto at = [&](std::size_t code) {
-    return (code & kBnodeFlag) != 0 ? bnodes_[code & ~kBnodeFlag].p : nodes_[code].p;
+    return (code & kBnodeFlag) != 0 ? g_.bnode(code & ~kBnodeFlag).p : g_.node(code).p;
   };
   for (const std::size_t code : ends) {
     const Vec2 w = at(code) - x;
@@ -204,9 +199,9 @@ bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, s
   for (const double f : {0.25, 0.5, 0.75}) {
     const Vec2 lin = x + (n - x) * f;
     Vec2 q = lin;
-    double dab = 0.0;  // max(d_a, d_b) at q, as correct_across() computed it there
+    double dab = 0.0;  // max(d_a, d_b) at q, as g_.correct_across() computed it there
     const double s0 = std::clamp(side * f * (1.0 - f), -0.15 * best_l, 0.15 * best_l);
-    if (!correct_across(q, perp(c), 0.3 * best_l, a, b, nullptr, &dab, s0) ||
+    if (!g_.correct_across(q, perp(c), 0.3 * best_l, a, b, nullptr, &dab, s0) ||
         (q - x).dot(v) <= 0.0) {
       return false;
     }
@@ -215,7 +210,7 @@ bool Builder::arc_reaches_known_node(Vec2 x, Vec2 v, double g0, std::size_t a, s
   return true;
 }
 
-void Builder::probe_crossings() {
+void Certificate::probe_crossings() {
   // Where two site segments cross, both distances vanish and four arcs of their bisector leave
   // the crossing point X (two branches cross there): X is an end of four arcs that no node lists,
   // and the nodes at their other ends come in pairs of the same triple (a third site c on both
@@ -281,17 +276,21 @@ void Builder::probe_crossings() {
   }
 }
 
-void Builder::probe_lonely_sites() {
+void Certificate::probe_lonely_sites() {
   // A site whose region lies inside the bounds but has no known node nor boundary node: its
   // region is a lens between two others (the two nodes of one triple, which parity cannot see)
   // or enclosed by one other region (a closed loop, no node). From the segment's midpoint M
   // (d = 0 there) towards the nearest other site's midpoint, the region's boundary is found by
   // bisection; the arc there is marched both ways.
   std::vector<char> has_end(s_.size(), 0);
-  for (const Node& n : nodes_) {
+  for (std::size_t k = 0; k < g_.node_count(); ++k) {
+    const Node& n = g_.node(k);
     for (const std::size_t l : n.tie) has_end[l] = 1;
   }
-  for (const BNode& bn : bnodes_) has_end[bn.pair[0]] = has_end[bn.pair[1]] = 1;
+  for (std::size_t k = 0; k < g_.bnode_count(); ++k) {
+    const BNode& bn = g_.bnode(k);
+    has_end[bn.pair[0]] = has_end[bn.pair[1]] = 1;
+  }
   for (std::size_t i = 0; i < s_.size(); ++i) {
     const Site& si = s_[i];
     if (has_end[i] || !b_.strictly_contains(si.mid) || !budget_left()) continue;
@@ -312,7 +311,7 @@ void Builder::probe_lonely_sites() {
       }
     }
     Vec2 p = (lo + hi) * 0.5;
-    if (!correct(p, i, other) || !b_.strictly_contains(p)) continue;
+    if (!g_.correct(p, i, other) || !b_.strictly_contains(p)) continue;
     const Vec2 dir = unit_or_zero(perp(site_grad(si, p) - site_grad(s_[other], p)));
     for (const double sign : {1.0, -1.0}) probe_arc(p, dir * sign, i, other);
   }
@@ -325,7 +324,7 @@ constexpr double kConcurrentExtent = 0.01;
 constexpr int kConcurrentGrid = 5;
 }  // namespace
 
-bool Builder::probe_concurrent_crossings(const std::vector<std::uint64_t>& odd) {
+bool Certificate::probe_concurrent_crossings(const std::vector<std::uint64_t>& odd) {
   // Three site segments crossing almost at one point (within millimetres) give their triple
   // several nodes of near-zero distance a fraction of a millimetre apart, in the small triangle of
   // the three crossings; the seeds' and the marches' solves reach some of them only (50+50 seed 4
@@ -340,8 +339,8 @@ bool Builder::probe_concurrent_crossings(const std::vector<std::uint64_t>& odd) 
   for (const std::uint64_t key : odd) {
     pair_ends_.ends_of(key, ends);
     for (const std::size_t code : ends) {
-      if ((code & kBnodeFlag) != 0 || nodes_[code].tie.size() != 3) continue;
-      const Triple t{nodes_[code].tie[0], nodes_[code].tie[1], nodes_[code].tie[2]};
+      if ((code & kBnodeFlag) != 0 || g_.node(code).tie.size() != 3) continue;
+      const Triple t{g_.node(code).tie[0], g_.node(code).tie[1], g_.node(code).tie[2]};
       if (!odd_set.count(pair_key({t[0], t[1]})) || !odd_set.count(pair_key({t[0], t[2]})) ||
           !odd_set.count(pair_key({t[1], t[2]})) || !concurrent_tried_.insert(t).second) {
         continue;
@@ -374,10 +373,10 @@ bool Builder::probe_concurrent_crossings(const std::vector<std::uint64_t>& odd) 
           if (!budget_left()) return added;
           const Vec2 seed{lo.x + (hi.x - lo.x) * (i + 0.5) / kConcurrentGrid,
                           lo.y + (hi.y - lo.y) * (j + 0.5) / kConcurrentGrid};
-          const auto x = solve_triple(t, seed, radius);
-          if (!x || !b_.strictly_contains(*x) || find_node_within_merge(*x) != kNone) continue;
-          if (intruder(*x, t) != kNone) continue;
-          add_node_after_intruder(*x, d(t[0], *x));
+          const auto x = g_.solve_triple(t, seed, radius);
+          if (!x || !b_.strictly_contains(*x) || g_.find_node_within_merge(*x) != kNone) continue;
+          if (g_.intruder(*x, t) != kNone) continue;
+          g_.add_node_after_intruder(*x, d(t[0], *x));
           added = true;
         }
       }
@@ -386,7 +385,7 @@ bool Builder::probe_concurrent_crossings(const std::vector<std::uint64_t>& odd) 
   return added;
 }
 
-void Builder::certify() {
+void Certificate::run() {
   std::vector<std::uint64_t> odd;
   odd_pairs(odd);  // the ends known of each pair, for probe_crossings()
   probe_crossings();
@@ -401,7 +400,7 @@ void Builder::certify() {
       odd_pairs(odd);
       if (odd.empty()) return;
     }
-    const std::size_t before = nodes_.size();
+    const std::size_t before = g_.node_count();
     for (const std::uint64_t key : odd) {
       const std::size_t a = static_cast<std::size_t>(key >> 32);
       const std::size_t b = static_cast<std::size_t>(key & 0xffffffffULL);
@@ -411,17 +410,17 @@ void Builder::certify() {
         const std::size_t idx = code & ~kBnodeFlag;
         if (!probed.emplace(code, key).second) continue;
         if (!budget_left()) {
-          complete_ = false;
+          g_.mark_incomplete();
           return;
         }
         if (bnode) {
-          const BNode& bn = bnodes_[idx];
+          const BNode& bn = g_.bnode(idx);
           Vec2 dir = unit_or_zero(perp(site_grad(s_[a], bn.p) - site_grad(s_[b], bn.p)));
           if (dir.dot(bn.inward) < 0.0) dir = -dir;
           probe_arc(bn.p, dir, a, b);
           continue;
         }
-        const Node& n = nodes_[idx];
+        const Node& n = g_.node(idx);
         if (n.tie.size() == 3) {
           // The (a, b) arc leaves the node where the third site c falls behind:
           // (grad d_c - grad d_a) . dir > 0.
@@ -433,13 +432,13 @@ void Builder::certify() {
           if ((site_grad(s_[c], n.p) - ga).dot(dir) < 0.0) dir = -dir;
           probe_arc(n.p, dir, a, b);
         } else {
-          for (const std::size_t e : node_ends_[idx]) {
-            if (pair_key(ends_[e].pair) == key) probe_arc(ends_[e].start, ends_[e].dir, a, b);
+          for (const std::size_t e : g_.node_ends(idx)) {
+            if (pair_key(g_.end(e).pair) == key) probe_arc(g_.end(e).start, g_.end(e).dir, a, b);
           }
         }
       }
     }
-    if (nodes_.size() == before) break;
+    if (g_.node_count() == before) break;
   }
   // 2. The certified tracer on the arcs of the pairs still odd (and of the pairs the nodes it
   //    finds make odd).
@@ -447,14 +446,14 @@ void Builder::certify() {
   for (int round = 0; round < 32; ++round) {
     odd_pairs(odd);
     if (odd.empty()) return;
-    const std::size_t before_active = active.size(), before_nodes = nodes_.size();
+    const std::size_t before_active = active.size(), before_nodes = g_.node_count();
     active.insert(odd.begin(), odd.end());
-    trace_all(&active);
+    g_.trace_all(&active);
     if (!budget_left()) {
-      complete_ = false;
+      g_.mark_incomplete();
       return;
     }
-    if (active.size() == before_active && nodes_.size() == before_nodes) break;
+    if (active.size() == before_active && g_.node_count() == before_nodes) break;
   }
   // 3. Three segments crossing almost at one point: more solves of their triple there (the
   //    triples that the nodes found since step 1 make odd).
@@ -465,7 +464,7 @@ void Builder::certify() {
     if (odd.empty()) return;
   }
   // 4. Still odd (e.g. an arc the tracer could not follow): trace everything.
-  trace_all();
+  g_.trace_all();
 }
 
 }  // namespace tacit::elvd_detail
