@@ -1,16 +1,12 @@
-# bench/: tacit-bench (CLI11 subcommands; `transport` is bench/transport) and the small support
-# library shared with the multi-process tests (ChildProcess).
-add_library(tacit_child_process STATIC support/src/child_process.cpp)
-target_include_directories(tacit_child_process PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/support/include>)
-target_link_libraries(tacit_child_process PRIVATE tacit_warnings)
+# bench/: tacit-bench (CLI11 subcommands; `transport` is bench/transport, its pong a child
+# process: tacit_process, services/process).
 
 add_library(tacit_bench_stats STATIC transport/latency_stats.cpp)
 target_include_directories(tacit_bench_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/transport)
 target_link_libraries(tacit_bench_stats PRIVATE tacit_warnings)
 
 add_executable(tacit-bench main.cpp transport/transport_bench.cpp)
-target_link_libraries(tacit-bench PRIVATE tacit_transport tacit_child_process tacit_bench_stats
+target_link_libraries(tacit-bench PRIVATE tacit_transport tacit_process tacit_bench_stats
                       CLI11::CLI11 nlohmann_json::nlohmann_json tacit_warnings)
 # The shaper (netem/) is optional for the build order of this tree: --shaper needs it.
 if(TARGET tacit_netem)

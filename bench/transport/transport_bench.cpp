@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "tacit/bench/child_process.hpp"
+#include "tacit/process/child_process.hpp"
 #include "tacit/transport/inproc.hpp"
 #include "tacit/transport/transport.hpp"
 #ifdef TACIT_BENCH_HAVE_NETEM
@@ -265,7 +265,12 @@ TransportBenchReport run_transport_bench(const TransportBenchOptions& o,
       argv.push_back("--topic");
       argv.push_back(kTopicShaped);
     }
-    pong = std::make_unique<ChildProcess>(argv);
+    // stdin: closing it is the pong's "stop"; its stderr is ours.
+    ChildOptions co;
+    co.stdin_from = ChildOptions::Input::pipe;
+    co.stdout_to = ChildOptions::Output::pipe;
+    co.grace = 3000ms;
+    pong = std::make_unique<ChildProcess>(argv, co);
     report.peer_pid = pong->pid();
     if (!pong->wait_for_line("PONG READY", 20000ms))
       throw std::runtime_error("the pong process (" + report.peer_transport +
@@ -322,7 +327,7 @@ TransportBenchReport run_transport_bench(const TransportBenchOptions& o,
 
   if (pong) {
     pong->close_stdin();
-    if (!pong->wait_exit(5000ms)) pong->kill();
+    if (!pong->wait(5000ms)) pong->kill();
   }
   return report;
 }

@@ -8,17 +8,13 @@
 // The process spawns its peer (this same binary with --peer) and both publish N encoded
 // TeamEvents at RATE Hz on one team topic, through a shaper each. With the SPL profile the
 // team budget (1200) is smaller than what the two try to send, so refusals show.
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -27,10 +23,9 @@
 
 #include "tacit/core/codec.hpp"
 #include "tacit/netem/shaper.hpp"
+#include "tacit/process/child_process.hpp"
 #include "tacit/transport/inproc.hpp"
 #include "tacit/transport/transport.hpp"
-
-extern char** environ;
 
 namespace tacit {
 namespace {
@@ -128,8 +123,10 @@ nlohmann::json run_robot(const Options& o, std::uint16_t robot, const std::strin
   return report;
 }
 
-std::optional<pid_t> spawn_peer(const Options& o, const std::string& backend, int out_fd) {
-  std::vector<std::string> args = {"tacit-exchange", "--peer", "2",
+/// This same binary with --peer: robot 2, its JSON report on the pipe of its stdout.
+std::unique_ptr<ChildProcess> spawn_peer(const Options& o, const std::string& backend) {
+  std::vector<std::string> args = {std::filesystem::read_symlink("/proc/self/exe").string(),
+                                   "--peer", "2",
                                    "--transport", backend,
                                    "--packets", std::to_string(o.packets),
                                    "--rate", std::to_string(o.rate),
@@ -139,17 +136,15 @@ std::optional<pid_t> spawn_peer(const Options& o, const std::string& backend, in
     args.push_back("--shaper");
     args.push_back(o.shaper);
   }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, out_fd, STDOUT_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return std::nullopt;
-  return pid;
+  ChildOptions options;
+  options.stdout_to = ChildOptions::Output::pipe;
+  return std::make_unique<ChildProcess>(args, options);
+}
+
+/// An upper bound of the peer's run: match timeout, settling, sending, linger, and slack.
+std::chrono::milliseconds peer_time_limit(const Options& o) {
+  const double seconds = o.match_timeout + 1.5 + o.packets / o.rate + 1.0 + 30.0;
+  return std::chrono::milliseconds(static_cast<long>(seconds * 1000.0));
 }
 
 void print_table(const std::vector<nlohmann::json>& reports) {
@@ -202,33 +197,21 @@ int main(int argc, char** argv) {
       std::cerr << "tacit-exchange: inproc cannot cross processes; use cyclonedds or fastdds\n";
       return 2;
     }
-    int fds[2];
-    if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-    const auto pid = spawn_peer(o, peer_backend, fds[1]);
-    close(fds[1]);
-    if (!pid) throw std::runtime_error("could not start the peer process");
-    std::fprintf(stderr, "tacit-exchange: robot 1 (%s) and robot 2 (%s, pid %d), %d events each "
-                 "at %.0f Hz, domain %u\n", o.transport.c_str(), peer_backend.c_str(), *pid,
-                 o.packets, o.rate, o.domain);
-    nlohmann::json mine;
-    try {
-      mine = run_robot(o, 1, o.transport);
-    } catch (...) {
-      kill(*pid, SIGTERM);
-      waitpid(*pid, nullptr, 0);
-      throw;
-    }
-    std::string text;
-    char buf[4096];
-    ssize_t n;
-    while ((n = read(fds[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
-    close(fds[0]);
-    int status = 0;
-    waitpid(*pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || text.empty())
-      throw std::runtime_error("the peer process failed (exit status " + std::to_string(status) +
-                               ")");
-    const nlohmann::json theirs = nlohmann::json::parse(text);
+    // Killed and reaped by its destructor when this process throws.
+    const std::unique_ptr<ChildProcess> peer = spawn_peer(o, peer_backend);
+    std::fprintf(stderr,
+                 "tacit-exchange: robot 1 (%s) and robot 2 (%s, pid %d), %d events each "
+                 "at %.0f Hz, domain %u\n",
+                 o.transport.c_str(), peer_backend.c_str(), peer->pid(), o.packets, o.rate,
+                 o.domain);
+    const nlohmann::json mine = run_robot(o, 1, o.transport);
+    const std::optional<std::string> text = peer->read_to_eof(peer_time_limit(o));
+    if (!text) throw std::runtime_error("the peer process did not finish in time");
+    std::optional<ExitStatus> status = peer->wait(std::chrono::milliseconds(5000));
+    if (!status) status = peer->kill();
+    if (!status->success() || text->empty())
+      throw std::runtime_error("the peer process failed (" + status->describe() + ")");
+    const nlohmann::json theirs = nlohmann::json::parse(*text);
     const std::vector<nlohmann::json> reports = {mine, theirs};
     if (o.json) {
       std::cout << nlohmann::json(reports).dump(2) << std::endl;

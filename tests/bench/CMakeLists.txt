@@ -2,7 +2,7 @@
 # built binary's JSON as a child process.
 if(TARGET tacit_bench_core)
   tacit_add_test(test_bench_core SOURCES test_bench_core.cpp
-                 LIBS tacit_bench_core tacit_core_codec nlohmann_json::nlohmann_json)
+                 LIBS tacit_bench_core tacit_core_codec tacit_process nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bench_core PRIVATE TACIT_BENCH="$<TARGET_FILE:tacit-bench>")
   add_dependencies(test_bench_core tacit-bench)
 endif()

@@ -2,8 +2,9 @@
 // shape (tiny runs: no timing is asserted).
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <cstdio>
+#include <chrono>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "core_scene.hpp"
 #include "tacit/core/codec.hpp"
 #include "tacit/core/elvd.hpp"
+#include "tacit/process/child_process.hpp"
 #include "voronoi_once.hpp"
 
 using namespace tacit;
@@ -34,15 +36,23 @@ const char* const kStages[] = {"psi",
                                "tick_pvd",
                                "tick_elvd"};
 
-std::string run_command(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  status = ::pclose(p);
-  return out;
+/// The built tacit-bench with `args`: its stdout, and how it ended in `status`. `quiet`: its
+/// stderr goes to /dev/null (the cases that fail on purpose).
+std::string run_bench(const std::vector<std::string>& args, std::optional<ExitStatus>& status,
+                      bool quiet = false) {
+  std::vector<std::string> argv = {TACIT_BENCH};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildOptions o;
+  o.stdout_to = ChildOptions::Output::pipe;
+  if (quiet) {
+    o.stderr_to = ChildOptions::ErrorOutput::file;
+    o.stderr_path = "/dev/null";
+  }
+  ChildProcess p(argv, o);
+  const std::optional<std::string> out = p.read_to_eof(std::chrono::minutes(5));
+  REQUIRE(out);
+  status = p.wait();
+  return *out;
 }
 
 }  // namespace
@@ -187,27 +197,24 @@ TEST_CASE("run_core_bench refuses zero ticks and scenes below two robots") {
 }
 
 TEST_CASE("tacit-bench core --json prints the report and rejects bad options") {
-  int status = -1;
-  const std::string out =
-      run_command(std::string(TACIT_BENCH) + " core --ticks 2 --sizes 7 --json", status);
-  REQUIRE(status == 0);
+  std::optional<ExitStatus> status;
+  const std::string out = run_bench({"core", "--ticks", "2", "--sizes", "7", "--json"}, status);
+  REQUIRE(status == ExitStatus::exited(0));
   const nlohmann::json j = nlohmann::json::parse(out);
   CHECK(j.at("scenes").size() == 1);
   CHECK(j.at("scenes").at(0).at("stages").contains("tick_elvd"));
-  run_command(std::string(TACIT_BENCH) + " core --ticks 0 2>/dev/null", status);
-  CHECK(status != 0);
-  run_command(std::string(TACIT_BENCH) + " core --sizes 1 2>/dev/null", status);
-  CHECK(status != 0);
-  const std::string table =
-      run_command(std::string(TACIT_BENCH) + " core --ticks 2 --sizes 7", status);
-  CHECK(status == 0);
+  run_bench({"core", "--ticks", "0"}, status, true);
+  CHECK(status != ExitStatus::exited(0));
+  run_bench({"core", "--sizes", "1"}, status, true);
+  CHECK(status != ExitStatus::exited(0));
+  const std::string table = run_bench({"core", "--ticks", "2", "--sizes", "7"}, status);
+  CHECK(status == ExitStatus::exited(0));
   CHECK(table.find("targets:") != std::string::npos);
-  const std::string md =
-      run_command(std::string(TACIT_BENCH) + " core --ticks 2 --sizes 7 --markdown", status);
-  CHECK(status == 0);
+  const std::string md = run_bench({"core", "--ticks", "2", "--sizes", "7", "--markdown"}, status);
+  CHECK(status == ExitStatus::exited(0));
   CHECK(md.find("| stage | 7v7 |") != std::string::npos);
-  run_command(std::string(TACIT_BENCH) + " core --json --markdown 2>/dev/null", status);
-  CHECK(status != 0);
+  run_bench({"core", "--json", "--markdown"}, status, true);
+  CHECK(status != ExitStatus::exited(0));
 }
 
 TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELVD mode") {
@@ -252,16 +259,15 @@ TEST_CASE("voronoi-once runs V on the core scene of a size and seed, in each ELV
 }
 
 TEST_CASE("tacit-bench voronoi-once prints the counts and, with --nodes, every node") {
-  int status = -1;
-  const std::string out = run_command(
-      std::string(TACIT_BENCH) + " voronoi-once --size 7 --seed 1 --mode certified --nodes",
-      status);
-  REQUIRE(status == 0);
+  std::optional<ExitStatus> status;
+  const std::string out = run_bench(
+      {"voronoi-once", "--size", "7", "--seed", "1", "--mode", "certified", "--nodes"}, status);
+  REQUIRE(status == ExitStatus::exited(0));
   CHECK(out.find("size 7 seed 1 mode certified: pvd_nodes ") == 0);
   CHECK(out.find("\nN ") != std::string::npos);
   CHECK(out.find("\nB ") != std::string::npos);
-  run_command(std::string(TACIT_BENCH) + " voronoi-once --mode exact 2>/dev/null", status);
-  CHECK(status != 0);
-  run_command(std::string(TACIT_BENCH) + " voronoi-once --size 1 2>/dev/null", status);
-  CHECK(status != 0);
+  run_bench({"voronoi-once", "--mode", "exact"}, status, true);
+  CHECK(status != ExitStatus::exited(0));
+  run_bench({"voronoi-once", "--size", "1"}, status, true);
+  CHECK(status != ExitStatus::exited(0));
 }

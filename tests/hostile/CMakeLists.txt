@@ -87,9 +87,9 @@ set_target_properties(hostile_cyclone_types hostile_cyclone_wide tacit-hostile-c
                       PROPERTIES UNITY_BUILD OFF)
 
 # The team under attack: label `team` (left out of the ASan suite), RUN_SERIAL like test_team_up.
-tacit_add_test(test_hostile SOURCES test_hostile.cpp LIBS nlohmann_json::nlohmann_json LABELS team)
-target_include_directories(test_hostile PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../support
-                           ${CMAKE_CURRENT_SOURCE_DIR}/../services)
+tacit_add_test(test_hostile SOURCES test_hostile.cpp LIBS tacit_process nlohmann_json::nlohmann_json
+               LABELS team)
+target_include_directories(test_hostile PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../services)
 target_compile_definitions(test_hostile PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>"
   TACIT_HOSTILE_CYCLONE="$<TARGET_FILE:tacit-hostile-cyclone>"
   TACIT_HOSTILE_FASTDDS="$<TARGET_FILE:tacit-hostile-fastdds>")

@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "run_tacit.hpp"
-#include "spawned_process.hpp"
+#include "tacit/process/child_process.hpp"
 
 namespace {
 
@@ -74,7 +74,7 @@ struct Run {
   std::map<int, std::string> log;      // robot -> robot-<r>.log
   std::map<std::string, json> attack;  // attack -> the publisher's line
   std::map<std::string, std::string> attack_output;
-  std::map<std::string, int> attack_exit;
+  std::map<std::string, std::string> attack_exit;  // "exit 0", "signal 9", "running"
 };
 
 json last_json_line(const std::string& text) {
@@ -89,7 +89,7 @@ json last_json_line(const std::string& text) {
 Run run_under_attack(const fs::path& dir, const std::string& transport, int domain,
                      const std::string& publisher) {
   Run run;
-  std::vector<std::unique_ptr<tacit::test::SpawnedProcess>> pubs;
+  std::vector<std::unique_ptr<tacit::ChildProcess>> pubs;
   for (const Attack& a : schedule()) {
     std::vector<std::string> argv = {publisher,
                                      a.name,
@@ -99,10 +99,12 @@ Run run_under_attack(const fs::path& dir, const std::string& transport, int doma
                                      std::to_string(a.duration),
                                      "robots=" + std::to_string(kRobots)};
     argv.insert(argv.end(), a.keys.begin(), a.keys.end());
-    tacit::test::SpawnedProcess::Options o;
+    tacit::ChildOptions o;
+    o.stdout_to = tacit::ChildOptions::Output::file;
     o.stdout_path = (dir / (a.name + ".out")).string();
+    o.stderr_to = tacit::ChildOptions::ErrorOutput::file;
     o.stderr_path = (dir / (a.name + ".err")).string();
-    pubs.push_back(std::make_unique<tacit::test::SpawnedProcess>(argv, o));
+    pubs.push_back(std::make_unique<tacit::ChildProcess>(argv, o));
   }
   const fs::path keep = dir / "run";
   const tacit::test::RunResult r = tacit::test::run_tacit(
@@ -114,8 +116,8 @@ Run run_under_attack(const fs::path& dir, const std::string& transport, int doma
   if (run.team.is_object()) run.team["exit_code"] = r.exit_code;
   for (std::size_t i = 0; i < pubs.size(); ++i) {
     const std::string& name = schedule()[i].name;
-    const std::optional<int> rc = pubs[i]->wait(std::chrono::seconds(20));
-    run.attack_exit[name] = rc.value_or(-1000);
+    const std::optional<tacit::ExitStatus> rc = pubs[i]->wait(std::chrono::seconds(20));
+    run.attack_exit[name] = rc ? rc->describe() : "running";
     run.attack_output[name] = tacit::test::slurp(dir / (name + ".out"));
     run.attack[name] = last_json_line(run.attack_output[name]);
   }
@@ -197,7 +199,7 @@ void check_team_under_attack(const Run& run) {
   }
   for (const Attack& a : schedule()) {
     INFO("publisher " << a.name << " wrote: " << run.attack_output.at(a.name).substr(0, 2000));
-    CHECK(run.attack_exit.at(a.name) == 0);
+    CHECK(run.attack_exit.at(a.name) == "exit 0");
     REQUIRE(run.attack.at(a.name).is_object());
   }
   const json& senders = run.attack.at("senders");

@@ -1,14 +1,19 @@
-# Tests of the `tacit` command-line tool: test_cli_* run the built binary as a child process.
-tacit_add_test(test_cli_solve SOURCES test_cli_solve.cpp LIBS nlohmann_json::nlohmann_json)
-tacit_add_test(test_cli_errors SOURCES test_cli_errors.cpp LIBS nlohmann_json::nlohmann_json)
+# tacit::ChildProcess (services/process) with /bin/sh as the child.
+tacit_add_test(test_child_process SOURCES test_child_process.cpp LIBS tacit_process)
+# Tests of the `tacit` command-line tool: test_cli_* run the built binary as a child process
+# (run_tacit.hpp).
+tacit_add_test(test_cli_solve SOURCES test_cli_solve.cpp
+               LIBS tacit_process nlohmann_json::nlohmann_json)
+tacit_add_test(test_cli_errors SOURCES test_cli_errors.cpp
+               LIBS tacit_process nlohmann_json::nlohmann_json)
 foreach(t test_cli_solve test_cli_errors)
   target_compile_definitions(${t} PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
   add_dependencies(${t} tacit)
 endforeach()
 # tacit team-up: real tacitd processes and tacit-sim-live over DDS (both vendors, mixed, faults).
 if(TARGET tacitd AND TARGET tacit-sim-live AND TACIT_WITH_CYCLONEDDS AND TACIT_WITH_FASTDDS)
-  tacit_add_test(test_team_up SOURCES test_team_up.cpp LIBS nlohmann_json::nlohmann_json tacit_core_agent
-                 LABELS team)
+  tacit_add_test(test_team_up SOURCES test_team_up.cpp
+                 LIBS tacit_process nlohmann_json::nlohmann_json tacit_core_agent LABELS team)
   target_compile_definitions(test_team_up PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>")
   add_dependencies(test_team_up tacit tacitd tacit-sim-live)
 endif()
@@ -33,12 +38,12 @@ endif()
 # are built (a build without them has no DDS transport to start the daemons on).
 if(TARGET tacit_daemon AND TACIT_WITH_CYCLONEDDS AND TACIT_WITH_FASTDDS)
   tacit_add_test(test_tacitd_process SOURCES test_tacitd_process.cpp
-                 LIBS nlohmann_json::nlohmann_json)
+                 LIBS tacit_process nlohmann_json::nlohmann_json)
   target_compile_definitions(test_tacitd_process PRIVATE TACIT_TACITD="$<TARGET_FILE:tacitd>")
   add_dependencies(test_tacitd_process tacitd)
   # Separate hosts: network namespaces made by the test (root; says why and skips otherwise).
   tacit_add_test(test_tacitd_netns SOURCES test_tacitd_netns.cpp
-                 LIBS nlohmann_json::nlohmann_json LABELS multiprocess)
+                 LIBS tacit_process nlohmann_json::nlohmann_json LABELS multiprocess)
   target_compile_definitions(test_tacitd_netns PRIVATE TACIT_TACITD="$<TARGET_FILE:tacitd>")
   add_dependencies(test_tacitd_netns tacitd)
 endif()

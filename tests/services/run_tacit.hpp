@@ -1,7 +1,6 @@
 #pragma once
 // Runs the built `tacit` binary (path from the TACIT_BIN compile definition) as a child process
 // with the given stdin text, and captures its exit code, stdout and stderr.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -12,25 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "tacit/process/child_process.hpp"
+
 namespace tacit::test {
 
 struct RunResult {
-  int exit_code = -1;
+  int exit_code = -1;  ///< -1: killed by a signal
   std::string out;
   std::string err;
 };
-
-inline std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -65,13 +54,18 @@ inline RunResult run_tacit(const std::vector<std::string>& args, const std::stri
   const auto out = dir.path() / "out.txt";
   const auto err = dir.path() / "err.txt";
   std::ofstream(in, std::ios::binary) << input;
-  std::string cmd = shell_quote(TACIT_BIN);
-  for (const std::string& a : args) cmd += " " + shell_quote(a);
-  cmd += " <" + shell_quote(in.string()) + " >" + shell_quote(out.string()) + " 2>" +
-         shell_quote(err.string());
-  const int status = std::system(cmd.c_str());
+  std::vector<std::string> argv = {TACIT_BIN};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildOptions o;
+  o.stdin_from = ChildOptions::Input::file;
+  o.stdin_path = in.string();
+  o.stdout_to = ChildOptions::Output::file;
+  o.stdout_path = out.string();
+  o.stderr_to = ChildOptions::ErrorOutput::file;
+  o.stderr_path = err.string();
+  const ExitStatus status = ChildProcess(argv, o).wait();
   RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.exit_code = status.is_exit() ? status.value() : -1;
   r.out = slurp(out);
   r.err = slurp(err);
   return r;

@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "../support/spawned_process.hpp"
+#include "tacit/process/child_process.hpp"
 
 namespace {
 
@@ -101,12 +101,21 @@ class HostDaemon {
              const std::string& log)
       : process_({ip_binary(), "netns", "exec", ns, TACIT_TACITD, "--config", config,
                   "--stats-file", stats},
-                 {log, "", {}, {}}) {}
-  void terminate() const { process_.signal(SIGTERM); }
-  std::optional<int> wait(std::chrono::milliseconds timeout) { return process_.wait(timeout); }
+                 log_options(log)) {}
+  void terminate() { process_.signal(SIGTERM); }
+  std::optional<tacit::ExitStatus> wait(std::chrono::milliseconds timeout) {
+    return process_.wait(timeout);
+  }
 
  private:
-  tacit::test::SpawnedProcess process_;
+  static tacit::ChildOptions log_options(const std::string& log) {
+    tacit::ChildOptions o;
+    o.stdout_to = tacit::ChildOptions::Output::file;
+    o.stdout_path = log;
+    o.stderr_to = tacit::ChildOptions::ErrorOutput::same_as_stdout;
+    return o;
+  }
+  tacit::ChildProcess process_;
 };
 
 std::string slurp(const fs::path& p) {
@@ -156,7 +165,7 @@ TEST_CASE("daemons in separate network namespaces discover each other and agree 
   std::vector<nlohmann::json> stats;
   for (int h = 1; h <= kHosts; ++h) {
     INFO("robot " << h << " log:\n" << slurp(dir / ("robot-" + std::to_string(h) + ".log")));
-    CHECK(daemons[h - 1]->wait(3000ms) == 0);
+    CHECK(daemons[h - 1]->wait(3000ms) == tacit::ExitStatus::exited(0));
     stats.push_back(nlohmann::json::parse(slurp(dir / ("stats-" + std::to_string(h) + ".json"))));
   }
   for (int h = 1; h <= kHosts; ++h) {

@@ -6,7 +6,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <sys/wait.h>
@@ -25,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "../support/spawned_process.hpp"
+#include "tacit/process/child_process.hpp"
 
 namespace {
 
@@ -63,9 +62,11 @@ class Daemon {
   Daemon(const std::vector<std::string>& args, const std::string& log_prefix,
          const std::map<std::string, std::string>& env = {})
       : out_(log_prefix + ".out"), err_(log_prefix + ".err"), process_(argv(args), options(env)) {}
-  void signal(int sig) const { process_.signal(sig); }
-  /// Exit code within `timeout`, or std::nullopt (still running, or killed by a signal: -signo).
-  std::optional<int> wait(std::chrono::milliseconds timeout) { return process_.wait(timeout); }
+  void signal(int sig) { process_.signal(sig); }
+  /// How it ended within `timeout`, or std::nullopt (still running).
+  std::optional<tacit::ExitStatus> wait(std::chrono::milliseconds timeout) {
+    return process_.wait(timeout);
+  }
   std::string out() const { return slurp(out_); }
   std::string err() const { return slurp(err_); }
   /// Waits up to `timeout` until stderr contains `needle`.
@@ -84,13 +85,20 @@ class Daemon {
     a.insert(a.end(), args.begin(), args.end());
     return a;
   }
-  tacit::test::SpawnedProcess::Options options(const std::map<std::string, std::string>& env) {
+  tacit::ChildOptions options(const std::map<std::string, std::string>& env) {
+    tacit::ChildOptions o;
+    o.stdout_to = tacit::ChildOptions::Output::file;
+    o.stdout_path = out_;
+    o.stderr_to = tacit::ChildOptions::ErrorOutput::file;
+    o.stderr_path = err_;
+    o.set_env = env;
     // Not the test runner's own systemd context: each test sets the one it wants.
-    return {out_, err_, env, {"NOTIFY_SOCKET", "WATCHDOG_USEC", "WATCHDOG_PID"}};
+    o.unset_env = {"NOTIFY_SOCKET", "WATCHDOG_USEC", "WATCHDOG_PID"};
+    return o;
   }
 
   std::string out_, err_;
-  tacit::test::SpawnedProcess process_;
+  tacit::ChildProcess process_;
 };
 
 std::string config_text(int robot, const std::string& transport, int domain,
@@ -113,7 +121,7 @@ void require_config_error(const TempDir& dir, const std::string& name, const std
   const auto rc = d.wait(10s);
   INFO("stderr: " << d.err());
   REQUIRE(rc.has_value());
-  CHECK(*rc == 2);
+  CHECK(*rc == tacit::ExitStatus::exited(2));
   CHECK(d.err().find(needle) != std::string::npos);
   CHECK(d.err().find(path) != std::string::npos);
   CHECK(d.err().find("started") == std::string::npos);  // nothing started
@@ -153,7 +161,7 @@ std::vector<nlohmann::json> run_team(const std::string& tag,
     const auto rc = daemons[i]->wait(std::max(left, std::chrono::milliseconds(0)));
     INFO("robot " << i + 1 << " stderr: " << daemons[i]->err());
     REQUIRE(rc.has_value());
-    CHECK(*rc == 0);
+    CHECK(*rc == tacit::ExitStatus::exited(0));
     CHECK(daemons[i]->err().find(i + 1 == daemons.size()
                                      ? "SIGINT: stopping"
                                      : "SIGTERM: stopping") != std::string::npos);
@@ -202,14 +210,14 @@ TEST_CASE(
   TempDir dir("check");
   const std::string good = dir.write("good.yaml", config_text(2, "fastdds", 91));
   Daemon ok({"--config", good, "--check"}, dir.file("ok"));
-  REQUIRE(ok.wait(10s) == std::optional<int>(0));
+  REQUIRE(ok.wait(10s) == tacit::ExitStatus::exited(0));
   CHECK(ok.out().find("OK") != std::string::npos);
   const std::string bad = dir.write("bad.yaml", config_text(2, "fastdds", 91) + "tick_rate: -1\n");
   Daemon ko({"--config", bad, "--check"}, dir.file("ko"));
-  REQUIRE(ko.wait(10s) == std::optional<int>(2));
+  REQUIRE(ko.wait(10s) == tacit::ExitStatus::exited(2));
   CHECK(ko.err().find("tick_rate") != std::string::npos);
   Daemon no_args({}, dir.file("noargs"));
-  REQUIRE(no_args.wait(10s) == std::optional<int>(2));
+  REQUIRE(no_args.wait(10s) == tacit::ExitStatus::exited(2));
 }
 
 TEST_CASE(
@@ -253,7 +261,7 @@ TEST_CASE(
   const auto rc = d.wait(2s);
   ::close(sock);
   REQUIRE(rc.has_value());
-  CHECK(*rc == 0);
+  CHECK(*rc == tacit::ExitStatus::exited(0));
   CHECK(std::chrono::steady_clock::now() - t0 < 2s);
   CHECK(d.err().find("<6>robot 1: SIGTERM: stopping") != std::string::npos);
 }
@@ -283,7 +291,7 @@ TEST_CASE("SIGHUP reloads the shaper profile and the log level and a bad file ke
         std::string::npos);
 
   d.signal(SIGTERM);
-  REQUIRE(d.wait(5s) == std::optional<int>(0));
+  REQUIRE(d.wait(5s) == tacit::ExitStatus::exited(0));
   // log level warn was applied: the info line of the stop is not there.
   CHECK(d.err().find("stopped at") == std::string::npos);
   const auto stats = nlohmann::json::parse(slurp(dir.file("stats.json")));

@@ -2,7 +2,7 @@ tacit_add_test(test_inproc SOURCES test_inproc.cpp LIBS tacit_transport)
 tacit_add_test(test_local_inproc SOURCES test_local_inproc.cpp LIBS tacit_transport)
 target_include_directories(test_local_inproc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 tacit_add_test(test_bench_support SOURCES test_bench_support.cpp
-               LIBS tacit_bench_stats tacit_child_process)
+               LIBS tacit_bench_stats)
 # Authenticated team packets and per-sender sequence windows (docs/reliability.md). Before the
 # DDS part below, which returns early in builds without a vendor.
 tacit_add_test(test_sequence_window SOURCES test_sequence_window.cpp LIBS tacit_transport)
@@ -41,7 +41,7 @@ set(_tacit_dds_test_defs
   TACIT_DEPLOY_DDS_DIR="${PROJECT_SOURCE_DIR}/deploy/dds")
 foreach(_t test_dds_channel test_dds_processes test_dds_scale)
   tacit_add_test(${_t} SOURCES ${_t}.cpp
-                 LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+                 LIBS tacit_transport tacit_process nlohmann_json::nlohmann_json
                  LABELS dds)
   target_include_directories(${_t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${_t} PRIVATE ${_tacit_dds_test_defs})
@@ -54,7 +54,7 @@ target_include_directories(tacit-local-peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(tacit-local-peer PRIVATE tacit_transport
                       nlohmann_json::nlohmann_json tacit_warnings)
 tacit_add_test(test_local_dds SOURCES test_local_dds.cpp
-               LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+               LIBS tacit_transport tacit_process nlohmann_json::nlohmann_json
                LABELS dds)
 target_include_directories(test_local_dds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(test_local_dds PRIVATE ${_tacit_dds_test_defs}
@@ -75,7 +75,7 @@ endif()
 # names (wide/: one per vendor, no tacit library) against tacit channels of every vendor.
 add_subdirectory(wide)
 tacit_add_test(test_dds_deserialize SOURCES test_dds_deserialize.cpp
-               LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+               LIBS tacit_transport tacit_process nlohmann_json::nlohmann_json
                LABELS dds)
 target_include_directories(test_dds_deserialize PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(test_dds_deserialize PRIVATE ${_tacit_dds_test_defs})
@@ -99,7 +99,7 @@ if(TACIT_CYCLONE_SECURITY_AUTH_LIB)
   get_filename_component(_tacit_cyclone_security_dir ${TACIT_CYCLONE_SECURITY_AUTH_LIB} DIRECTORY)
 endif()
 tacit_add_test(test_auth_dds_security SOURCES test_auth_dds_security.cpp
-               LIBS tacit_transport tacit_child_process nlohmann_json::nlohmann_json
+               LIBS tacit_transport tacit_process nlohmann_json::nlohmann_json
                LABELS dds)
 target_include_directories(test_auth_dds_security PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(test_auth_dds_security PRIVATE ${_tacit_dds_test_defs}

@@ -1,11 +1,8 @@
-// The benchmark's statistics and the ChildProcess helper the multi-process tests rely on.
+// The benchmark's latency statistics.
 #include <catch2/catch.hpp>
 
 #include "latency_stats.hpp"
-#include "tacit/bench/child_process.hpp"
 
-using namespace std::chrono_literals;
-using tacit::ChildProcess;
 using tacit::bench::percentile_sorted;
 using tacit::bench::summarize;
 
@@ -30,27 +27,4 @@ TEST_CASE("percentiles are nearest-rank / exact on small samples") {
   CHECK(s.max_ns == 100);
   CHECK(s.mean_ns == Approx(50.5));
   CHECK(summarize({}).count == 0);
-}
-
-TEST_CASE("ChildProcess: lines both ways / exit status / kill") {
-  {
-    ChildProcess p({"/bin/sh", "-c", "echo hello; read x; echo got $x; exit 3"});
-    CHECK(p.read_line(5000ms) == std::optional<std::string>("hello"));
-    REQUIRE(p.write_line("abc"));
-    CHECK(p.wait_for_line("got ", 5000ms) == std::optional<std::string>("abc"));
-    CHECK(p.wait_exit(5000ms) == std::optional<int>(3));
-    CHECK_FALSE(p.read_line(100ms));    // EOF
-    CHECK_FALSE(p.write_line("late"));  // child gone: an error, not SIGPIPE
-  }
-  {
-    ChildProcess p({"/bin/sh", "-c", "exec sleep 30"});
-    CHECK_FALSE(p.read_line(50ms));
-    CHECK_FALSE(p.wait_exit(10ms));
-    p.kill();
-    CHECK(p.wait_exit(0ms) == std::optional<int>(128 + 9));
-  }
-  // The destructor ends a child that ignores EOF on stdin.
-  { ChildProcess p({"/bin/sh", "-c", "trap '' TERM; exec sleep 30"}); }
-  CHECK_THROWS_AS(ChildProcess({"/nonexistent/binary"}), std::runtime_error);
-  CHECK_THROWS_AS(ChildProcess(std::vector<std::string>{}), std::runtime_error);
 }

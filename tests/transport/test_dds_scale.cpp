@@ -223,7 +223,7 @@ TEST_CASE("fastdds leaves no shared-memory files in /dev/shm / also when killed"
     }));
     CHECK(new_entries(before, vendor_shm_files()).empty());
     peer.process().kill();  // SIGKILL: no destructor runs in the peer
-    CHECK(peer.process().wait_exit(0ms) == std::optional<int>(128 + 9));
+    CHECK(peer.process().wait(0ms) == tacit::ExitStatus::signaled(9));
   }
   CHECK(new_entries(before, vendor_shm_files()).empty());
 }

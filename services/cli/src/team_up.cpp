@@ -2,10 +2,7 @@
 // UDP broadcasts: --transport spl-udp) through the daemons' shapers, optionally with the
 // simulator playing the GameController (--game-controller); stops them all with SIGTERM and
 // prints what the team did (docs/cli.md).
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -25,6 +23,7 @@
 
 #include "tacit/cli/team_tools.hpp"
 #include "tacit/core/coordination_mode.hpp"
+#include "tacit/process/child_process.hpp"
 
 namespace fs = std::filesystem;
 
@@ -42,75 +41,42 @@ double seconds_since(SteadyTime t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// A child process with stdout+stderr to `log`. It dies with us (PR_SET_PDEATHSIG).
-class Child {
- public:
-  Child() = default;
-  bool start(const std::vector<std::string>& argv, const std::string& log) {
-    const pid_t parent = getpid();
-    pid_ = fork();
-    if (pid_ < 0) return false;
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      if (getppid() != parent) _exit(127);
-      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-      if (fd >= 0) {
-        dup2(fd, STDOUT_FILENO);
-        dup2(fd, STDERR_FILENO);
-      }
-      std::vector<char*> args;
-      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      // Unblock what the parent may have blocked; tacitd blocks its own signals itself.
-      sigset_t none;
-      sigemptyset(&none);
-      sigprocmask(SIG_SETMASK, &none, nullptr);
-      execv(args[0], args.data());
-      _exit(127);
-    }
-    exited_ = false;
-    return true;
-  }
-  bool running() {
-    if (pid_ <= 0 || exited_) return false;
-    int status = 0;
-    const pid_t r = waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      exited_ = true;
-      status_ = status;
-    }
-    return !exited_;
-  }
-  void signal(int sig) {
-    if (running()) ::kill(pid_, sig);
-  }
-  /// Waits up to `timeout` s; returns whether it exited.
-  bool wait_for(double timeout) {
-    const auto t0 = std::chrono::steady_clock::now();
-    while (running()) {
-      if (seconds_since(t0) > timeout) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return true;
-  }
-  /// "exit N", "signal N" or "running".
-  std::string outcome() {
-    if (running()) return "running";
-    if (pid_ <= 0) return "not started";
-    if (WIFEXITED(status_)) return "exit " + std::to_string(WEXITSTATUS(status_));
-    if (WIFSIGNALED(status_)) return "signal " + std::to_string(WTERMSIG(status_));
-    return "unknown";
-  }
-  bool exited_zero() {
-    return !running() && pid_ > 0 && WIFEXITED(status_) && WEXITSTATUS(status_) == 0;
-  }
-  pid_t pid() const { return pid_; }
+/// A daemon or the simulator: stdout+stderr appended to `log`, SIGKILLed by the kernel when
+/// team-up ends (die_with_parent) and by the destructor. Throws as ChildProcess does.
+std::unique_ptr<ChildProcess> start_child(const std::vector<std::string>& argv,
+                                          const std::string& log) {
+  ChildOptions o;
+  o.stdout_to = ChildOptions::Output::file;
+  o.stdout_path = log;
+  o.stderr_to = ChildOptions::ErrorOutput::same_as_stdout;
+  o.append = true;
+  o.die_with_parent = true;
+  return std::make_unique<ChildProcess>(argv, o);
+}
 
- private:
-  pid_t pid_ = -1;
-  bool exited_ = true;
-  int status_ = 0;
-};
+bool running(const std::unique_ptr<ChildProcess>& c) {
+  return c && c->running();
+}
+
+void send(const std::unique_ptr<ChildProcess>& c, int sig) {
+  if (c) c->signal(sig);
+}
+
+/// Waits up to `timeout` s; returns whether the child has exited (or never started).
+bool wait_for(const std::unique_ptr<ChildProcess>& c, double timeout) {
+  return !c || c->wait(std::chrono::milliseconds(static_cast<long>(timeout * 1000.0))).has_value();
+}
+
+/// "exit N", "signal N", "running" or "not started".
+std::string outcome(const std::unique_ptr<ChildProcess>& c) {
+  if (!c) return "not started";
+  if (c->running()) return "running";
+  return c->status()->describe();
+}
+
+bool exited_zero(const std::unique_ptr<ChildProcess>& c) {
+  return c && !c->running() && c->status()->success();
+}
 
 std::string self_dir() {
   std::error_code ec;
@@ -277,16 +243,24 @@ std::optional<int> prepare_run(const TeamUpOptions& o, RunSetup& run) {
 
 /// The processes of one run: the daemons (with their fault state) and the simulator.
 struct TeamProcesses {
-  std::vector<Child> daemons;
+  std::vector<std::unique_ptr<ChildProcess>> daemons;  // null: not started
   std::vector<bool> killed;
-  Child simulator;
+  std::unique_ptr<ChildProcess> simulator;
 
+  /// (Re)starts robot r's daemon; false (and says why) if it cannot be started.
   bool start_daemon(const RunSetup& run, int r) {
     const std::string n = std::to_string(r);
-    return daemons[static_cast<std::size_t>(r - 1)].start(
-        {run.tacitd, "--config", (run.dir / ("robot-" + n + ".yaml")).string(), "--stats-file",
-         (run.dir / ("stats-" + n + ".json")).string()},
-        (run.dir / ("robot-" + n + ".log")).string());
+    auto& d = daemons[static_cast<std::size_t>(r - 1)];
+    d.reset();  // a restart: the previous run has exited (the destructor only closes)
+    try {
+      d = start_child({run.tacitd, "--config", (run.dir / ("robot-" + n + ".yaml")).string(),
+                       "--stats-file", (run.dir / ("stats-" + n + ".json")).string()},
+                      (run.dir / ("robot-" + n + ".log")).string());
+    } catch (const std::exception& e) {
+      std::cerr << "tacit team-up: " << e.what() << "\n";
+      return false;
+    }
+    return true;
   }
 
   bool start_simulator(const TeamUpOptions& o, const RunSetup& run) {
@@ -313,7 +287,13 @@ struct TeamProcesses {
             std::to_string(run.budget)})
         argv.push_back(a);
     }
-    return simulator.start(argv, (run.dir / "sim.log").string());
+    try {
+      simulator = start_child(argv, (run.dir / "sim.log").string());
+    } catch (const std::exception& e) {
+      std::cerr << "tacit team-up: " << e.what() << "\n";
+      return false;
+    }
+    return true;
   }
 };
 
@@ -325,31 +305,31 @@ nlohmann::json run_faults(const TeamUpOptions& o, const RunSetup& run, TeamProce
                    [](const Fault& a, const Fault& b) { return a.at < b.at; });
   std::size_t next_fault = 0;
   nlohmann::json fault_log = nlohmann::json::array();
-  while (p.simulator.running() && !g_interrupted) {
+  while (running(p.simulator) && !g_interrupted) {
     const double t = seconds_since(t0);
     while (next_fault < faults.size() && faults[next_fault].at <= t) {
       const Fault& f = faults[next_fault++];
       const auto i = static_cast<std::size_t>(f.robot - 1);
-      Child& d = p.daemons[i];
+      const std::unique_ptr<ChildProcess>& d = p.daemons[i];
       const char* what = "";
       switch (f.kind) {
         case Fault::kill:
-          d.signal(SIGKILL);
-          d.wait_for(2.0);
+          send(d, SIGKILL);
+          wait_for(d, 2.0);
           p.killed[i] = true;
           what = "kill";
           break;
         case Fault::restart:
-          if (!d.running()) p.start_daemon(run, f.robot);
+          if (!running(d)) p.start_daemon(run, f.robot);
           p.killed[i] = false;
           what = "restart";
           break;
         case Fault::stop:
-          d.signal(SIGSTOP);
+          send(d, SIGSTOP);
           what = "stop";
           break;
         case Fault::cont:
-          d.signal(SIGCONT);
+          send(d, SIGCONT);
           what = "cont";
           break;
       }
@@ -367,16 +347,16 @@ nlohmann::json run_faults(const TeamUpOptions& o, const RunSetup& run, TeamProce
 /// Stops every daemon with SIGTERM (each must exit 0 within 2 s: tacitd's contract); returns
 /// how long each took.
 std::vector<double> stop_daemons(TeamProcesses& p) {
-  for (auto& d : p.daemons) d.signal(SIGCONT);  // a stopped daemon cannot handle SIGTERM
+  for (auto& d : p.daemons) send(d, SIGCONT);  // a stopped daemon cannot handle SIGTERM
   std::vector<double> stop_s(p.daemons.size(), 0.0);
-  for (auto& d : p.daemons) d.signal(SIGTERM);
+  for (auto& d : p.daemons) send(d, SIGTERM);
   const auto stop_t0 = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < p.daemons.size(); ++i) {
-    const bool exited = p.daemons[i].wait_for(std::max(0.1, 5.0 - seconds_since(stop_t0)));
+    const bool exited = wait_for(p.daemons[i], std::max(0.1, 5.0 - seconds_since(stop_t0)));
     stop_s[i] = seconds_since(stop_t0);
     if (!exited) {
-      p.daemons[i].signal(SIGKILL);
-      p.daemons[i].wait_for(2.0);
+      send(p.daemons[i], SIGKILL);
+      wait_for(p.daemons[i], 2.0);
     }
   }
   return stop_s;
@@ -393,11 +373,11 @@ nlohmann::json daemon_rows(const TeamUpOptions& o, const RunSetup& run, TeamProc
   for (std::size_t i = 0; i < p.daemons.size(); ++i) {
     const int r = static_cast<int>(i) + 1;
     const nlohmann::json stats = read_json(run.dir / ("stats-" + std::to_string(r) + ".json"));
-    const bool ok = p.daemons[i].exited_zero() && stop_s[i] <= 2.5;
+    const bool ok = exited_zero(p.daemons[i]) && stop_s[i] <= 2.5;
     if (!p.killed[i] && !ok) all_clean = false;
     nlohmann::json row{{"robot", r},
                        {"transport", robot_transport(o, r)},
-                       {"exit", p.daemons[i].outcome()},
+                       {"exit", outcome(p.daemons[i])},
                        {"stopped_in_s", stop_s[i]},
                        {"killed_by_fault", static_cast<bool>(p.killed[i])}};
     // Packets: the last incarnation's own count at exit (stats file) plus what earlier ones
@@ -472,8 +452,8 @@ nlohmann::json result_json(const TeamUpOptions& o, const RunSetup& run, TeamProc
                      {"mode", o.mode},          {"duration_s", o.duration},
                      {"budget", run.budget},    {"shaper", run.profile_path},
                      {"dir", run.dir.string()}, {"daemons", robots},
-                     {"faults", fault_log},     {"simulator", p.simulator.outcome()}};
-  bool ok = sim_done && p.simulator.exited_zero() && summary.is_object() && all_clean;
+                     {"faults", fault_log},     {"simulator", outcome(p.simulator)}};
+  bool ok = sim_done && exited_zero(p.simulator) && summary.is_object() && all_clean;
   if (summary.is_object()) {
     for (const char* k :
          {"playing_seconds", "roles", "overlap_total_s_per_min", "agreement", "agreement_last_10s",
@@ -523,9 +503,9 @@ int run_team_up(const TeamUpOptions& o) {
               << "; files in " << run.dir.string() << "\n";
 
   const nlohmann::json fault_log = run_faults(o, run, p, t0);
-  p.simulator.signal(SIGTERM);
-  const bool sim_done = p.simulator.wait_for(10.0);
-  if (!sim_done) p.simulator.signal(SIGKILL);
+  send(p.simulator, SIGTERM);
+  const bool sim_done = wait_for(p.simulator, 10.0);
+  if (!sim_done) send(p.simulator, SIGKILL);
   const std::vector<double> stop_s = stop_daemons(p);
   const nlohmann::json summary = read_json(run.dir / "summary.json");
   const nlohmann::json out = result_json(o, run, p, summary, fault_log, stop_s, sim_done);

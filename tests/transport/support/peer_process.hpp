@@ -1,6 +1,7 @@
 #pragma once
 // Starting tacit-transport-peer (tests/transport/peer) from a test and reading its report.
-// The ChildProcess destructor always ends and reaps the peer, also when a REQUIRE fails.
+// The ChildProcess destructor always ends and reaps the peer, also when a REQUIRE fails: it
+// closes the peer's stdin (its "stop"), waits up to 3 s, then SIGKILLs it.
 #include <chrono>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -8,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tacit/bench/child_process.hpp"
+#include "tacit/process/child_process.hpp"
 
 namespace tacit::test {
 
@@ -48,12 +49,21 @@ inline std::vector<std::string> peer_argv(const PeerArgs& a) {
   return {TACIT_TRANSPORT_PEER, j.dump()};
 }
 
+/// How a peer runs: stdin and stdout connected to the test, stderr the test's.
+inline ChildOptions peer_options() {
+  ChildOptions o;
+  o.stdin_from = ChildOptions::Input::pipe;
+  o.stdout_to = ChildOptions::Output::pipe;
+  o.grace = std::chrono::milliseconds(3000);
+  return o;
+}
+
 /// A running peer.
 class Peer {
  public:
-  explicit Peer(const PeerArgs& args) : process_(peer_argv(args)) {}
+  explicit Peer(const PeerArgs& args) : process_(peer_argv(args), peer_options()) {}
   /// Any peer executable speaking the same "PEER ..." protocol (e.g. tacit-local-peer).
-  explicit Peer(const std::vector<std::string>& argv) : process_(argv) {}
+  explicit Peer(const std::vector<std::string>& argv) : process_(argv, peer_options()) {}
 
   ChildProcess& process() { return process_; }
 
