@@ -1,9 +1,9 @@
 // Hostile inputs against a running team: `tacit team-up` (3 robots, clean radio) while hostile
 // publishers in other processes attack it (tacit-hostile-cyclone, plain C on Cyclone DDS, or
 // tacit-hostile-fastdds, C++ on Fast DDS; the publisher of the daemons' vendor; attacks in
-// hostile_attacks.h). One run per vendor, the attacks in phases, every one over 13 s before the
-// end of the run, so that "the last 10 s" measure the team after them (docs/reliability.md,
-// "Hostile inputs", lists what is covered):
+// hostile_attacks.h). One run per vendor, the attacks in phases, all planned to be over 13 s
+// before the end of the run and asserted to be over before its last 10 s, so that "the last 10 s"
+// measure the team after them (docs/reliability.md, "Hostile inputs", lists what is covered):
 //
 //   0 s          senders     6000 packets from invented sender ids 100..1199, as soon as every
 //                            daemon ticks: before the team's first events (held 1.5 s after
@@ -13,7 +13,7 @@
 //                            a replay of one robot's real packet (20/s, the same sequence)
 //   4 - 19 s     flood       100 000 perception frames for robot 999 (6 700/s)
 //   19 - 24 s    future      three events forged from robot 2 stamped 42 949 672.95 s, then two
-//                            forged at the live match time
+//                            forged at the live match time (after robot 2's next genuine event)
 //   19 - 24 s    wide        300 team packets of 129..255 bytes, written with a wider type of
 //                            the same name (sequence<octet, 255>)
 //   24 - 25 s    perception  to robot 2: one frame with match_time 1e9, one of random bytes
@@ -46,7 +46,11 @@ constexpr int kRobots = 3;
 constexpr int kTeam = 1;    // tacit team-up's team (team_up.cpp writes "team: 1")
 constexpr int kForged = 2;  // the robot the future attack forges and the perception one feeds
 constexpr double kDuration = 38.0;
-constexpr double kQuietTail = 12.0;  // s between the end of the last attack and the end
+// s at the end of the run in which the team's agreement is asserted (team-up's
+// agreement_last_10s): every attack must be over before it. The schedule ends at 25 s; the
+// forged live events follow the forged robot's next genuine event, up to 26.2 s measured under
+// CI load.
+constexpr double kAgreementWindow = 10.0;
 
 struct Attack {
   std::string name;
@@ -221,12 +225,12 @@ void check_team_under_attack(const Run& run) {
     CHECK(d["exit"] == "exit 0");
     CHECK(d["stopped_in_s"].get<double>() < 2.0);
   }
-  // The last attack (the perception frames, the forged live events) ended this long before the
-  // end of the run: "the last 10 s" are after it.
+  // The last attack (the perception frames, the forged live events) ended before the window in
+  // which agreement is asserted.
   double last_attack = perception["random_at"].get<double>();
   for (const json& s : future["live_stamps"]) last_attack = std::max(last_attack, s.get<double>());
   last_attack = std::max(last_attack, 19.0 + 5.0);  // wide
-  CHECK(last_attack <= kDuration - kQuietTail);
+  CHECK(last_attack <= kDuration - kAgreementWindow);
   CHECK(t["agreement_last_10s"].get<double>() >= 0.9);
   for (const auto& [robot, s] : run.stats) {
     INFO("robot " << robot);
@@ -396,7 +400,7 @@ void check_team_under_attack(const Run& run) {
   // clean run reports 0.
   unsigned tail_loss = 0;
   for (const json& e : sniff["events"])
-    if (e["stamp"].get<double>() >= kDuration - 10.0)
+    if (e["stamp"].get<double>() >= kDuration - kAgreementWindow)
       tail_loss = std::max(tail_loss, e["loss_q"].get<unsigned>());
   INFO("largest loss reported in the last 10 s: " << tail_loss << "/15");
   CHECK(tail_loss <= 1u);
