@@ -407,9 +407,9 @@ void check_team_under_attack(const Run& run) {
 }
 
 /// The files of a run: a scratch directory, or $TACIT_HOSTILE_KEEP/<vendor> to look at them.
-fs::path run_dir(const tacit::test::ScratchDir& scratch, const std::string& vendor) {
+fs::path run_dir(const tacit::test::TempDir& scratch, const std::string& vendor) {
   const char* keep = std::getenv("TACIT_HOSTILE_KEEP");
-  if (keep == nullptr || *keep == '\0') return scratch.path();
+  if (keep == nullptr || *keep == '\0') return scratch.path;
   const fs::path dir = fs::path(keep) / vendor;
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -421,7 +421,7 @@ fs::path run_dir(const tacit::test::ScratchDir& scratch, const std::string& vend
 // Cyclone DDS daemons, the C publisher on Cyclone DDS. Domain 58 (no other test uses it).
 TEST_CASE(
     "hostile publishers against a Cyclone DDS team: the budget holds and every reject is counted") {
-  tacit::test::ScratchDir scratch;
+  tacit::test::TempDir scratch;
   const Run run =
       run_under_attack(run_dir(scratch, "cyclonedds"), "cyclonedds", 58, TACIT_HOSTILE_CYCLONE);
   check_team_under_attack(run);
@@ -430,7 +430,7 @@ TEST_CASE(
 // Fast DDS daemons, the C++ publisher on Fast DDS. Domain 59 (no other test uses it).
 TEST_CASE(
     "hostile publishers against a Fast DDS team: the budget holds and every reject is counted") {
-  tacit::test::ScratchDir scratch;
+  tacit::test::TempDir scratch;
   const Run run =
       run_under_attack(run_dir(scratch, "fastdds"), "fastdds", 59, TACIT_HOSTILE_FASTDDS);
   check_team_under_attack(run);

@@ -1,16 +1,13 @@
 #pragma once
 // Runs the built `tacit` binary (path from the TACIT_BIN compile definition) as a child process
 // with the given stdin text, and captures its exit code, stdout and stderr.
-#include <unistd.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "../support/temp_dir.hpp"
 #include "tacit/process/child_process.hpp"
 
 namespace tacit::test {
@@ -28,31 +25,11 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-/// A scratch directory private to this test process, removed at exit of the object.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "tacit-cli-XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
 inline RunResult run_tacit(const std::vector<std::string>& args, const std::string& input) {
-  ScratchDir dir;
-  const auto in = dir.path() / "in.json";
-  const auto out = dir.path() / "out.txt";
-  const auto err = dir.path() / "err.txt";
+  TempDir dir("cli");
+  const auto in = dir.path / "in.json";
+  const auto out = dir.path / "out.txt";
+  const auto err = dir.path / "err.txt";
   std::ofstream(in, std::ios::binary) << input;
   std::vector<std::string> argv = {TACIT_BIN};
   argv.insert(argv.end(), args.begin(), args.end());

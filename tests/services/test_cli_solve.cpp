@@ -215,8 +215,8 @@ TEST_CASE("codec: max_bytes keeps the most confident obstacles that fit") {
 }
 
 TEST_CASE("solve reads its input from the file given with --in") {
-  tacit::test::ScratchDir dir;
-  const auto file = dir.path() / "assign.json";
+  tacit::test::TempDir dir;
+  const auto file = dir.path / "assign.json";
   std::ofstream(file) << R"({"utility": [[5, 4], [4, 1]], "method": "hungarian"})";
   const RunResult r = tacit::test::run_tacit({"solve", "assign", "--in", file.string()}, "");
   CHECK(r.exit_code == 0);

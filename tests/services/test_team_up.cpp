@@ -93,8 +93,8 @@ constexpr double kTeamPacketInterval = 1.0;  // s: 1200 packets in 1200 s of pla
 const double kRestartAgreeBound = tacit::AgentParams{}.commit_delay + kTeamPacketInterval;
 
 TEST_CASE("kill -9 of one daemon: the others go on, the restarted one agrees within D + 1 s") {
-  tacit::test::ScratchDir dir;
-  const std::string profile = (dir.path() / "lossless.yaml").string();
+  tacit::test::TempDir dir;
+  const std::string profile = (dir.path / "lossless.yaml").string();
   std::ofstream(profile) << "budget:\n  enabled: true\n  packets: 1200\nloss:\n  model: none\n"
                             "delay:\n  constant_ms: 5\n  jitter_ms: 3\n  distribution: normal\n";
   const auto j =
@@ -137,22 +137,22 @@ TEST_CASE("SIGSTOP and SIGCONT of one daemon: it agrees again within 3 s of SIGC
 TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees afterwards") {
   // 10 s of blackout (5–15 s), then a clean radio: the last 10 s of the 30-s run start 5 s after
   // it, time for the relays to repair what each daemon missed and for the commit time to pass.
-  tacit::test::ScratchDir dir;
-  const std::string profile = (dir.path() / "blackout.yaml").string();
+  tacit::test::TempDir dir;
+  const std::string profile = (dir.path / "blackout.yaml").string();
   std::ofstream(profile) << "budget:\n  enabled: true\n  packets: 1200\nloss:\n  model: none\n"
                             "phases:\n  - start_s: 5\n    name: blackout\n    loss: {model: "
                             "bernoulli, side: receiver, probability: 1.0}\n  - start_s: 15\n"
                             "    name: clear\n    loss: {model: none}\n";
   const auto j =
       team_up({"--robots", "3", "--transport", "cyclonedds", "--duration", "30", "--domain", "66",
-               "--budget", "200", "--shaper", profile, "--keep", (dir.path() / "run").string()});
+               "--budget", "200", "--shaper", profile, "--keep", (dir.path / "run").string()});
   require_clean_team(j);
   // Mode tacit asks for no round of answers after the silence: the relays of the next events
   // repair what each daemon missed during it.
   int hellos = 0;
   for (int r = 1; r <= 3; ++r) {
     const auto stats = nlohmann::json::parse(
-        tacit::test::slurp(dir.path() / "run" / ("stats-" + std::to_string(r) + ".json")));
+        tacit::test::slurp(dir.path / "run" / ("stats-" + std::to_string(r) + ".json")));
     hellos += stats["silence_hellos"].get<int>();
   }
   CHECK(hellos == 0);
