@@ -58,7 +58,7 @@ TEST_CASE("team table: the constructor takes 1 <= self <= team_size <= 31 only")
   CHECK(t.self() == 3);
   CHECK(t.team_size() == 5);
   for (RobotId r = 0; r <= 6; ++r) CHECK(t.record(r) == nullptr);
-  CHECK(t.acks() == std::vector<std::uint8_t>(5, kNoRecord));
+  CHECK(t.acks(0.0) == std::vector<std::uint8_t>(5, kNoRecord));
   CHECK(t.relays(7).empty());
 }
 
@@ -166,7 +166,7 @@ TEST_CASE("team table: invalid records and events change nothing") {
   for (RobotId r = 1; r <= 3; ++r) CHECK(t.record(r) == nullptr);
   CHECK(t.counters().direct_applied == 0);
   CHECK(t.counters().direct_stale == 0);
-  CHECK(t.acks() == std::vector<std::uint8_t>(3, kNoRecord));
+  CHECK(t.acks(0.0) == std::vector<std::uint8_t>(3, kNoRecord));
   // An invalid direct event does not count as hearing its sender (its acks are not taken):
   // robot 3 is still "never heard" for robot 2's record (need 1, relayed).
   TeamTable u(1, 3);
@@ -177,15 +177,17 @@ TEST_CASE("team table: invalid records and events change nothing") {
 
 TEST_CASE("team table: committed() is the newest record stamped at or before the time") {
   TeamTable t(1, 3);
-  for (int k = 1; k <= 5; ++k) t.on_direct(direct(rec(2, static_cast<std::uint8_t>(k), 10.0 * k)));
-  // kRecordHistory = 4 kept: stamps 50, 40, 30, 20.
-  REQUIRE(kRecordHistory == 4);
-  REQUIRE(t.committed(2, 50.0) != nullptr);
-  CHECK(*t.committed(2, 50.0) == rec(2, 5, 50.0));
-  CHECK(*t.committed(2, 1e9) == rec(2, 5, 50.0));
-  CHECK(*t.committed(2, 49.99) == rec(2, 4, 40.0));
-  CHECK(*t.committed(2, 30.0) == rec(2, 3, 30.0));
-  CHECK(*t.committed(2, 20.0) == rec(2, 2, 20.0));
+  // kRecordHistory + 1 records, stamps 10, 20, ...: the oldest falls out of the history.
+  const int n = static_cast<int>(kRecordHistory) + 1;
+  const auto counter = [](int k) { return static_cast<std::uint8_t>(k % kRecordCounterModulo); };
+  for (int k = 1; k <= n; ++k) t.on_direct(direct(rec(2, counter(k), 10.0 * k)));
+  const double newest = 10.0 * n;
+  REQUIRE(t.committed(2, newest) != nullptr);
+  CHECK(*t.committed(2, newest) == rec(2, counter(n), newest));
+  CHECK(*t.committed(2, 1e9) == rec(2, counter(n), newest));
+  CHECK(*t.committed(2, newest - 0.01) == rec(2, counter(n - 1), newest - 10.0));
+  CHECK(*t.committed(2, 30.0) == rec(2, counter(3), 30.0));
+  CHECK(*t.committed(2, 20.0) == rec(2, counter(2), 20.0));
   CHECK(t.committed(2, 19.99) == nullptr);  // stamp 10 fell out of the history
   CHECK(t.committed(2, 10.0) == nullptr);
   CHECK(t.committed(3, 1e9) == nullptr);
@@ -205,7 +207,8 @@ TEST_CASE(
   CHECK(*t.committed(2, 15.0) == rec(2, 1, 10.0));
   CHECK(t.committed(2, 9.0) == nullptr);
   // A record older than the whole (full) history is not kept.
-  t.on_relay(rec(2, 4, 40.0));
+  for (int k = 4; k < static_cast<int>(kRecordHistory) + 1; ++k)
+    t.on_relay(rec(2, static_cast<std::uint8_t>(k % kRecordCounterModulo), 10.0 * k));
   t.on_relay(rec(2, 0, 5.0));
   CHECK(*t.committed(2, 12.0) == rec(2, 1, 10.0));
   CHECK(t.committed(2, 9.0) == nullptr);
@@ -241,10 +244,84 @@ TEST_CASE("team table: acks name the counter held of each robot (own entry inclu
   t.on_own(rec(2, 9, 5.0));
   t.on_direct(direct(rec(1, 3, 4.0)));
   t.on_relay(rec(4, 14, 4.5));
-  CHECK(t.acks() == std::vector<std::uint8_t>{3, 9, N, 14});
+  CHECK(t.acks(0.0) == std::vector<std::uint8_t>{3, 9, N, 14});
   t.on_relay(rec(4, 0, 6.0));  // counter wrapped
   t.on_relay(rec(1, 2, 3.0));  // stale: the ack keeps the newest
-  CHECK(t.acks() == std::vector<std::uint8_t>{3, 9, N, 0});
+  CHECK(t.acks(0.0) == std::vector<std::uint8_t>{3, 9, N, 0});
+}
+
+TEST_CASE("team table: acks are cumulative - a gap that can still be committed is asked for") {
+  // held_through on one origin's history (newest first).
+  CHECK(held_through({}, 0.0) == N);
+  CHECK(held_through({rec(2, 5, 12.0), rec(2, 4, 11.0), rec(2, 3, 10.0)}, 0.0) == 5);
+  // Counter 4 lost: its successor (stamp 12) is younger than the horizon, so it may still be
+  // committed and the ack names 3; once the horizon passes 12 it no longer matters.
+  CHECK(held_through({rec(2, 5, 12.0), rec(2, 3, 10.0)}, 11.9) == 3);
+  CHECK(held_through({rec(2, 5, 12.0), rec(2, 3, 10.0)}, 12.0) == 5);
+  // The oldest gap that matters decides; a gap behind a restart record does not count.
+  CHECK(held_through({rec(2, 9, 14.0), rec(2, 7, 12.0), rec(2, 5, 10.0)}, 0.0) == 5);
+  CHECK(held_through({rec(2, 9, 14.0), rec(2, 7, 12.0), rec(2, 5, 10.0)}, 12.0) == 7);
+  SharedRecord restart = rec(2, 0, 12.0);
+  restart.restart = true;
+  CHECK(held_through({rec(2, 1, 13.0), restart, rec(2, 7, 10.0)}, 0.0) == 1);
+  // Across the wrap of the counter: 14 then 0 are consecutive.
+  CHECK(held_through({rec(2, 0, 12.0), rec(2, 14, 11.0)}, 0.0) == 0);
+  CHECK(held_through({rec(2, 1, 12.0), rec(2, 14, 11.0)}, 0.0) == 14);
+
+  TeamTable t(1, 3);
+  t.on_direct(direct(rec(2, 3, 10.0)));
+  t.on_direct(direct(rec(2, 5, 12.0)));
+  CHECK(t.acks(5.0)[1] == 3);
+  CHECK(t.acks(12.0)[1] == 5);
+  t.on_relay(rec(2, 4, 11.0));  // repaired
+  CHECK(t.acks(5.0)[1] == 5);
+}
+
+TEST_CASE("team table: a teammate whose ack names a gap gets the record after it relayed") {
+  // Self 1 holds robot 2's records 3, 4, 5; robot 3 (acks sent at 13, after all of them) names
+  // counter c for robot 2.
+  const auto relayed_for = [](std::uint8_t c) {
+    TeamTable t(1, 3);
+    for (std::uint8_t k = 3; k <= 5; ++k) t.on_direct(direct(rec(2, k, 7.0 + k), {N, k, N}));
+    t.on_direct(direct(rec(3, 0, 13.0), {N, c, 0}));
+    std::vector<SharedRecord> out;
+    for (const SharedRecord& r : t.relays(7))
+      if (r.origin == 2) out.push_back(r);
+    return out;
+  };
+  REQUIRE(relayed_for(3).size() == 1);
+  CHECK(relayed_for(3).front() == rec(2, 4, 11.0));  // it lacks 4 (it may hold 5)
+  REQUIRE(relayed_for(4).size() == 1);
+  CHECK(relayed_for(4).front() == rec(2, 5, 12.0));
+  CHECK(relayed_for(5).empty());
+  REQUIRE(relayed_for(1).size() == 1);  // the record after 1 is not held here: the newest
+  CHECK(relayed_for(1).front() == rec(2, 5, 12.0));
+  // Only a lack of the newest record makes its origin send for it (known_lacks): robot 2
+  // cannot relay its own older record.
+  TeamTable origin(2, 3);
+  for (std::uint8_t k = 3; k <= 5; ++k) origin.on_own(rec(2, k, 7.0 + k));
+  origin.on_direct(direct(rec(3, 0, 13.0), {N, 3, 0}));
+  CHECK(origin.known_lacks(2) == 0);
+  origin.on_direct(direct(rec(3, 1, 14.0), {N, 4, 1}));
+  CHECK(origin.known_lacks(2) == 1);
+}
+
+TEST_CASE("team table: the own newest record goes out again while a teammate may lack it") {
+  const auto own_relayed = [](std::vector<std::uint8_t> acks2, std::vector<std::uint8_t> acks3,
+                              OwnRecord own) {
+    TeamTable t(1, 3);
+    t.on_own(rec(1, 2, 10.0));
+    t.on_direct(direct(rec(2, 0, 11.0), std::move(acks2)));
+    t.on_direct(direct(rec(3, 0, 11.5), std::move(acks3)));
+    for (const SharedRecord& r : t.relays(7, own))
+      if (r.origin == 1) return true;
+    return false;
+  };
+  CHECK(own_relayed({1, 0, N}, {2, 0, 0}, OwnRecord::include));        // 2 lacks it
+  CHECK(own_relayed({2, 0, 0}, {N, 0, 0}, OwnRecord::include));        // 3 lacks it
+  CHECK(own_relayed({2, 0, 0}, {}, OwnRecord::include));               // 3 sent no acks: may lack
+  CHECK_FALSE(own_relayed({2, 0, 0}, {2, 0, 0}, OwnRecord::include));  // both hold it
+  CHECK_FALSE(own_relayed({1, 0, N}, {2, 0, 0}, OwnRecord::exclude));  // the repair check
 }
 
 TEST_CASE("team table: who holds / lacks / may lack a record decides whether it is relayed") {

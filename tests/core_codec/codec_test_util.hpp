@@ -136,7 +136,8 @@ inline SharedRecord random_relay(std::mt19937_64& rng, RobotId origin, double st
 
 /// A random event whose values lie in the codec's ranges, plus occasional out-of-range ones
 /// when `wild` is set, with up to `max_obstacles` obstacles, `max_relays` relays (distinct
-/// origins other than the sender, stamps within the delta range) and 0..31 acks. Deterministic
+/// origins, now and then the sender's own with another counter; stamps within the delta range)
+/// and 0..31 acks. Deterministic
 /// for a given generator state.
 inline TeamEvent random_event(std::mt19937_64& rng, std::size_t max_obstacles, bool wild,
                               std::size_t max_relays = 0) {
@@ -184,12 +185,21 @@ inline TeamEvent random_event(std::mt19937_64& rng, std::size_t max_obstacles, b
   for (std::size_t i = 0; i < n; ++i) e.obstacles.push_back({{p(), p()}, angle(rng), unit(rng)});
   std::vector<RobotId> origins;
   for (RobotId j = 1; j <= kCodecMaxRobot; ++j) {
-    if (j != e.sender) origins.push_back(j);
+    if (j != e.sender || coin(rng)) origins.push_back(j);
   }
   std::shuffle(origins.begin(), origins.end(), rng);
   const std::size_t m = relay_count(rng);
   const double at = std::max(0.0, e.stamp);
-  for (std::size_t i = 0; i < m; ++i) e.relays.push_back(random_relay(rng, origins[i], at, wild));
+  for (std::size_t i = 0; i < m; ++i) {
+    SharedRecord r = random_relay(rng, origins[i], at, wild);
+    if (r.origin == e.sender) {  // an earlier record of its own: older stamp, another counter
+      if (at < 1.0) continue;
+      r.stamp = std::max(0.0, at - 0.02 - std::abs(at - r.stamp));
+      if (r.counter == e.counter)
+        r.counter = static_cast<std::uint8_t>((r.counter + 1) % kRecordCounterModulo);
+    }
+    e.relays.push_back(r);
+  }
   return e;
 }
 

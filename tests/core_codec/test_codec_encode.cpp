@@ -39,7 +39,7 @@ TEST_CASE("layout: header bytes and the whole payload of a hand event") {
   REQUIRE(b.size() == 31);
   const std::vector<std::uint8_t> header(b.begin(), b.begin() + 8);
   CHECK(header == std::vector<std::uint8_t>{
-                      0x02,                    // version 2
+                      0x03,                    // version 3
                       0x03,                    // sender 3
                       0x39, 0x30, 0x00, 0x00,  // stamp 12345 x 10 ms
                       0x03, 0x00,              // reasons periodic|ball_found
@@ -49,7 +49,7 @@ TEST_CASE("layout: header bytes and the whole payload of a hand event") {
   // ball 350 / 75 cm, ball velocity -20 / 10 (5 cm/s), ball confidence 13 (0.2 x 63 = 12.6),
   // pose confidence 38 (37.8), velocity 5 / -3, ball age 5, 5 acks 2 15 4 15 15, no obstacles,
   // no relays, 1 padding bit (183 stream bits).
-  const std::vector<std::uint8_t> expected = {0x02, 0x03, 0x39, 0x30, 0x00, 0x00, 0x03, 0x00,
+  const std::vector<std::uint8_t> expected = {0x03, 0x03, 0x39, 0x30, 0x00, 0x00, 0x03, 0x00,
                                               0xA3, 0x3E, 0x70, 0x7E, 0x20, 0x64, 0x20, 0x03,
                                               0xC1, 0xF4, 0x8A, 0x25, 0x60, 0x57, 0x68, 0xCC,
                                               0x82, 0xFE, 0x82, 0x22, 0x4F, 0xFF, 0x00};
@@ -71,7 +71,7 @@ TEST_CASE("layout: header bytes and the whole payload of a hand event") {
 
 TEST_CASE("layout: the exact bytes of a small payload with one relay") {
   const std::vector<std::uint8_t> b = encode_event(tacit::test::small_relay_event());
-  // Header: version 2, sender 2, stamp 1000, reasons repair (bit 13).
+  // Header: version 3, sender 2, stamp 1000, reasons repair (bit 13).
   // Stream: game state 3, counter 5, pose 100 / -200 cm, heading 0, target 50 / 25 cm, role 1,
   // flags (fallen, penalized, restart) 0 0 1, loss 6 (0.4 x 15), ball_valid 0; pose confidence
   // 63, velocity 2 / 0; acks 3: 3 5 15; obstacles 0; relays 1: origin 1, counter 3, delta 50
@@ -79,7 +79,7 @@ TEST_CASE("layout: the exact bytes of a small payload with one relay") {
   // (0.6 x 15), ball_valid 1, ball 50 / -25 cm, ball velocity 20 / 0, ball confidence 63;
   // padding 4 bits. 260 stream bits = 33 bytes.
   const std::vector<std::uint8_t> expected = {
-      0x02, 0x02, 0xE8, 0x03, 0x00, 0x00, 0x00, 0x20, 0x2B, 0x32, 0xC0, 0x79, 0x00, 0x19,
+      0x03, 0x02, 0xE8, 0x03, 0x00, 0x00, 0x00, 0x20, 0x2B, 0x32, 0xC0, 0x79, 0x00, 0x19,
       0xC8, 0x80, 0xA0, 0xF9, 0x05, 0x00, 0xC6, 0xD4, 0x43, 0xC2, 0xC8, 0x00, 0x50, 0x3B,
       0x00, 0x00, 0x89, 0x3A, 0x00, 0x80, 0xB2, 0x0C, 0x9C, 0x3F, 0x05, 0xC0, 0x0F};
   CHECK(b == expected);
@@ -113,9 +113,9 @@ TEST_CASE("sizes: smallest payload and encoded_event_size of every part") {
   CHECK(b.size() == kEventMinBytes);
   CHECK(kEventMinBytes == 22);
   CHECK(encoded_event_size(e) == 22);
-  // Header: version 2, sender 1, stamp 0, reasons 0. Stream: game state 3 (playing), zeros,
+  // Header: version 3, sender 1, stamp 0, reasons 0. Stream: game state 3 (playing), zeros,
   // role 15 (none) in stream bits 63..66, zeros; 109 bits, 3 padding bits.
-  CHECK(b == std::vector<std::uint8_t>{0x02, 0x01, 0, 0, 0,    0,    0, 0, 0x03, 0, 0,
+  CHECK(b == std::vector<std::uint8_t>{0x03, 0x01, 0, 0, 0,    0,    0, 0, 0x03, 0, 0,
                                        0,    0,    0, 0, 0x80, 0x07, 0, 0, 0,    0, 0});
   // restart set: stream bit 69.
   e.restart = true;
@@ -390,6 +390,31 @@ TEST_CASE("relays whose stamp delta does not fit 16 bits or whose stamp is negat
   CHECK(dm.relays.back().origin == 8);
 }
 
+TEST_CASE("the sender's own earlier record is relayed - a later or same-stamp one is skipped") {
+  TeamEvent e = sample_event(0);  // sender 3, counter 4, stamp 123.45 s
+  auto own = [](std::uint8_t counter, double stamp) {
+    SharedRecord r = sample_relay(3, false);
+    r.counter = counter;
+    r.stamp = stamp;
+    return r;
+  };
+  const auto sent = [&](double stamp) {
+    TeamEvent with = e;
+    with.relays = {sample_relay(1, false), own(3, stamp)};
+    const TeamEvent d = tacit::test::roundtrip(with);
+    CHECK(quantize_event(with).relays == d.relays);
+    return d.relays;
+  };
+  const std::vector<SharedRecord> earlier = sent(123.44);  // delta 1: sent
+  REQUIRE(earlier.size() == 2);
+  CHECK(earlier[1].origin == 3);
+  CHECK(earlier[1].counter == 3);
+  CHECK(earlier[1].stamp == 123.44);
+  CHECK(sent(123.45).size() == 1);   // delta 0: skipped
+  CHECK(sent(123.46).size() == 1);   // delta -1: skipped
+  CHECK(sent(123.454).size() == 1);  // rounds to the event's stamp
+}
+
 TEST_CASE("NaN in any stored field refuses the encoding with CodecError naming the field") {
   using Mut = std::function<void(TeamEvent&)>;
   const std::vector<std::pair<std::string, Mut>> cases = {
@@ -520,16 +545,17 @@ TEST_CASE("identity / enum / counter and ack values without an encoding are refu
       {"acks[4] 16 not in [0, 15]", [](TeamEvent& e) { e.acks[4] = 16; }},
       {"relays[1].origin 0 not in [1, 31]", [](TeamEvent& e) { e.relays[1].origin = 0; }},
       {"relays[0].origin 32 not in [1, 31]", [](TeamEvent& e) { e.relays[0].origin = 32; }},
-      {"relays[2].origin 3 is the sender", [](TeamEvent& e) { e.relays[2].origin = 3; }},
+      {"relays[2].counter 4 is the event's own counter",
+       [](TeamEvent& e) { e.relays[2].origin = 3, e.relays[2].counter = 4; }},
       {"relays[2].origin 1 repeats an earlier relay's origin",
        [](TeamEvent& e) { e.relays[2].origin = 1; }},
       {"relays[1].counter 15 not in [0, 14]", [](TeamEvent& e) { e.relays[1].counter = 15; }},
       {"relays[0].role 15 not in [-1, 14]", [](TeamEvent& e) { e.relays[0].role = 15; }},
       {"relays[0].role -2", [](TeamEvent& e) { e.relays[0].role = -2; }},
       // A relay beyond the seven that are sent is checked too.
-      {"relays[8].origin 3 is the sender",
+      {"relays[8].origin 20 repeats an earlier relay's origin",
        [](TeamEvent& e) {
-         for (RobotId j : {20, 3}) e.relays.push_back(sample_relay(j, false));
+         for (RobotId j : {20, 20}) e.relays.push_back(sample_relay(j, false));
        }},
   };
   for (const Case& c : cases) {

@@ -64,22 +64,23 @@ TEST_CASE("decode never looks past the span it is given") {
   CHECK(decode_event(std::span<const std::uint8_t>(full.data(), full.size())).ok());
 }
 
-TEST_CASE("a version byte other than 2 is bad_version - a version-1 payload too") {
-  for (std::uint8_t v : {0, 1, 3, 0x7F, 0xFF}) {
+TEST_CASE("a version byte other than 3 is bad_version - version-1 and -2 payloads too") {
+  for (std::uint8_t v : {0, 1, 2, 4, 0x7F, 0xFF}) {
     Bytes b = encode_event(relay_event());
     b[0] = v;
     CHECK(status_of(b) == DecodeStatus::bad_version);
   }
   CHECK(status_of(Bytes{0x01}) == DecodeStatus::bad_version);
   CHECK(status_of(kVersion1) == DecodeStatus::bad_version);
-  CHECK(status_of(Bytes{0x02}) == DecodeStatus::truncated);
+  CHECK(status_of(Bytes{0x02}) == DecodeStatus::bad_version);
+  CHECK(status_of(Bytes{0x03}) == DecodeStatus::truncated);
 }
 
 TEST_CASE("more than 128 bytes is bad_length") {
   Bytes b = encode_event(sample_event(15, 7));
   b.resize(129, 0);
   CHECK(status_of(b) == DecodeStatus::bad_length);
-  CHECK(status_of(Bytes(1000, 0x02)) == DecodeStatus::bad_length);
+  CHECK(status_of(Bytes(1000, 0x03)) == DecodeStatus::bad_length);
 }
 
 TEST_CASE("sender / reasons / game state / counter without a meaning are out_of_range") {
@@ -160,7 +161,7 @@ TEST_CASE("sender / reasons / game state / counter without a meaning are out_of_
   }
 }
 
-TEST_CASE("relay origin 0 / the sender / repeated - counter 15 - negative stamp are bad_relay") {
+TEST_CASE("relay origin 0 / repeated - counter 15 - negative stamp are bad_relay") {
   const TeamEvent e = relay_event();  // sender 3, relays of origins 1, 2, 4
   const Bytes good = encode_event(e);
   const auto off = offsets_of(e);
@@ -179,7 +180,7 @@ TEST_CASE("relay origin 0 / the sender / repeated - counter 15 - negative stamp 
   };
   const Case cases[] = {
       {relay0, 5, 0, DecodeStatus::bad_relay},  // origin 0
-      {relay1, 5, 3, DecodeStatus::bad_relay},  // the sender
+      {relay1, 5, 3, DecodeStatus::ok},         // the sender's own earlier record
       {relay2, 5, 1, DecodeStatus::bad_relay},  // repeats relay 0
       {relay2, 5, 2, DecodeStatus::bad_relay},  // repeats relay 1
       {relay2, 5, 31, DecodeStatus::ok},        // any other origin
@@ -202,6 +203,21 @@ TEST_CASE("relay origin 0 / the sender / repeated - counter 15 - negative stamp 
   Bytes b = good;
   set_stream_bits(b, relay2 + 9, 16, 0x8000);
   CHECK(decode_event(b).event.relays[2].stamp == 451.13);
+  // The sender's own record (origin 3, event counter 4): only an earlier one (delta > 0) with
+  // another counter.
+  const auto own = [&](std::uint32_t counter, std::uint32_t delta) {
+    Bytes o = good;
+    set_stream_bits(o, relay1, 5, 3);
+    set_stream_bits(o, relay1 + 5, 4, counter);
+    set_stream_bits(o, relay1 + 9, 16, delta);
+    return status_of(o);
+  };
+  CHECK(own(3, 1) == DecodeStatus::ok);
+  CHECK(own(3, 12345) == DecodeStatus::ok);
+  CHECK(own(4, 100) == DecodeStatus::bad_relay);     // the event's own counter
+  CHECK(own(3, 0) == DecodeStatus::bad_relay);       // not earlier
+  CHECK(own(3, 0xFFFF) == DecodeStatus::bad_relay);  // delta -1: later
+  CHECK(own(3, 0x8000) == DecodeStatus::bad_relay);
 }
 
 TEST_CASE("padding bits after the last field must be zero") {
@@ -289,16 +305,16 @@ TEST_CASE("checks happen in the documented order") {
   // bad_version before bad_length before truncated.
   CHECK(status_of(Bytes(200, 0x00)) == DecodeStatus::bad_version);
   CHECK(status_of(Bytes(5, 0x00)) == DecodeStatus::bad_version);
-  CHECK(status_of(Bytes{0x02, 0x00, 0x00}) == DecodeStatus::truncated);  // sender 0 not read
+  CHECK(status_of(Bytes{0x03, 0x00, 0x00}) == DecodeStatus::truncated);  // sender 0 not read
   // Header out_of_range before the stream is read (8 bytes: the stream is empty).
-  CHECK(status_of(Bytes{0x02, 0x00, 0, 0, 0, 0, 0, 0}) == DecodeStatus::out_of_range);
-  CHECK(status_of(Bytes{0x02, 0x01, 0, 0, 0, 0, 0, 0x40}) == DecodeStatus::out_of_range);
-  CHECK(status_of(Bytes{0x02, 0x01, 0, 0, 0, 0, 0, 0}) == DecodeStatus::truncated);
+  CHECK(status_of(Bytes{0x03, 0x00, 0, 0, 0, 0, 0, 0}) == DecodeStatus::out_of_range);
+  CHECK(status_of(Bytes{0x03, 0x01, 0, 0, 0, 0, 0, 0x40}) == DecodeStatus::out_of_range);
+  CHECK(status_of(Bytes{0x03, 0x01, 0, 0, 0, 0, 0, 0}) == DecodeStatus::truncated);
   // The stream in order: game state 5 before a truncated record.
-  CHECK(status_of(Bytes{0x02, 0x01, 0, 0, 0, 0, 0, 0, 0x05}) == DecodeStatus::out_of_range);
-  CHECK(status_of(Bytes{0x02, 0x01, 0, 0, 0, 0, 0, 0, 0x03}) == DecodeStatus::truncated);
+  CHECK(status_of(Bytes{0x03, 0x01, 0, 0, 0, 0, 0, 0, 0x05}) == DecodeStatus::out_of_range);
+  CHECK(status_of(Bytes{0x03, 0x01, 0, 0, 0, 0, 0, 0, 0x03}) == DecodeStatus::truncated);
   // Counter 15 before a truncated record.
-  CHECK(status_of(Bytes{0x02, 0x01, 0, 0, 0, 0, 0, 0, 0x7B}) == DecodeStatus::out_of_range);
+  CHECK(status_of(Bytes{0x03, 0x01, 0, 0, 0, 0, 0, 0, 0x7B}) == DecodeStatus::out_of_range);
 
   const TeamEvent e = relay_event();
   const Bytes good = encode_event(e);

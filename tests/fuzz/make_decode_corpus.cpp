@@ -119,6 +119,12 @@ int main(int argc, char** argv) {
   for (std::size_t i = 1; i < mixed.relays.size(); i += 2)
     mixed.relays[i] = relay(mixed.relays[i].origin, true);
   write(dir, "relays-7-mixed-ball", tacit::encode_event(mixed));
+  // The sender's own previous record (origin 3, counter 3, 10 s earlier) among two others.
+  TeamEvent own = typical(2, 2);
+  own.relays.push_back(relay(3, true));
+  own.relays.back().counter = 3;
+  own.relays.back().stamp = own.stamp - 10.0;
+  write(dir, "relays-own-previous", tacit::encode_event(own));
   // Relays and obstacles filling 128 and 112 bytes.
   write(dir, "relays-3-obstacles-15-max-128", tacit::encode_event(typical(15, 3)));
   write(dir, "relays-7-obstacles-15-max-112", tacit::encode_event(typical(15, 7), 112));
@@ -214,7 +220,8 @@ int main(int argc, char** argv) {
   broken("truncated-record", DecodeStatus::truncated, [](Bytes& b) { b.resize(15); });
   broken("truncated-relay", DecodeStatus::truncated, [](Bytes& b) { b.pop_back(); });
   broken("bad-version-1", DecodeStatus::bad_version, [](Bytes& b) { b[0] = 1; });
-  broken("bad-version-3", DecodeStatus::bad_version, [](Bytes& b) { b[0] = 3; });
+  broken("bad-version-2", DecodeStatus::bad_version, [](Bytes& b) { b[0] = 2; });
+  broken("bad-version-4", DecodeStatus::bad_version, [](Bytes& b) { b[0] = 4; });
   broken("bad-length", DecodeStatus::bad_length, [](Bytes& b) { b.resize(129, 0); });
   broken("trailing-byte", DecodeStatus::trailing_bytes, [](Bytes& b) { b.push_back(0); });
   broken("sender-0", DecodeStatus::out_of_range, [](Bytes& b) { b[1] = 0; });
@@ -226,8 +233,15 @@ int main(int argc, char** argv) {
          [&](Bytes& b) { set_stream_bits(b, kRelayCount, 3, 7); });
   broken("relay-origin-0", DecodeStatus::bad_relay,
          [&](Bytes& b) { set_stream_bits(b, kOrigin0, 5, 0); });
-  broken("relay-origin-sender", DecodeStatus::bad_relay,
-         [&](Bytes& b) { set_stream_bits(b, kOrigin0, 5, 3); });
+  // The sender's own record (origin 3) with the event's counter 4, or not earlier than it.
+  broken("relay-own-same-counter", DecodeStatus::bad_relay, [&](Bytes& b) {
+    set_stream_bits(b, kOrigin0, 5, 3);
+    set_stream_bits(b, kOrigin0 + 5, 4, 4);
+  });
+  broken("relay-own-not-earlier", DecodeStatus::bad_relay, [&](Bytes& b) {
+    set_stream_bits(b, kOrigin0, 5, 3);
+    set_stream_bits(b, kOrigin0 + 9, 16, 0);
+  });
   broken("relay-origin-repeated", DecodeStatus::bad_relay,
          [&](Bytes& b) { set_stream_bits(b, kOrigin0 + kRelayBits, 5, 1); });
   broken("relay-counter-15", DecodeStatus::bad_relay,

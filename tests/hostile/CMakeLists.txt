@@ -87,7 +87,7 @@ set_target_properties(hostile_cyclone_types hostile_cyclone_wide tacit-hostile-c
                       PROPERTIES UNITY_BUILD OFF)
 
 # The team under attack: label `team` (left out of the ASan suite), RUN_SERIAL like test_team_up.
-tacit_add_test(test_hostile SOURCES test_hostile.cpp LIBS tacit_process nlohmann_json::nlohmann_json
+tacit_add_test(test_hostile SOURCES test_hostile.cpp LIBS tacit_process tacit_core_codec nlohmann_json::nlohmann_json
                LABELS team)
 target_include_directories(test_hostile PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../services)
 target_compile_definitions(test_hostile PRIVATE TACIT_BIN="$<TARGET_FILE:tacit>"

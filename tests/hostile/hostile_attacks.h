@@ -1,7 +1,7 @@
 /* The attacks of the hostile publishers (tests/hostile), written once in the common subset of C11
  * and C++20 and bound to a vendor by a table of functions (struct hostile_vendor): the Cyclone DDS
  * C program (hostile_cyclone.c) and the Fast DDS C++ program (hostile_fastdds.cpp) differ only in
- * how they create entities, write and take. Nothing here uses tacit code: the version-2 payload
+ * how they create entities, write and take. Nothing here uses tacit code: the version-3 payload
  * is written by hand from the layout in docs/codec.md.
  *
  * Usage: <program> <attack> <domain> <team> <start_delay_s> <duration_s> [key=value ...]
@@ -189,7 +189,10 @@ static inline float hostile_random_float(hostile_rng* r) {
   return f;
 }
 
-/* --- the version-2 payload (docs/codec.md, "Layout (version 2)") --- */
+/* --- the version-3 payload (docs/codec.md, "Layout (version 3)") --- */
+
+/* Byte 0 of every payload of the layout (kCodecVersion). */
+#define HOSTILE_CODEC_VERSION 3
 
 /* Writes the `width` low bits of `value` at stream bit *bit (bit i of the stream is bit i mod 8
  * of byte 8 + i / 8, a field's bit 0 first) and advances *bit. */
@@ -209,7 +212,7 @@ static inline unsigned hostile_get_bits(const uint8_t* payload, uint32_t length,
   return v;
 }
 
-/* The smallest valid payload: version 2, `sender`, stamp `stamp_q` (10 ms units), no reasons;
+/* The smallest valid payload: version 3, `sender`, stamp `stamp_q` (10 ms units), no reasons;
  * game state playing, event counter `counter` (0..14); the record: pose (0, 0) heading 0, walk
  * target (0, 0), role none (15), not fallen, not penalized, no restart, loss 0, no ball; pose
  * confidence 1 (63), velocity 0; no acks, obstacles or relays. 109 stream bits: 22 bytes. */
@@ -217,7 +220,7 @@ static inline unsigned hostile_get_bits(const uint8_t* payload, uint32_t length,
 static inline uint32_t hostile_minimal_event(uint8_t* out, uint8_t sender, uint32_t stamp_q,
                                              unsigned counter) {
   memset(out, 0, HOSTILE_MINIMAL_EVENT_BYTES);
-  out[0] = 2;
+  out[0] = HOSTILE_CODEC_VERSION;
   out[1] = sender;
   for (int i = 0; i < 4; ++i) out[2 + i] = (uint8_t)(stamp_q >> (8 * i));
   /* out[6], out[7]: reasons 0 */
@@ -253,11 +256,11 @@ static inline unsigned hostile_reasons(const hostile_packet* p) {
  * ignores TeamPacket::flags without a team key; garbage has random flags). */
 #define HOSTILE_FORGED_FLAG 0x80
 
-/* Looks like one of the team's own events: version 2, the payload's sender byte is the packet's
+/* Looks like one of the team's own events: version 3, the payload's sender byte is the packet's
  * sender, a teammate, at least the smallest payload, not one of our forgeries. */
 static inline bool hostile_looks_genuine(const hostile_packet* p, const hostile_options* o) {
   return p->team == o->team && p->sender >= 1 && p->sender <= o->robots && p->length >= 22 &&
-         p->length <= 128 && p->payload[0] == 2 && p->payload[1] == p->sender &&
+         p->length <= 128 && p->payload[0] == HOSTILE_CODEC_VERSION && p->payload[1] == p->sender &&
          (p->flags & HOSTILE_FORGED_FLAG) == 0;
 }
 
@@ -383,7 +386,7 @@ static inline int hostile_senders(const hostile_options* o, const hostile_vendor
 }
 
 /* One random team packet of ours: `kind` 0 random bytes (1..128), 1 a short one (0..7 bytes,
- * version 2), 2 version 2 and random bytes (8..128), 3 a valid event whose sender byte is another
+ * version 3), 2 version 3 and random bytes (8..128), 3 a valid event whose sender byte is another
  * teammate than the packet's. Team ours, sender a random robot of the team, sequence, send stamp
  * and flags random. */
 static inline void hostile_garbage(hostile_packet* p, const hostile_options* o, hostile_rng* r,
@@ -398,17 +401,17 @@ static inline void hostile_garbage(hostile_packet* p, const hostile_options* o, 
     case 0:
       p->length = 1 + hostile_below(r, 128);
       for (uint32_t i = 0; i < p->length; ++i) p->payload[i] = (uint8_t)hostile_next(r);
-      if (p->payload[0] == 2) p->payload[0] = 1; /* a version-1 payload is a bad_version too */
+      if (p->payload[0] == HOSTILE_CODEC_VERSION) p->payload[0] = 1; /* another version */
       break;
     case 1:
       p->length = hostile_below(r, 8);
       for (uint32_t i = 0; i < p->length; ++i) p->payload[i] = (uint8_t)hostile_next(r);
-      if (p->length > 0) p->payload[0] = 2;
+      if (p->length > 0) p->payload[0] = HOSTILE_CODEC_VERSION;
       break;
     case 2:
       p->length = 8 + hostile_below(r, 121);
       for (uint32_t i = 0; i < p->length; ++i) p->payload[i] = (uint8_t)hostile_next(r);
-      p->payload[0] = 2;
+      p->payload[0] = HOSTILE_CODEC_VERSION;
       break;
     default: {
       const uint8_t other = (uint8_t)(p->sender % o->robots + 1); /* != sender when robots > 1 */
@@ -473,7 +476,7 @@ static inline int hostile_garbage_attack(const hostile_options* o, const hostile
   }
   printf(
       "{\"attack\":\"garbage\",\"vendor\":\"%s\",\"garbage\":%ld,\"random\":%ld,\"short\":%ld,"
-      "\"version2\":%ld,\"sender_mismatch\":%ld,\"replays\":%ld,\"failed\":%ld,"
+      "\"valid_version\":%ld,\"sender_mismatch\":%ld,\"replays\":%ld,\"failed\":%ld,"
       "\"captured\":%s,\"captured_sender\":%u,\"captured_sequence\":%u,"
       "\"captured_stamp\":%.2f,\"captured_at\":%.3f}\n",
       v->name, garbage, by_kind[0], by_kind[1], by_kind[2], by_kind[3], replays, failed,
@@ -663,7 +666,7 @@ static inline int hostile_flood(const hostile_options* o, const hostile_vendor* 
   return 0;
 }
 
-/* wide: `count` (300) packets of 129..255 bytes (version 2, then random bytes) with our team and
+/* wide: `count` (300) packets of 129..255 bytes (version 3, then random bytes) with our team and
  * random teammates as senders on tacit_team, written with the wider type, over `duration` s. */
 static inline int hostile_wide(const hostile_options* o, const hostile_vendor* v) {
   hostile_rng rng;
@@ -682,7 +685,7 @@ static inline int hostile_wide(const hostile_options* o, const hostile_vendor* v
     p.send_stamp_ns = hostile_wall_ns();
     p.length = 129 + hostile_below(&rng, 127);
     for (uint32_t k = 0; k < p.length; ++k) p.payload[k] = (uint8_t)hostile_next(&rng);
-    p.payload[0] = 2;
+    p.payload[0] = HOSTILE_CODEC_VERSION;
     p.payload[1] = (uint8_t)p.sender;
     if (v->write_wide(v->ctx, &p) == 0)
       ++sent;

@@ -34,8 +34,13 @@
 #include <string>
 #include <vector>
 
+#include "hostile_attacks.h"
 #include "run_tacit.hpp"
+#include "tacit/core/codec.hpp"
 #include "tacit/process/child_process.hpp"
+
+// The attackers write payloads without tacit code: their version byte must be the codec's.
+static_assert(HOSTILE_CODEC_VERSION == tacit::kCodecVersion);
 
 namespace {
 

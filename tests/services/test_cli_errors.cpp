@@ -130,7 +130,7 @@ TEST_CASE("values out of range") {
   bad("codec", R"({"op": "encode", "event": {"sender": 1, "acks": [1, 16]}})",
       "acks[1] 16 not in [0, 15]");
   bad("codec", R"({"op": "encode", "event": {"sender": 1, "relays": [{"origin": 1}]}})",
-      "relays[0].origin 1 is the sender");
+      "relays[0].counter 0 is the event's own counter");
   bad("codec", R"({"op": "encode", "event": {"sender": 1, "relays": [{"origin": 2, "x": 1}]}})",
       "input.event.relays[0]: unknown key 'x'");
   bad("codec", R"({"op": "encode", "max_bytes": 28, "event": {"sender": 1, "ball_valid": true}})",
@@ -139,10 +139,10 @@ TEST_CASE("values out of range") {
 
 TEST_CASE("codec decode: bad hex and every reject reason reach the user") {
   // The smallest payload (sender 3), and one with a relay (sender 3, relay origin 1 in stream
-  // bits 213..217, from bit 5 of byte 34 = hex digits 68..69; 0x27 -> 0x67 makes it 3).
-  const std::string good = "02033930000000000300000000000080070000000000";
+  // bits 213..217, from bit 5 of byte 34 = hex digits 68..69; 0x27 -> 0x07 makes it 0).
+  const std::string good = "03033930000000000300000000000080070000000000";
   const std::string relay =
-      "0203393000000300a33e707e2064200301f58a25605768cc82fe82214fc1f91900f427c817009ccb00808f03"
+      "0303393000000300a33e707e2064200301f58a25605768cc82fe82214fc1f91900f427c817009ccb00808f03"
       "00187b850c0000fc";
   bad("codec", R"({"op": "decode", "hex": "abc"})", "odd number of hex digits");
   bad("codec", R"({"op": "decode", "hex": "zz"})", "not a hex digit at position 0");
@@ -152,12 +152,12 @@ TEST_CASE("codec decode: bad hex and every reject reason reach the user") {
   bad("codec", R"({"op": "decode", "hex": "01)" + good.substr(2) + "\"}",
       "payload rejected: bad_version");
   bad("codec", R"({"op": "decode", "hex": ")" + good + "00\"}", "payload rejected: trailing_bytes");
-  bad("codec", R"({"op": "decode", "hex": "02)" + std::string(256, '0') + "\"}",
+  bad("codec", R"({"op": "decode", "hex": "03)" + std::string(256, '0') + "\"}",
       "payload rejected: bad_length");
   bad("codec", R"({"op": "decode", "hex": ")" + good.substr(0, 2) + "00" + good.substr(4) + "\"}",
       "payload rejected: out_of_range");
   bad("codec",
-      R"({"op": "decode", "hex": ")" + relay.substr(0, 68) + "67" + relay.substr(70) + "\"}",
+      R"({"op": "decode", "hex": ")" + relay.substr(0, 68) + "07" + relay.substr(70) + "\"}",
       "payload rejected: bad_relay");
   bad("codec", R"({"op": "decode", "expected_sender": 4, "hex": ")" + good + "\"}",
       "payload rejected: unexpected_sender");

@@ -140,7 +140,7 @@ TEST_CASE("codec: encode gives the documented bytes as hex / decode gives the ev
   // 70..73; the relay's restart flag is stream bit 300 (origin at 213, then 25 bits of relay
   // head and 62 of its record), its loss 0.5 is q = 8 (7.5, half away from zero) in 301..304.
   const std::string hex =
-      "0203393000000300a33e707e2064200301f58a25605768cc82fe82214fc1f91900f427c817009ccb00808f03"
+      "0303393000000300a33e707e2064200301f58a25605768cc82fe82214fc1f91900f427c817009ccb00808f03"
       "00187b850c0000fc";
   CHECK(ok("codec", R"({"op": "encode", "event": )" + event + "}") ==
         "{\"hex\":\"" + hex + "\"}\n");
@@ -170,15 +170,15 @@ TEST_CASE("codec: encode gives the documented bytes as hex / decode gives the ev
 TEST_CASE("codec: omitted event fields take TeamEvent defaults - values are quantised") {
   // The smallest payload: 22 bytes (role 15 = none in stream bits 63..66, 109 stream bits).
   CHECK(ok("codec", R"({"op": "encode", "event": {"sender": 3, "stamp": 123.45}})") ==
-        "{\"hex\":\"02033930000000000300000000000080070000000000\"}\n");
+        "{\"hex\":\"03033930000000000300000000000080070000000000\"}\n");
   // restart: stream bit 69 (record offset 62, after penalized and before ball_valid).
   CHECK(ok("codec",
            R"({"op": "encode", "event": {"sender": 3, "stamp": 123.45, "restart": true}})") ==
-        "{\"hex\":\"02033930000000000300000000000080270000000000\"}\n");
+        "{\"hex\":\"03033930000000000300000000000080270000000000\"}\n");
   // loss: stream bits 70..73 (record offset 63, after restart and before ball_valid); 0.5 is
   // q = 8 (7.5, half away from zero), bit 73.
   CHECK(ok("codec", R"({"op": "encode", "event": {"sender": 3, "stamp": 123.45, "loss": 0.5}})") ==
-        "{\"hex\":\"02033930000000000300000000000080070200000000\"}\n");
+        "{\"hex\":\"03033930000000000300000000000080070200000000\"}\n");
   const json hex = json::parse(ok(
       "codec", R"({"op": "encode", "event": {"sender": 1, "pose": {"position": [1.2344, 100]}}})"));
   const json back =

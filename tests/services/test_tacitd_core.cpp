@@ -113,7 +113,7 @@ TEST_CASE("garbage and foreign-team and forged packets are counted and not appli
 
   const std::vector<std::uint8_t> garbage = {0x7f, 1, 2, 3};
   REQUIRE(raw->publish(garbage) == tacit::TransportStatus::ok);
-  const std::vector<std::uint8_t> short_one = {2};  // version 2, nothing else
+  const std::vector<std::uint8_t> short_one = {tacit::kCodecVersion};  // nothing else
   REQUIRE(raw->publish(short_one) == tacit::TransportStatus::ok);
   tacit::TeamEvent forged;
   forged.sender = 3;  // the packet says robot 2

@@ -651,9 +651,9 @@ TeamEvent TeamAgent::make_event(double now, GameState game_state, std::uint16_t 
   for (const ObstacleBelief& o : obstacles)
     e.obstacles.push_back({o.position, o.heading, std::clamp(o.confidence, 0.0, 1.0)});
   if (traits_.inputs == CoordinationInputs::shared_records) {
-    e.acks = table_.acks();
+    e.acks = table_.acks(now - commit_delay());
     e.acks[static_cast<std::size_t>(config_.robot - 1)] = e.counter;
-    e.relays = table_.relays(static_cast<std::size_t>(config_.team_size - 1));
+    e.relays = table_.relays(static_cast<std::size_t>(config_.team_size), OwnRecord::include);
   }
   return e;
 }

@@ -3,6 +3,7 @@
 #include "tacit/core/splitmix64.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <stdexcept>
@@ -154,48 +155,89 @@ const SharedRecord* TeamTable::committed(RobotId robot, double at) const {
   return nullptr;
 }
 
-std::vector<std::uint8_t> TeamTable::acks() const {
+std::uint8_t held_through(const std::vector<SharedRecord>& history, double horizon) {
+  if (history.empty()) return kNoRecord;
+  // history[i] is newer than history[i + 1]; a gap between them (counters not consecutive) is a
+  // record the origin sent and this robot lacks. It can still be committed while history[i],
+  // its successor, is not: while history[i].stamp > horizon. The oldest such gap decides.
+  std::uint8_t held = history.front().counter;
+  for (std::size_t i = 0; i + 1 < history.size(); ++i) {
+    const SharedRecord& newer = history[i];
+    const SharedRecord& older = history[i + 1];
+    if (newer.restart || newer.stamp <= horizon) break;
+    if ((older.counter + 1) % kRecordCounterModulo != newer.counter) held = older.counter;
+  }
+  return held;
+}
+
+std::vector<std::uint8_t> TeamTable::acks(double horizon) const {
   std::vector<std::uint8_t> out(records_.size(), kNoRecord);
-  for (std::size_t i = 0; i < records_.size(); ++i)
-    if (!records_[i].empty()) out[i] = records_[i].front().counter;
+  for (std::size_t i = 0; i < records_.size(); ++i) out[i] = held_through(records_[i], horizon);
   return out;
 }
 
-int TeamTable::lack(const SharedRecord& r, RobotId k) const {
+TeamTable::Need TeamTable::need_of(const std::vector<SharedRecord>& history, RobotId k) const {
+  const SharedRecord& newest = history.front();
   const Heard& h = heard_[static_cast<std::size_t>(k - 1)];
-  const std::size_t j = static_cast<std::size_t>(r.origin - 1);
-  if (h.stamp == kNever || j >= h.acks.size()) return 1;  // never heard, or it sent no acks
+  const std::size_t j = static_cast<std::size_t>(newest.origin - 1);
+  if (h.stamp == kNever || j >= h.acks.size()) return {1, 0};  // never heard, or no acks
   const std::uint8_t theirs = h.acks[j];
-  if (theirs == r.counter) return 0;
-  // Its acks predate the record, or were sent so soon after it that the record may still have
-  // been on its way (two robots sending in the same tick).
-  if (h.stamp < r.stamp + kAckLatency) return 1;
-  if (theirs == kNoRecord || counter_newer(r.counter, theirs)) return 2;
-  return 0;  // it holds a newer one than ours
+  if (theirs == newest.counter) return {0, 0};
+  // Its acks predate the newest record, or were sent so soon after it that the record may still
+  // have been on its way (two robots sending in the same tick).
+  if (h.stamp < newest.stamp + kAckLatency) return {1, 0};
+  if (theirs == kNoRecord) return {2, 0};
+  if (!counter_newer(newest.counter, theirs)) return {0, 0};  // it holds a newer one than ours
+  // It holds everything through `theirs` (acks are cumulative, held_through): it lacks the
+  // record after it — one of ours if we hold it, else (we lack it too) the newest is our best.
+  const std::uint8_t next = static_cast<std::uint8_t>((theirs + 1) % kRecordCounterModulo);
+  for (std::size_t i = 0; i < history.size(); ++i)
+    if (history[i].counter == next) return {2, i};
+  return {2, 0};
 }
 
 int TeamTable::known_lacks(RobotId origin) const {
-  const SharedRecord* r = record(origin);
-  if (!r) return 0;
+  if (origin < 1 || origin > team_size()) return 0;
+  const std::vector<SharedRecord>& history = records_[static_cast<std::size_t>(origin - 1)];
+  if (history.empty()) return 0;
   int n = 0;
-  for (RobotId k = 1; k <= team_size(); ++k)
-    if (k != origin && k != self_ && lack(*r, k) == 2) ++n;
+  for (RobotId k = 1; k <= team_size(); ++k) {
+    if (k == origin || k == self_) continue;
+    const Need need = need_of(history, k);
+    if (need.level == 2 && need.index == 0) ++n;
+  }
   return n;
 }
 
-std::vector<SharedRecord> TeamTable::relays(std::size_t max) const {
+std::vector<SharedRecord> TeamTable::relays(std::size_t max, OwnRecord own) const {
   struct Candidate {
     int need;
     const SharedRecord* record;
   };
   std::vector<Candidate> candidates;
+  std::array<int, kRecordHistory> need{};
   for (const std::vector<SharedRecord>& history : records_) {
-    if (history.empty() || history.front().origin == self_) continue;
-    const SharedRecord* r = &history.front();
-    int need = 0;
-    for (RobotId k = 1; k <= team_size(); ++k)
-      if (k != self_ && k != r->origin) need += lack(*r, k);
-    if (need > 0) candidates.push_back({need, r});
+    if (history.empty()) continue;
+    if (history.front().origin == self_) {
+      if (own == OwnRecord::exclude) continue;
+      // Sent again with the own next event, which supersedes it (file comment).
+      int own_need = 0;
+      for (RobotId k = 1; k <= team_size(); ++k)
+        if (k != self_) own_need += need_of(history, k).level;
+      if (own_need > 0) candidates.push_back({own_need, &history.front()});
+      continue;
+    }
+    // One relay per origin (the codec's rule): the record of this origin most needed.
+    need.fill(0);
+    for (RobotId k = 1; k <= team_size(); ++k) {
+      if (k == self_ || k == history.front().origin) continue;
+      const Need n = need_of(history, k);
+      need[n.index] += n.level;
+    }
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < history.size(); ++i)
+      if (need[i] > need[best]) best = i;
+    if (need[best] > 0) candidates.push_back({need[best], &history[best]});
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) {

@@ -218,9 +218,11 @@ void validate(const TeamEvent& e) {
     if (r.origin < 1 || r.origin > kCodecMaxRobot) {
       refuse(relay_prefix(i), "origin", num(r.origin) + " not in [1, " + num(kCodecMaxRobot) + "]");
     }
-    if (r.origin == e.sender) {
-      refuse(relay_prefix(i), "origin",
-             num(r.origin) + " is the sender (an event never relays its own record)");
+    if (r.origin == e.sender && r.counter == e.counter) {
+      refuse(relay_prefix(i), "counter",
+             num(r.counter) +
+                 " is the event's own counter (the sender relays only an earlier "
+                 "record of its own)");
     }
     if (origin_seen[static_cast<std::size_t>(r.origin)]) {
       refuse(relay_prefix(i), "origin", num(r.origin) + " repeats an earlier relay's origin");
@@ -404,6 +406,7 @@ std::vector<std::uint8_t> encode_event(const TeamEvent& e, std::size_t max_bytes
     const std::int64_t origin_stamp = to_centi_wide(r.stamp);
     const std::int64_t delta = static_cast<std::int64_t>(stamp) - origin_stamp;
     if (origin_stamp < 0 || delta < kDeltaMin || delta > kDeltaMax) continue;
+    if (r.origin == e.sender && delta <= 0) continue;  // not an earlier record of its own
     const std::size_t bits = relay_bits(r);
     if (used + bits > budget) break;
     used += bits;
@@ -503,9 +506,7 @@ DecodeResult decode_event(std::span<const std::uint8_t> bytes,
     std::array<bool, kCodecMaxRobot + 1> origin_seen{};
     for (SharedRecord& rel : e.relays) {
       if (!r.read(kOriginBits, q)) return reject(DecodeStatus::truncated);
-      if (q == 0 || q == static_cast<std::uint32_t>(e.sender) || origin_seen[q]) {
-        return reject(DecodeStatus::bad_relay);
-      }
+      if (q == 0 || origin_seen[q]) return reject(DecodeStatus::bad_relay);
       origin_seen[q] = true;
       rel.origin = static_cast<RobotId>(q);
       if (!r.read(kCounterBits, q)) return reject(DecodeStatus::truncated);
@@ -513,6 +514,9 @@ DecodeResult decode_event(std::span<const std::uint8_t> bytes,
       rel.counter = static_cast<std::uint8_t>(q);
       std::int32_t delta = 0;
       if (!r.read_signed(kDeltaBits, delta)) return reject(DecodeStatus::truncated);
+      // The sender's own earlier record (its previous event): older, another counter.
+      if (rel.origin == e.sender && (delta <= 0 || rel.counter == e.counter))
+        return reject(DecodeStatus::bad_relay);
       const std::int64_t origin_stamp = static_cast<std::int64_t>(stamp) - delta;
       if (origin_stamp < 0) return reject(DecodeStatus::bad_relay);
       rel.stamp = from_centi(origin_stamp);

@@ -1,4 +1,4 @@
-// tacit solve codec: the 128-byte team event codec (version 2), hex in / hex out.
+// tacit solve codec: the 128-byte team event codec (version 3), hex in / hex out.
 #include <string>
 #include <vector>
 

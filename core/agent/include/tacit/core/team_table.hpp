@@ -18,16 +18,29 @@
 // at once: the restarted robot does not know them, so nobody coordinates on them — until its
 // restart record is committed, the robot counts as unheard everywhere.
 //
-// Which records to relay in the own next event (relays()): for each record this robot holds of a
-// teammate j and each other teammate k (k ≠ j, k ≠ self), k
-//   - holds it:            its last acks name the record's counter;
-//   - lacks it (known):    its last acks were sent more than kAckLatency after the record's
-//                          stamp and name an older counter (serial arithmetic modulo
-//                          kRecordCounterModulo);
-//   - may lack it:         k was never heard, or its last acks were sent before the record or
+// Acks are cumulative (held_through): for each origin, the counter of the newest record held such
+// that no record of that origin is missing between it and the oldest one that can still be
+// committed. An origin's events number its records consecutively (counter = event number
+// modulo kRecordCounterModulo), so a gap in the counters held is a lost record; while its
+// successor is younger than the commit delay the lost record may still be the one the team
+// commits, and the ack names the record before the gap, which asks the teammates for it.
+//
+// Which records to relay in the own next event (relays()): for each teammate j whose records this
+// robot holds and each other teammate k (k ≠ j, k ≠ self), k
+//   - holds them:          its last acks name j's newest counter (or a newer one);
+//   - lacks one (known):   its last acks were sent more than kAckLatency after j's newest record
+//                          and name an older counter a (serial arithmetic modulo
+//                          kRecordCounterModulo): it lacks j's record a + 1 — relayed if this
+//                          robot holds it, else j's newest;
+//   - may lack the newest: k was never heard, or its last acks were sent before the record or
 //                          too soon after it (the record may have been on its way).
-// A record's need = 2·(known lacks) + (possible lacks); records with need 0 are not relayed; the
-// rest go out by need (descending), then newer stamp, then lower origin.
+// A record's need = 2·(known lacks) + (possible lacks); the codec carries one record per origin,
+// the one of the largest need (ties: the newer); records with need 0 are not relayed; the rest
+// go out by need (descending), then newer stamp, then lower origin.
+//
+// The own newest record, too (OwnRecord::include): the own next event supersedes it, but the
+// team commits it for D after that event, so a teammate that lost it needs it still. Sending it
+// once more with its successor repairs every teammate that hears the successor directly.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -44,10 +57,15 @@ enum class RecordUpdate : std::uint8_t {
   invalid,  ///< origin outside 1..team_size, a counter >= kRecordCounterModulo, or non-finite
 };
 
-/// Records kept per robot (the newest first) for committed().
-inline constexpr std::size_t kRecordHistory = 4;
+/// Records kept per robot (the newest first) for committed(): the records of the largest commit
+/// delay (2.5 s + 12 s at full loss) of a robot that sends one event per second (the claim rate
+/// limit), and their gaps, which the acks ask for (held_through).
+inline constexpr std::size_t kRecordHistory = 16;
 /// s: acks sent this soon after a record may not have seen it yet (see the file comment).
 inline constexpr double kAckLatency = 0.2;
+
+/// Whether TeamTable::relays() may name this robot's own newest record.
+enum class OwnRecord : std::uint8_t { exclude, include };
 
 /// Counters of a TeamTable. Monotonic.
 struct TeamTableCounters {
@@ -77,12 +95,16 @@ class TeamTable {
   const SharedRecord* record(RobotId robot) const;
   /// The newest record of `robot` stamped at or before `at`, or nullptr (none kept).
   const SharedRecord* committed(RobotId robot, double at) const;
-  /// The own event's acks: entry k = the counter of robot k+1's record held, kNoRecord if none.
-  std::vector<std::uint8_t> acks() const;
+  /// The own event's acks: entry k = held_through(robot k+1's records, horizon), kNoRecord if
+  /// none. `horizon` is the oldest commit time still to come (now − D): a lost record whose
+  /// successor is stamped at or before it can no longer be committed, so it is not asked for.
+  std::vector<std::uint8_t> acks(double horizon) const;
   /// Up to `max` records to relay, best first (file comment).
-  std::vector<SharedRecord> relays(std::size_t max) const;
-  /// Teammates whose last acks were sent after the newest record of `origin` and name an older
-  /// one (they lost it and nobody repaired it yet). 0 without a record.
+  /// With OwnRecord::include (the own next event, which supersedes it) this robot's own newest
+  /// record is a candidate too, by the same need.
+  std::vector<SharedRecord> relays(std::size_t max, OwnRecord own = OwnRecord::exclude) const;
+  /// Teammates whose last acks were sent after the newest record of `origin` and say they lack
+  /// that record (they lost it and nobody repaired it yet). 0 without a record.
   int known_lacks(RobotId origin) const;
   /// A hash of committed(j, at) for every robot j (origin order): two tables with equal digests
   /// give the auction the same records (up to hash collisions). For measuring how often robots'
@@ -98,9 +120,14 @@ class TeamTable {
     double stamp = kNever;           ///< stamp of the teammate's last event heard
     std::vector<std::uint8_t> acks;  ///< its acks then (empty: it sent none)
   };
+  /// What teammate k needs of one origin's records (`history`, newest first): level 0 nothing,
+  /// 1 it may lack the newest, 2 it lacks history[index] (file comment).
+  struct Need {
+    int level;
+    std::size_t index;
+  };
   RecordUpdate put(const SharedRecord& record);
-  /// Whether teammate k holds `record`: 0 it does (or holds a newer one), 1 may lack, 2 lacks.
-  int lack(const SharedRecord& record, RobotId k) const;
+  Need need_of(const std::vector<SharedRecord>& history, RobotId k) const;
 
   RobotId self_;
   /// index robot − 1: the newest kRecordHistory records, newest first
@@ -112,6 +139,13 @@ class TeamTable {
 /// The event a record stands for in δ: its fields, nothing else (no obstacles, zero velocity,
 /// pose confidence and ball age). Every robot builds the shared model of robot j from this.
 TeamEvent event_of(const SharedRecord& record);
+
+/// The cumulative ack of one origin's records (`history`, newest first): the counter of the
+/// newest record such that this robot holds every record of that origin from there back to
+/// the oldest one that can still be committed after `horizon` (a gap — counters not
+/// consecutive — whose successor is stamped after `horizon` stops it); kNoRecord if empty.
+/// Records before a restart record do not count.
+std::uint8_t held_through(const std::vector<SharedRecord>& history, double horizon);
 
 /// Whether counter `a` is newer than `b` (serial arithmetic modulo kRecordCounterModulo: a is
 /// 1..7 steps ahead of b). False if either is kNoRecord or out of range.

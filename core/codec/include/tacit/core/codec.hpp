@@ -24,7 +24,7 @@
 namespace tacit {
 
 /// Version byte (byte 0) of the layout this code writes and accepts.
-inline constexpr std::uint8_t kCodecVersion = 2;
+inline constexpr std::uint8_t kCodecVersion = 3;
 /// Largest payload the codec ever produces or accepts (SPL limit; = kMaxTeamPayload).
 inline constexpr std::size_t kEventMaxBytes = 128;
 /// Bytes 0..7 (version, sender, stamp, reasons) are byte-aligned; the bit stream starts here.
@@ -81,16 +81,17 @@ class CodecError : public std::invalid_argument {
 ///    ball fields only when their ball_valid is set); an infinite heading;
 ///  - sender or a relay origin outside 1..31, role outside kNoRole..14, game_state not a
 ///    GameState, reasons with bits outside kCodecKnownReasons, counter (own or a relay's) > 14,
-///    more than 31 acks or an ack > 15, a relay origin equal to the sender or to an earlier
-///    relay's origin.
+///    more than 31 acks or an ack > 15, a relay origin equal to an earlier relay's origin, a relay
+///    of the sender's own record with the event's counter.
 /// Saturation (not an error): lengths to [−20.48, 20.47] m, velocities to [−6.40, 6.35] m/s,
 /// stamp to [0, 42949672.95] s, ball_age to [0, 25.5] s, confidences and loss (1/15 steps) to
 /// [0, 1]; ±infinity saturates the same way. Headings are wrapped, not saturated. With ball_valid
 /// false the ball fields are not stored (they decode as zeros).
 /// Filling: the mandatory part, then relays in input order while they fit (at most 7; a relay
 /// whose stamp delta is outside 16 signed bits of 10 ms or whose origin stamp quantises below 0
-/// is skipped), then at most 15 obstacles, as many as fit: the ones with the lowest confidence
-/// are dropped first (equal confidence: the later one first), the kept ones stay in input order.
+/// is skipped, and so is a relay of the sender's own record whose delta is not positive), then at
+/// most 15 obstacles, as many as fit: the ones with the lowest confidence are dropped first (equal
+/// confidence: the later one first), the kept ones stay in input order.
 std::vector<std::uint8_t> encode_event(const TeamEvent& event,
                                        std::size_t max_bytes = kEventMaxBytes);
 
@@ -102,7 +103,8 @@ enum class DecodeStatus : std::uint8_t {
   bad_length,         ///< longer than kEventMaxBytes
   trailing_bytes,     ///< bytes left after the padding byte
   out_of_range,       ///< sender, reasons, game state, counter or padding bits without a meaning
-  bad_relay,          ///< relay origin 0 / the sender / repeated, counter 15, negative stamp
+  bad_relay,          ///< relay origin 0 / repeated, counter 15, negative stamp; the sender's
+                      ///< own record with delta <= 0 or the event's counter
   unexpected_sender,  ///< DecodeOptions::expected_sender is set and differs
   out_of_memory,      ///< allocating a list failed (not caused by the bytes)
 };
