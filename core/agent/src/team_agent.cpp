@@ -653,7 +653,10 @@ TeamEvent TeamAgent::make_event(double now, GameState game_state, std::uint16_t 
   if (traits_.inputs == CoordinationInputs::shared_records) {
     e.acks = table_.acks(now - commit_delay());
     e.acks[static_cast<std::size_t>(config_.robot - 1)] = e.counter;
-    e.relays = table_.relays(static_cast<std::size_t>(config_.team_size), OwnRecord::include);
+    // The own previous record goes out again only on a channel that loses packets (L > 0): on a
+    // lossless one nobody lacks it, and its room goes to obstacles.
+    e.relays = table_.relays(static_cast<std::size_t>(config_.team_size),
+                             team_loss_ > 0.0 ? OwnRecord::include : OwnRecord::exclude);
   }
   return e;
 }
