@@ -234,9 +234,12 @@ std::vector<SharedRecord> TeamTable::relays(std::size_t max, OwnRecord own) cons
       const Need n = need_of(history, k);
       need[n.index] += n.level;
     }
+    // The newest record first while anybody may lack it (it is what the next commits and the
+    // striker decision need soonest); a superseded one only when nobody lacks the newest.
     std::size_t best = 0;
-    for (std::size_t i = 1; i < history.size(); ++i)
-      if (need[i] > need[best]) best = i;
+    if (need[0] == 0)
+      for (std::size_t i = 1; i < history.size(); ++i)
+        if (need[i] > need[best]) best = i;
     if (need[best] > 0) candidates.push_back({need[best], &history[best]});
   }
   std::stable_sort(candidates.begin(), candidates.end(),
