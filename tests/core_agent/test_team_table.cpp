@@ -296,6 +296,17 @@ TEST_CASE("team table: a teammate whose ack names a gap gets the record after it
   CHECK(relayed_for(5).empty());
   REQUIRE(relayed_for(1).size() == 1);  // the record after 1 is not held here: the newest
   CHECK(relayed_for(1).front() == rec(2, 5, 12.0));
+  // The newest first while anybody may lack it: robot 4 (never heard) may lack record 5, so
+  // record 5 goes out although robot 3 lacks record 4.
+  {
+    TeamTable t(1, 4);
+    for (std::uint8_t k = 3; k <= 5; ++k) t.on_direct(direct(rec(2, k, 7.0 + k), {N, k, N, N}));
+    t.on_direct(direct(rec(3, 0, 13.0), {N, 3, 0, N}));
+    bool newest = false;
+    for (const SharedRecord& r : t.relays(7))
+      if (r.origin == 2) newest = r == rec(2, 5, 12.0);
+    CHECK(newest);
+  }
   // Only a lack of the newest record makes its origin send for it (known_lacks): robot 2
   // cannot relay its own older record.
   TeamTable origin(2, 3);

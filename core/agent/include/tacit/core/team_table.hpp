@@ -34,9 +34,10 @@
 //                          robot holds it, else j's newest;
 //   - may lack the newest: k was never heard, or its last acks were sent before the record or
 //                          too soon after it (the record may have been on its way).
-// A record's need = 2·(known lacks) + (possible lacks); the codec carries one record per origin,
-// the one of the largest need (ties: the newer); records with need 0 are not relayed; the rest
-// go out by need (descending), then newer stamp, then lower origin.
+// A record's need = 2·(known lacks) + (possible lacks); the codec carries one record per origin:
+// the newest while anybody lacks or may lack it (the next commits and the striker decision need
+// it soonest), else the superseded one of the largest need (ties: the newer); records with need
+// 0 are not relayed; the rest go out by need (descending), then newer stamp, then lower origin.
 //
 // The own newest record, too (OwnRecord::include): the own next event supersedes it, but the
 // team commits it for D after that event, so a teammate that lost it needs it still. Sending it
