@@ -201,6 +201,12 @@ void check_one_way(const std::string& local, const std::string& remote, std::uin
 /// robot configured with our number): this process (`local`) delivers all of its packets, while
 /// its own writes are still dropped as its own echoes. The same holds at the peer: our packets
 /// carry its ids and it delivers them.
+///
+/// Our packets go out one at a time until the peer has heard `m` of them: a volatile reader that
+/// is matched but has not yet had its first heartbeat from our writer takes what it was sent
+/// before as history and drops it (seen under ASan on a loaded 2-core machine), so a fixed burst
+/// right after matching may be lost whole. What is exact: every packet the peer heard from us is
+/// counted as received, none as its own.
 void check_own_id_from_peer(const std::string& local, const std::string& remote,
                             std::uint32_t dom) {
   constexpr std::uint32_t n = 20, m = 5;
@@ -224,9 +230,6 @@ void check_own_id_from_peer(const std::string& local, const std::string& remote,
   REQUIRE(peer.ready());
   REQUIRE(peer.wait_for("MATCHED", 20000ms));
   REQUIRE(tacit::test::eventually([&] { return ch->matched_peers() == 1; }));
-  for (std::uint32_t i = 0; i < m; ++i)
-    REQUIRE(ch->publish(std::vector<std::uint8_t>{0xEE, static_cast<std::uint8_t>(i)}) ==
-            TransportStatus::ok);
   REQUIRE(peer.process().write_line("GO"));
   REQUIRE(peer.wait_for("SENT", 20000ms) == std::optional<std::string>(" 20"));
 
@@ -239,18 +242,31 @@ void check_own_id_from_peer(const std::string& local, const std::string& remote,
     CHECK(p.sender == kUs);
     CHECK(p.payload == tacit::test::pattern_payload(kUs, i, kMaxTeamPayload));
   }
-  REQUIRE(tacit::test::eventually([&] { return ch->counters().own_samples_ignored == m; }, 5000ms));
+
+  std::uint64_t published = 0, heard = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 20000ms;
+  while (heard < m && std::chrono::steady_clock::now() < deadline) {
+    REQUIRE(ch->publish(std::vector<std::uint8_t>{0xEE, static_cast<std::uint8_t>(published)}) ==
+            TransportStatus::ok);
+    ++published;
+    while (const auto line = peer.wait_for("HEARD ", 200ms)) heard = std::stoull(*line);
+  }
+  INFO("published " << published << ", heard " << heard);
+  REQUIRE(heard >= m);
+  REQUIRE(tacit::test::eventually([&] { return ch->counters().own_samples_ignored == published; },
+                                  5000ms));
   const auto result = peer.stop_and_result();
   INFO("peer error: " << peer.error() << " result: " << result.dump());
   REQUIRE(result.contains("sent"));
   CHECK(result["sent"] == n);
   CHECK(result["own_samples_ignored"] == n);  // its own writes only
-  CHECK(result["received"] == m);             // ours, although they carry its team+sender
+  CHECK(result["received"] == heard);         // ours, although they carry its team+sender
+  CHECK(result["received"] <= published);
   CHECK(result["inbox_overflow"] == 0);
   const auto c = ch->counters();
   CHECK(c.received == n);
-  CHECK(c.own_samples_ignored == m);
-  CHECK(c.published == m);
+  CHECK(c.own_samples_ignored == published);
+  CHECK(c.published == published);
 }
 
 }  // namespace

@@ -153,7 +153,14 @@ int run(const Options& o) {
       if (o.interval_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(o.interval_us));
     }
     say("SENT " + std::to_string(sent));
-    while (!timed_out() && !stdin_closed()) std::this_thread::sleep_for(10ms);
+    // Until stopped: "HEARD <n>" each time the count of packets received changes, so a test can
+    // tell that its own packets reached this process.
+    std::uint64_t heard = 0;
+    while (!timed_out() && !stdin_closed()) {
+      const auto received = channel->counters().received;
+      if (received != heard) say("HEARD " + std::to_string(heard = received));
+      std::this_thread::sleep_for(10ms);
+    }
   } else if (o.mode == "count" || o.mode == "mesh") {
     const bool mesh = o.mode == "mesh";
     if (!mesh) wait_peers();
