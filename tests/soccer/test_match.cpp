@@ -47,6 +47,9 @@ TEST_CASE("a match is deterministic from its seed") {
   REQUIRE(a.packets_delivered == b.packets_delivered);
   REQUIRE(a.goals_for == b.goals_for);
   REQUIRE(a.goals_against == b.goals_against);
+  REQUIRE(a.shots_for == b.shots_for);
+  REQUIRE(a.shots_against == b.shots_against);
+  REQUIRE(a.shots_for <= a.kicks_connected);
   REQUIRE(a.falls == b.falls);
   REQUIRE(a.kicks == b.kicks);
   REQUIRE(a.roles.overlap_s_per_min == b.roles.overlap_s_per_min);

@@ -25,6 +25,8 @@ MatchResult fake_result(double striker, double jolly, std::uint64_t packets, int
   r.packets_sent = packets;
   r.goals_for = gf;
   r.goals_against = ga;
+  r.shots_for = 3 * gf;
+  r.shots_against = 2 * ga + 1;
   return r;
 }
 
@@ -70,6 +72,8 @@ TEST_CASE("summaries aggregate the matches of a mode") {
   REQUIRE(s[0].nearest_is_striker == Approx(0.4));
   REQUIRE(s[0].goals_for == Approx(1.0));
   REQUIRE(s[0].goals_against == Approx(1.0 / 3.0));
+  REQUIRE(s[0].shots_for == Approx(3.0));
+  REQUIRE(s[0].shots_against == Approx(5.0 / 3.0));
   REQUIRE_THROWS_AS(summarize("none", std::vector<MatchResult>{}), std::invalid_argument);
 }
 
@@ -84,10 +88,10 @@ TEST_CASE("results.json has exactly the documented schema and parses back") {
   REQUIRE(modes.size() == 2);
   for (const char* name : {"event", "event-elvd"}) {
     const nlohmann::json& m = modes.at(name);
-    REQUIRE(m.size() == 10);
-    for (const char* key :
-         {"matches", "roles", "overlap_total_s_per_min", "packets_per_team", "agreement",
-          "nearest_is_striker", "strikers_not_one", "inputs", "goals_for", "goals_against"}) {
+    REQUIRE(m.size() == 12);
+    for (const char* key : {"matches", "roles", "overlap_total_s_per_min", "packets_per_team",
+                            "agreement", "nearest_is_striker", "strikers_not_one", "inputs",
+                            "goals_for", "goals_against", "shots_for", "shots_against"}) {
       REQUIRE(m.contains(key));
     }
     REQUIRE(m.at("strikers_not_one").is_number());

@@ -227,7 +227,7 @@ std::vector<SharedRecord> TeamTable::relays(std::size_t max, OwnRecord own) cons
       if (own_need > 0) candidates.push_back({own_need, &history.front()});
       continue;
     }
-    // One relay per origin (the codec's rule): the record of this origin most needed.
+    // One relay per origin (the codec's rule); need[i]: how much the teammates need history[i].
     need.fill(0);
     for (RobotId k = 1; k <= team_size(); ++k) {
       if (k == self_ || k == history.front().origin) continue;

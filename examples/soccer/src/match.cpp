@@ -79,7 +79,9 @@ void finish_result(MatchResult& result, const SoccerWorld& world, detail::TeamRu
   result.goals_against = world.score(Side::opponent);
   result.sim_seconds = world.time();
   result.playing_seconds = world.playing_time();
+  for (const RobotBody& r : world.robots(Side::opponent)) result.shots_against += r.shots;
   for (const RobotBody& r : world.robots(Side::own)) {
+    result.shots_for += r.shots;
     result.falls += r.falls;
     result.penalties += r.penalties;
     result.kicks += r.kicks;

@@ -51,7 +51,7 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   for (std::size_t i = 0; i < results.size(); ++i) v[i] = results[i].roles.overlap_total_s_per_min;
   s.overlap_total = mean_ci95(v);
   double packets = 0.0, agreement = 0.0, nearest = 0.0, gf = 0.0, ga = 0.0, not_one = 0.0,
-         differ = 0.0, split = 0.0;
+         differ = 0.0, split = 0.0, sf = 0.0, sa = 0.0;
   for (const MatchResult& r : results) {
     not_one += r.roles.strikers_not_one;
     if (r.roles.inputs_known_seconds > 0.0) s.has_inputs = true;
@@ -63,6 +63,8 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
     nearest += r.roles.nearest_is_striker;
     gf += r.goals_for;
     ga += r.goals_against;
+    sf += r.shots_for;
+    sa += r.shots_against;
   }
   const double k = static_cast<double>(results.size());
   s.packets_mean = packets / k;
@@ -73,6 +75,8 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   s.split_given_differ = split / k;
   s.goals_for = gf / k;
   s.goals_against = ga / k;
+  s.shots_for = sf / k;
+  s.shots_against = sa / k;
   return s;
 }
 
@@ -116,6 +120,8 @@ nlohmann::ordered_json results_json(const nlohmann::json& config,
     }
     mode["goals_for"] = s.goals_for;
     mode["goals_against"] = s.goals_against;
+    mode["shots_for"] = s.shots_for;
+    mode["shots_against"] = s.shots_against;
     m[s.mode] = mode;
   }
   doc["modes"] = m;
@@ -168,6 +174,9 @@ std::string results_markdown(std::span<const ModeSummary> modes, const std::stri
   });
   row("goals for / against (per match)", [](const ModeSummary& s) {
     return fixed(s.goals_for, 2) + " / " + fixed(s.goals_against, 2);
+  });
+  row("shots on target for / against (per match)", [](const ModeSummary& s) {
+    return fixed(s.shots_for, 2) + " / " + fixed(s.shots_against, 2);
   });
   row("matches", [](const ModeSummary& s) { return std::to_string(s.matches); });
   return md;

@@ -339,9 +339,9 @@ int run_match_command(const MatchCommandOptions& o) {
                     << ": overlap " << fmt(r.roles.overlap_total_s_per_min, 3) << " s/min, striker "
                     << fmt(r.roles.overlap_s_per_min[static_cast<std::size_t>(Role::striker)], 3)
                     << ", agreement " << fmt(r.roles.agreement, 3) << ", packets " << r.packets_sent
-                    << ", goals " << r.goals_for << ":" << r.goals_against << ", "
-                    << fmt(r.sim_seconds, 1) << " s simulated, " << fmt(r.wall_seconds, 2)
-                    << " s wall ("
+                    << ", goals " << r.goals_for << ":" << r.goals_against << ", shots "
+                    << r.shots_for << ":" << r.shots_against << ", " << fmt(r.sim_seconds, 1)
+                    << " s simulated, " << fmt(r.wall_seconds, 2) << " s wall ("
                     << (r.wall_seconds > 0.0 ? fmt(r.sim_seconds / r.wall_seconds, 0) : "-")
                     << "x real time)\n";
         });

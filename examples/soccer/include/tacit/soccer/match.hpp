@@ -128,6 +128,10 @@ struct MatchResult {
   std::uint64_t encode_failures = 0;
   int goals_for = 0;
   int goals_against = 0;
+  /// Connected kicks that would cross the goal line between the posts (RobotBody::shots), by
+  /// our team / by the opponents.
+  int shots_for = 0;
+  int shots_against = 0;
   double sim_seconds = 0.0;
   double playing_seconds = 0.0;
   int falls = 0;      ///< own team

@@ -9,14 +9,15 @@
 //                            "agreement": f, "nearest_is_striker": s,
 //                            "strikers_not_one": z,
 //                            "inputs": null | {"differ": d, "split_given_differ": p},
-//                            "goals_for": g, "goals_against": a}}}
+//                            "goals_for": g, "goals_against": a,
+//                            "shots_for": sf, "shots_against": sa}}}
 //    role keys are tacit::to_string(Role) (striker, defender1, jolly, defender2, libero,
-//    supporter, goalie); means are over the K matches; goals_for / goals_against are means per
-//    match; agreement, nearest_is_striker, strikers_not_one and the inputs fractions are the
-//    means of the per-match fractions (metrics.hpp); "inputs" is null for modes whose agents
-//    report no inputs digest (all but tacit).
-//    ci95 is the half-width of the 95 % confidence interval of the mean with Student's t:
-//    t(0.975, K-1) * s / sqrt(K), s the sample standard deviation; 0 for K = 1.
+//    supporter, goalie); means are over the K matches; goals_for / goals_against and shots_for /
+//    shots_against (kicks on target, MatchResult) are means per match; agreement,
+//    nearest_is_striker, strikers_not_one and the inputs fractions are the means of the per-match
+//    fractions (metrics.hpp); "inputs" is null for modes whose agents report no inputs digest (all
+//    but tacit). ci95 is the half-width of the 95 % confidence interval of the mean with Student's
+//    t: t(0.975, K-1) * s / sqrt(K), s the sample standard deviation; 0 for K = 1.
 //  - results.md: one row per role, one column per mode ("mean ± ci95"), then the totals.
 //  - overlap.svg: grouped bar chart like the paper's figure: roles on x, overlap seconds per
 //    minute on y, one bar per mode with its ci95 error bar, axes, ticks and legend.
@@ -57,6 +58,8 @@ struct ModeSummary {
   double split_given_differ = 0.0;  ///< mean of the per-match fractions
   double goals_for = 0.0;           ///< mean per match
   double goals_against = 0.0;       ///< mean per match
+  double shots_for = 0.0;           ///< mean per match (MatchResult::shots_for)
+  double shots_against = 0.0;       ///< mean per match
 };
 
 /// Aggregates the matches of one mode. Throws std::invalid_argument if `results` is empty.
