@@ -32,5 +32,5 @@ target_link_libraries(tacit_soccer
 target_compile_features(tacit_soccer PUBLIC cxx_std_20)
 
 add_executable(tacit-sim src/tacit_sim_main.cpp src/sim_cli.cpp)
-target_link_libraries(tacit-sim PRIVATE tacit_soccer CLI11::CLI11 spdlog::spdlog Threads::Threads
-                                        tacit_warnings)
+target_link_libraries(tacit-sim PRIVATE tacit_soccer tacit_agent_params_yaml CLI11::CLI11
+                                        spdlog::spdlog Threads::Threads tacit_warnings)

@@ -23,8 +23,8 @@ add_library(tacit_daemon STATIC
 target_include_directories(tacit_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tacit_daemon
   PUBLIC tacit_core_agent tacit_core_codec tacit_netem tacit_transport tacit_packet_path
-  PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::LIBSYSTEMD
-          tacit_warnings)
+  PRIVATE tacit_agent_params_yaml yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json
+          PkgConfig::LIBSYSTEMD tacit_warnings)
 
 add_executable(tacitd src/main.cpp)
 target_link_libraries(tacitd PRIVATE tacit_daemon CLI11::CLI11 tacit_warnings)

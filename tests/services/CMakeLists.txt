@@ -21,6 +21,9 @@ endif()
 tacit_add_test(test_packet_path SOURCES test_packet_path.cpp LIBS tacit_packet_path)
 # In-process: the repair of a lost event by relays, end to end (TeamAgents, packet paths, shaper).
 tacit_add_test(test_repair SOURCES test_repair.cpp LIBS tacit_packet_path tacit_netem)
+# In-process: AgentParams from / to YAML (services/agent_params).
+tacit_add_test(test_agent_params_yaml SOURCES test_agent_params_yaml.cpp
+               LIBS tacit_agent_params_yaml)
 # In-process: the JSON form of a TeamEvent.
 tacit_add_test(test_cli_event_json SOURCES test_cli_event_json.cpp
                LIBS tacit_cli_solve tacit_core_codec)

@@ -318,6 +318,65 @@ TEST_CASE("shaper profile is relative to the config folder and validated at load
   CHECK_THROWS_AS(tacit::load_daemon_config(missing), ConfigError);
 }
 
+TEST_CASE("agent_params is relative to the config folder and loaded at parse time") {
+  const TempDir dir;
+  dir.write("agent.yaml", "commit_delay: 1.25\nstriker:\n  stay_bonus: 5\n");
+  const std::string good = dir.write(
+      "robot.yaml", kMinimal +
+                        "agent_params: agent.yaml\nroles: [jolly, striker, defender1, defender2, "
+                        "libero, supporter]\n");
+  const DaemonConfig c = tacit::load_daemon_config(good);
+  CHECK(c.agent_params_path == (dir.path / "agent.yaml").string());
+  REQUIRE(c.agent_params != nullptr);
+  CHECK(c.agent_params->commit_delay == 1.25);
+  const tacit::AgentConfig a = tacit::to_agent_config(c);
+  CHECK(a.params.commit_delay == 1.25);
+  CHECK(a.params.striker.stay_bonus == 5.0);
+  CHECK(a.params.repair_after == tacit::AgentParams{}.repair_after);
+  // `roles` still sets the attack order over the agent params.
+  CHECK(a.params.coordination.profiles.attack.field_priority[0] == tacit::Role::jolly);
+  CHECK(a.params.coordination.profiles.attack.field_priority[1] == tacit::Role::striker);
+  // Without the key: no file, the default AgentParams.
+  const DaemonConfig plain = parse_daemon_config(kMinimal, "robot.yaml");
+  CHECK(plain.agent_params == nullptr);
+  CHECK(plain.agent_params_path.empty());
+  CHECK(tacit::to_agent_config(plain).params.commit_delay == tacit::AgentParams{}.commit_delay);
+
+  // A missing file, an unknown key and a refused value: errors at the key, naming the file.
+  const std::string missing =
+      dir.write("robot-missing.yaml", kMinimal + "agent_params: nope.yaml\n");
+  try {
+    tacit::load_daemon_config(missing);
+    FAIL("no error for a missing agent params file");
+  } catch (const ConfigError& e) {
+    CHECK(e.key() == "agent_params");
+    CHECK(e.line() == 4);
+    CHECK(contains(e.reason(), (dir.path / "nope.yaml").string()));
+  }
+  dir.write("bad-key.yaml", "striker:\n  stay_bonuss: 1\n");
+  const std::string bad_key =
+      dir.write("robot-bad-key.yaml", kMinimal + "agent_params: bad-key.yaml\n");
+  try {
+    tacit::load_daemon_config(bad_key);
+    FAIL("no error for an unknown agent params key");
+  } catch (const ConfigError& e) {
+    CHECK(e.key() == "agent_params");
+    CHECK(contains(e.reason(), "bad-key.yaml: striker.stay_bonuss: unknown key"));
+  }
+  dir.write("bad-value.yaml", "commit_delay: -1\n");
+  const std::string bad_value =
+      dir.write("robot-bad-value.yaml", kMinimal + "agent_params: bad-value.yaml\n");
+  try {
+    tacit::load_daemon_config(bad_value);
+    FAIL("no error for a negative commit_delay");
+  } catch (const ConfigError& e) {
+    CHECK(e.key() == "agent_params");
+    CHECK(contains(e.reason(), "bad-value.yaml: commit_delay: must be finite and >= 0"));
+  }
+  CHECK(error_of(kMinimal + "agent_params: \"\"\n").key() == "agent_params");
+  CHECK(error_of(kMinimal + "agent_params: [a, b]\n").key() == "agent_params");
+}
+
 TEST_CASE("the example configs in deploy/config are valid") {
   for (const char* name : {"robot-1.yaml", "robot-2.yaml", "robot-3.yaml", "robot-spl-3.yaml"}) {
     INFO(name);

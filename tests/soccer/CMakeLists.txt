@@ -109,3 +109,25 @@ set_tests_properties(tacit_sim_params_match_plain PROPERTIES FIXTURES_SETUP taci
                      LABELS soccer)
 set_tests_properties(tacit_sim_params_same_results PROPERTIES FIXTURES_REQUIRED tacit_params_runs
                      LABELS soccer)
+
+# --agent-params: the defaults written by `tacit-sim agent-params --defaults` run a match; a file
+# with a refused value fails with exit 2 (the message names the key).
+set(_agent_out ${CMAKE_CURRENT_BINARY_DIR}/tacit_sim_agent_params)
+file(WRITE ${_agent_out}/bad_agent_params.yaml "striker:\n  stay_bonus: -1\n")
+add_test(NAME tacit_sim_agent_params_defaults
+         COMMAND tacit-sim agent-params --defaults --out ${_agent_out}/agent.yaml)
+add_test(NAME tacit_sim_agent_params_match
+         COMMAND tacit-sim match --modes tacit --matches 1 --minutes 0.1 --jobs 1 --seed 5
+                 --agent-params ${_agent_out}/agent.yaml --out ${_agent_out}/match)
+add_test(NAME tacit_sim_agent_params_bad
+         COMMAND tacit-sim match --modes tacit --matches 1 --minutes 0.1
+                 --agent-params ${_agent_out}/bad_agent_params.yaml --out ${_agent_out}/bad)
+add_test(NAME tacit_sim_agent_params_bad_exit2
+         COMMAND sh -c "\"$<TARGET_FILE:tacit-sim>\" match --modes tacit --matches 1 --minutes 0.1 \
+--agent-params ${_agent_out}/bad_agent_params.yaml --out ${_agent_out}/bad; test $? -eq 2")
+set_tests_properties(tacit_sim_agent_params_defaults PROPERTIES
+                     FIXTURES_SETUP tacit_agent_params_file LABELS soccer)
+set_tests_properties(tacit_sim_agent_params_match PROPERTIES
+                     FIXTURES_REQUIRED tacit_agent_params_file LABELS soccer)
+set_tests_properties(tacit_sim_agent_params_bad PROPERTIES WILL_FAIL TRUE LABELS soccer)
+set_tests_properties(tacit_sim_agent_params_bad_exit2 PROPERTIES LABELS soccer)

@@ -10,6 +10,7 @@
 
 #include "tacit/core/codec.hpp"
 #include "tacit/netem/profile.hpp"
+#include "tacit/services/agent_params_yaml.hpp"
 #include "tacit/soccer/duel.hpp"
 #include "tacit/soccer/league.hpp"
 #include "tacit/soccer/parallel.hpp"
@@ -72,19 +73,35 @@ void set_agent_threads(std::vector<MatchConfig>& configs, int requested, int job
 /// The experiment's settings common to `match` and `sweep` (the "config" object of their JSON).
 nlohmann::json common_config(const CommonOptions& c, std::uint64_t seed, int matches,
                              const std::vector<std::string>& modes, const char* match_seeds) {
-  return {{"minutes", c.minutes},
-          {"halves", 2},
-          {"budget", c.budget},
-          {"seed", seed},
-          {"matches", matches},
-          {"modes", modes},
-          {"team_size", c.team_size},
-          {"opponents", c.opponents},
-          {"tick_hz", c.tick_hz},
-          {"shaper", c.shaper_path.empty() ? "default" : c.shaper_path},
-          {"params", c.params_path.empty() ? "default" : c.params_path},
-          {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
-          {"match_seeds", match_seeds}};
+  nlohmann::json j = {{"minutes", c.minutes},
+                      {"halves", 2},
+                      {"budget", c.budget},
+                      {"seed", seed},
+                      {"matches", matches},
+                      {"modes", modes},
+                      {"team_size", c.team_size},
+                      {"opponents", c.opponents},
+                      {"tick_hz", c.tick_hz},
+                      {"shaper", c.shaper_path.empty() ? "default" : c.shaper_path},
+                      {"params", c.params_path.empty() ? "default" : c.params_path},
+                      {"ci95", "student-t, t(0.975, K-1) * s / sqrt(K)"},
+                      {"match_seeds", match_seeds}};
+  // Only when given, so the config of a run with the default agent parameters stays as it was.
+  if (!c.agent_params_path.empty()) j["agent_params"] = c.agent_params_path;
+  return j;
+}
+
+/// The robots of a run: the --agent-params AgentParams (else the defaults), per-robot budgets.
+AgentFactory agent_factory(const CommonOptions& c) {
+  return team_agent_factory(c.agent_params, BudgetSharing::per_robot);
+}
+
+/// As agent_factory(), with the ELVD bisectors traced (AgentParams::elvd_mode = traced) so the
+/// snapshot can draw the ELVD edges; the assignment does not depend on it.
+AgentFactory agent_factory_for_pictures(const CommonOptions& c) {
+  AgentParams params = c.agent_params;
+  params.elvd_mode = ElvdMode::traced;
+  return team_agent_factory(params, BudgetSharing::per_robot);
 }
 
 std::string fmt(double v, int decimals = 2) {
@@ -160,6 +177,7 @@ void check_bounds(std::span<const DuelResult> results, int budget) {
 }  // namespace
 
 void resolve_params(CommonOptions& c) {
+  if (!c.agent_params_path.empty()) c.agent_params = load_agent_params_file(c.agent_params_path);
   if (c.params_path.empty()) return;
   c.base = load_sim_params(c.params_path);
   if (!c.given.count("--team-size")) c.team_size = c.base.own_players;
@@ -174,6 +192,20 @@ int run_params_command(bool defaults, const std::string& out_path) {
     return 2;
   }
   const std::string text = sim_params_yaml(SimParams{});
+  if (out_path.empty()) {
+    std::cout << text;
+  } else {
+    write_text_file(out_path, text);
+  }
+  return 0;
+}
+
+int run_agent_params_command(bool defaults, const std::string& out_path) {
+  if (!defaults) {
+    std::cerr << "tacit-sim agent-params: give --defaults\n";
+    return 2;
+  }
+  const std::string text = agent_params_yaml(AgentParams{});
   if (out_path.empty()) {
     std::cout << text;
   } else {
@@ -209,7 +241,8 @@ int run_duel_command(const DuelCommandOptions& o) {
     for (const DuelConfig& c : configs) {
       if (!mirror || c.index % 2 == 0) to_run.push_back(c);
     }
-    std::vector<DuelResult> results = run_duels(to_run, team_agent_factory(), o.jobs, print_duel);
+    std::vector<DuelResult> results =
+        run_duels(to_run, agent_factory(o.common), o.jobs, print_duel);
     if (mirror) {
       std::vector<DuelResult> both;
       for (const DuelResult& r : results) {
@@ -272,7 +305,7 @@ int run_league_command(const LeagueCommandOptions& o) {
               << o.matches << " matches, " << o.common.minutes << " min, budget " << o.common.budget
               << " per team, jobs " << o.jobs << "\n";
     const std::vector<DuelResult> results =
-        run_duels(configs, team_agent_factory(), o.jobs, print_duel);
+        run_duels(configs, agent_factory(o.common), o.jobs, print_duel);
     check_bounds(results, o.common.budget);
     std::vector<LeaguePair> league;
     const auto k = static_cast<std::size_t>(o.matches);
@@ -333,7 +366,7 @@ int run_match_command(const MatchCommandOptions& o) {
               << o.matches << "), " << o.common.minutes << " min, budget " << o.common.budget
               << ", jobs " << o.jobs << ", agent threads " << configs.front().agent_threads << "\n";
     const std::vector<MatchResult> results = run_matches(
-        configs, team_agent_factory(), o.jobs,
+        configs, agent_factory(o.common), o.jobs,
         [](std::size_t done, std::size_t total, const MatchResult& r) {
           std::cerr << "[" << done << "/" << total << "] " << r.mode << " seed " << r.seed
                     << ": overlap " << fmt(r.roles.overlap_total_s_per_min, 3) << " s/min, striker "
@@ -414,7 +447,7 @@ int run_sweep_command(const SweepCommandOptions& o) {
               << o.common.minutes << " min, budget " << o.common.budget << ", jobs " << o.jobs
               << "\n";
     const std::vector<MatchResult> results = run_matches(
-        configs, team_agent_factory(), o.jobs,
+        configs, agent_factory(o.common), o.jobs,
         [](std::size_t done, std::size_t total, const MatchResult& r) {
           std::cerr << "[" << done << "/" << total << "] " << r.mode << " seed " << r.seed
                     << ": striker "
@@ -473,7 +506,7 @@ int run_snapshot_command(const SnapshotCommandOptions& o) {
     }
     MatchConfig c = base_config(o.common, o.mode, o.seed);
     std::optional<SnapshotScene> scene;
-    run_match(c, team_agent_factory_for_pictures(), [&](const TickView& v) {
+    run_match(c, agent_factory_for_pictures(o.common), [&](const TickView& v) {
       if (v.world.time() + 1e-9 < o.at) return true;
       scene = v.agents[static_cast<std::size_t>(o.robot - 1)]->scene(c.sim.field);
       for (Side s : {Side::own, Side::opponent}) {

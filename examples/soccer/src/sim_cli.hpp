@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tacit/core/team_agent.hpp"
 #include "tacit/soccer/sim_params.hpp"
 
 namespace tacit::soccer {
@@ -24,14 +25,22 @@ struct CommonOptions {
   std::string params_path;
   SimParams base;               ///< the file's SimParams (resolve_params), else the defaults
   std::set<std::string> given;  ///< options given on the command line ("--minutes", ...)
+  /// --agent-params FILE: the robots' AgentParams from YAML (agent_params_yaml.hpp); empty: the
+  /// defaults. The match's field still replaces the file's field (team_agent_factory).
+  std::string agent_params_path;
+  AgentParams agent_params;  ///< the file's AgentParams (resolve_params), else the defaults
 };
 
 /// Loads --params into `c.base` and takes the file's team sizes, tick rate and minutes where
-/// the command line did not give them. Throws SimParamsError.
+/// the command line did not give them; loads --agent-params into `c.agent_params`. Throws
+/// SimParamsError or AgentParamsError.
 void resolve_params(CommonOptions& c);
 
 /// `tacit-sim params --defaults`: the default SimParams as YAML on stdout.
 int run_params_command(bool defaults, const std::string& out_path);
+
+/// `tacit-sim agent-params --defaults`: the default AgentParams as YAML on stdout (or the file).
+int run_agent_params_command(bool defaults, const std::string& out_path);
 
 struct MatchCommandOptions {
   CommonOptions common;

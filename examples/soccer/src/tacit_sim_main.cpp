@@ -8,6 +8,8 @@
 //     --jobs 2 [--shaper deploy/shaper/spl.yaml] --out duel/
 //   tacit-sim league --modes fixed,event,event-vd,event-elvd,perfect,tacit --matches 20
 //     [--shaper FILE] --out league/
+//   tacit-sim params --defaults [--out sim.yaml]
+//   tacit-sim agent-params --defaults [--out agent.yaml]   (read back with --agent-params FILE)
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
@@ -37,9 +39,13 @@ void add_common(CLI::App* cmd, CommonOptions& c) {
                   "YAML simulator parameters (tacit-sim params --defaults); command-line "
                   "options given explicitly override the file")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--agent-params", c.agent_params_path,
+                  "YAML agent parameters of every robot (tacit-sim agent-params --defaults)")
+      ->check(CLI::ExistingFile);
 }
 
-// After parsing: which common options were given, then the --params file (exit 2 if bad).
+// After parsing: which common options were given, then the --params and --agent-params files
+// (exit 2 if bad).
 bool resolve(CLI::App* cmd, CommonOptions& c) {
   for (const char* o : {"--minutes", "--team-size", "--opponents", "--tick-hz"}) {
     if (cmd->count(o) > 0) c.given.insert(o);
@@ -133,6 +139,12 @@ int main(int argc, char** argv) {
   pa->add_flag("--defaults", defaults, "the default SimParams (every field)");
   pa->add_option("--out", params_out, "output file (default: stdout)");
 
+  bool agent_defaults = false;
+  std::string agent_params_out;
+  CLI::App* ap = app.add_subcommand("agent-params", "write the robots' agent parameters as YAML");
+  ap->add_flag("--defaults", agent_defaults, "the default AgentParams (every field of the file)");
+  ap->add_option("--out", agent_params_out, "output file (default: stdout)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -141,6 +153,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (pa->parsed()) return run_params_command(defaults, params_out);
+  if (ap->parsed()) return run_agent_params_command(agent_defaults, agent_params_out);
   if (m->parsed()) return resolve(m, match.common) ? run_match_command(match) : 2;
   if (d->parsed()) return resolve(d, duel.common) ? run_duel_command(duel) : 2;
   if (l->parsed()) return resolve(l, league.common) ? run_league_command(league) : 2;

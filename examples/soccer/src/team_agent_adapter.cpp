@@ -140,12 +140,6 @@ AgentFactory team_agent_factory() {
   return team_agent_factory(AgentParams{}, BudgetSharing::per_robot);
 }
 
-AgentFactory team_agent_factory_for_pictures() {
-  AgentParams params;
-  params.elvd_mode = ElvdMode::traced;
-  return team_agent_factory(params, BudgetSharing::per_robot);
-}
-
 const TeamAgent* as_team_agent(const MatchAgent& agent) {
   const auto* a = dynamic_cast<const TeamAgentAdapter*>(&agent);
   return a ? &a->agent() : nullptr;

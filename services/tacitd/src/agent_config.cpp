@@ -13,6 +13,7 @@ AgentConfig to_agent_config(const DaemonConfig& config) {
   a.match_duration = config.match_duration;
   a.team_budget = config.team_budget;
   a.initial_pose = config.initial_pose;
+  if (config.agent_params) a.params = *config.agent_params;
   if (!config.roles.empty())
     std::copy(config.roles.begin(), config.roles.end(),
               a.params.coordination.profiles.attack.field_priority.begin());

@@ -12,7 +12,9 @@
 #include <set>
 #include <sstream>
 
+#include "tacit/core/team_agent.hpp"
 #include "tacit/netem/profile.hpp"
+#include "tacit/services/agent_params_yaml.hpp"
 
 namespace tacit {
 namespace {
@@ -142,7 +144,7 @@ const std::vector<std::string> kTopKeys = {"team",           "robot",          "
                                            "match_duration", "team_budget",    "initial_pose",
                                            "seed",           "stats_file",     "perception",
                                            "state_file",     "team_key_file",  "game_controller",
-                                           "spl_udp"};
+                                           "spl_udp",        "agent_params"};
 
 void check_ipv4(const Reader& r, const YAML::Node& n, const std::string& key,
                 const std::string& text) {
@@ -310,6 +312,18 @@ DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string
     std::vector<std::string> names;
     for (CoordinationMode m : all_coordination_modes()) names.emplace_back(to_string(m));
     c.mode = *mode_from_string(r.one_of(root["mode"], "mode", names, "mode"));
+  }
+  if (root["agent_params"]) {
+    const YAML::Node n = root["agent_params"];
+    const std::string given = r.string(n, "agent_params");
+    if (given.empty()) r.fail(n, "agent_params", "empty path (omit the key for the defaults)");
+    c.agent_params_path = resolve_relative(origin, given);
+    try {
+      c.agent_params =
+          std::make_shared<const AgentParams>(load_agent_params_file(c.agent_params_path));
+    } catch (const AgentParamsError& e) {
+      r.fail(n, "agent_params", std::string("unusable agent params: ") + e.what());
+    }
   }
   if (root["roles"]) c.roles = parse_roles(r, root["roles"]);
   if (root["tick_rate"]) c.tick_rate = r.number(root["tick_rate"], "tick_rate", 0.0, 1000.0, true);

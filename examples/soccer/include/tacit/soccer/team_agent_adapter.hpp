@@ -9,10 +9,6 @@ namespace tacit::soccer {
 /// A factory of TeamAgents with default AgentParams and per-robot budget sharing.
 AgentFactory team_agent_factory();
 
-/// As team_agent_factory(), with the ELVD bisectors traced (AgentParams::elvd_mode = traced) so
-/// snapshot pictures can draw the ELVD edges; the assignment does not depend on it.
-AgentFactory team_agent_factory_for_pictures();
-
 /// A factory of TeamAgents. Each agent gets `params` with the field of the match filled in
 /// (local, coordination) and `sharing` for the budget. The factory throws whatever TeamAgent's
 /// constructor throws for an invalid configuration.

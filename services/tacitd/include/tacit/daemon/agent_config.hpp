@@ -6,9 +6,10 @@
 
 namespace tacit {
 
-/// The TeamAgent configuration the daemon runs: default AgentParams; team, robot, team size,
-/// mode, match duration, budget and initial pose from the config; `roles` (when given) as the
-/// attack context's field-role priority. Does not validate (AgentConfig::validate does).
+/// The TeamAgent configuration the daemon runs: the AgentParams of `agent_params` (when given,
+/// else the defaults); team, robot, team size, mode, match duration, budget and initial pose
+/// from the config; `roles` (when given) as the attack context's field-role priority (over the
+/// agent params). Does not validate (AgentConfig::validate does).
 AgentConfig to_agent_config(const DaemonConfig& config);
 
 }  // namespace tacit

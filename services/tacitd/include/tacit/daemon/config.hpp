@@ -19,6 +19,7 @@
 namespace tacit {
 
 struct ShaperProfile;  // tacit/netem/profile.hpp (held by pointer: a config is cheap to copy)
+struct AgentParams;    // tacit/core/team_agent.hpp (held by pointer, as the shaper profile)
 struct TeamKey;        // tacit/transport/team_key.hpp
 
 /// A config that cannot be used. what() = "<origin>:<line>:<column>: <key>: <reason>" (line and
@@ -87,6 +88,11 @@ struct DaemonConfig {
   /// defaults when no path is given).
   std::shared_ptr<const ShaperProfile> shaper_profile;
   CoordinationMode mode = CoordinationMode::event_elvd;
+  /// Agent parameters file (agent_params_yaml.hpp) as resolved (relative paths are taken from
+  /// the config's folder); empty: the default AgentParams.
+  std::string agent_params_path;
+  /// Loaded and validated from agent_params_path at parse time; null: the default AgentParams.
+  std::shared_ptr<const AgentParams> agent_params;
   /// Field-role priority order of the attack context (a permutation of the six field roles);
   /// empty: the coordinator's default.
   std::vector<Role> roles;
@@ -119,9 +125,10 @@ struct DaemonConfig {
 /// Parses a config from YAML text. `origin` names the source in errors (and is the base folder
 /// for a relative shaper_profile: its parent directory; "" or a name without '/' = current dir).
 /// Every key is checked: unknown keys, wrong types, out-of-range values, an unknown transport
-/// (the message lists the known ones), a missing required key (team, robot, transport) and an
-/// unreadable or invalid shaper profile throw ConfigError. Returns a fully validated config
-/// (to_agent_config() of it does not throw).
+/// (the message lists the known ones), a missing required key (team, robot, transport), an
+/// unreadable or invalid shaper profile and an unreadable or invalid agent params file (the
+/// message holds the AgentParamsError, which names that file and its key) throw ConfigError.
+/// Returns a fully validated config (to_agent_config() of it does not throw).
 DaemonConfig parse_daemon_config(const std::string& yaml_text, const std::string& origin);
 
 /// Largest config file load_daemon_config reads (the repository's are about 1 KiB).
