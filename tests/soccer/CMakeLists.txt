@@ -81,7 +81,10 @@ foreach(_bad "duel --home tacit --away event --matches 3 --out ${_duel_out}/bad"
              "match --params ${_duel_out}/bad_params.yaml --matches 1 --out ${_duel_out}/bad"
              "duel --home tacit --away no-such-mode --out ${_duel_out}/bad"
              "league --modes event --matches 2 --out ${_duel_out}/bad"
-             "league --no-such-option --out ${_duel_out}/bad")
+             "league --no-such-option --out ${_duel_out}/bad"
+             "match --modes no-such-mode --matches 1 --out ${_duel_out}/bad"
+             "sweep --modes nope --loss 0 --matches 1 --out ${_duel_out}/bad"
+             "sweep --modes event --loss 0,120 --matches 1 --out ${_duel_out}/bad")
   string(MAKE_C_IDENTIFIER "${_bad}" _name)
   string(SUBSTRING "${_name}" 0 40 _name)
   add_test(NAME tacit_sim_exit2_${_name}

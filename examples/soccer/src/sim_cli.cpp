@@ -45,6 +45,16 @@ CoordinationMode parse_mode(const std::string& name) {
   return *m;
 }
 
+/// The --modes list and --matches of `match` and `sweep`: at least one mode, each known and given
+/// once, K >= 1. Throws std::invalid_argument (a usage error: exit 2).
+void check_mode_list(const std::vector<std::string>& modes, int matches) {
+  if (modes.empty()) throw std::invalid_argument("--modes: give at least one mode");
+  if (matches < 1) throw std::invalid_argument("--matches must be >= 1");
+  std::set<std::string> unique(modes.begin(), modes.end());
+  if (unique.size() != modes.size()) throw std::invalid_argument("--modes: a mode is repeated");
+  for (const std::string& mode : modes) parse_mode(mode);
+}
+
 MatchConfig base_config(const CommonOptions& c, const std::string& mode, std::uint64_t seed) {
   MatchConfig m;
   m.sim = sim_params(c);
@@ -340,10 +350,12 @@ int run_league_command(const LeagueCommandOptions& o) {
 
 int run_match_command(const MatchCommandOptions& o) {
   try {
-    if (o.modes.empty()) throw std::invalid_argument("--modes: give at least one mode");
-    if (o.matches < 1) throw std::invalid_argument("--matches must be >= 1");
-    std::set<std::string> unique(o.modes.begin(), o.modes.end());
-    if (unique.size() != o.modes.size()) throw std::invalid_argument("--modes: a mode is repeated");
+    check_mode_list(o.modes, o.matches);
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim match: " << e.what() << "\n";
+    return 2;
+  }
+  try {
     std::vector<MatchConfig> configs;
     for (const std::string& mode : o.modes) {
       for (int k = 0; k < o.matches; ++k) {
@@ -405,14 +417,17 @@ int run_match_command(const MatchCommandOptions& o) {
 }
 
 int run_sweep_command(const SweepCommandOptions& o) {
+  std::vector<double> levels;
+  std::optional<BurstSpec> burst;
   try {
-    if (o.modes.empty()) throw std::invalid_argument("--modes: give at least one mode");
-    if (o.matches < 1) throw std::invalid_argument("--matches must be >= 1");
-    std::set<std::string> unique(o.modes.begin(), o.modes.end());
-    if (unique.size() != o.modes.size()) throw std::invalid_argument("--modes: a mode is repeated");
-    const std::vector<double> levels = parse_loss_list(o.loss);
-    std::optional<BurstSpec> burst;
+    check_mode_list(o.modes, o.matches);
+    levels = parse_loss_list(o.loss);
     if (!o.burst.empty()) burst = parse_burst(o.burst);
+  } catch (const std::exception& e) {
+    std::cerr << "tacit-sim sweep: " << e.what() << "\n";
+    return 2;
+  }
+  try {
     ShaperProfile base;
     if (!o.common.shaper_path.empty()) base = load_shaper_profile(o.common.shaper_path);
     for (const ShaperPhase& ph : base.phases) {
