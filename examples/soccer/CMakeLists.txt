@@ -20,6 +20,7 @@ add_library(tacit_soccer STATIC
   src/league.cpp
   src/team_agent_adapter.cpp
   src/report.cpp
+  src/shot_outcomes.cpp
   src/parallel.cpp
   src/sweep.cpp)
 add_library(tacit::soccer ALIAS tacit_soccer)

@@ -27,6 +27,10 @@ MatchResult fake_result(double striker, double jolly, std::uint64_t packets, int
   r.goals_against = ga;
   r.shots_for = 3 * gf;
   r.shots_against = 2 * ga + 1;
+  r.shots_against_outcomes.shots = r.shots_against;
+  r.shots_against_outcomes.goal = ga;
+  r.shots_against_outcomes.stopped_by[static_cast<std::size_t>(Role::striker)] = ga + 1;
+  r.shots_against_outcomes.stopped_by[kRoleCount] = 1;
   return r;
 }
 
@@ -74,6 +78,11 @@ TEST_CASE("summaries aggregate the matches of a mode") {
   REQUIRE(s[0].goals_against == Approx(1.0 / 3.0));
   REQUIRE(s[0].shots_for == Approx(3.0));
   REQUIRE(s[0].shots_against == Approx(5.0 / 3.0));
+  REQUIRE(s[0].shot_outcomes.goal == Approx(1.0 / 3.0));
+  REQUIRE(s[0].shot_outcomes.stopped_by[static_cast<std::size_t>(Role::striker)] ==
+          Approx(4.0 / 3.0));
+  REQUIRE(s[0].shot_outcomes.stopped_by[kRoleCount] == Approx(1.0));
+  REQUIRE(s[0].shot_outcomes.stopped_by[static_cast<std::size_t>(Role::goalie)] == 0.0);
   REQUIRE_THROWS_AS(summarize("none", std::vector<MatchResult>{}), std::invalid_argument);
 }
 
@@ -88,13 +97,19 @@ TEST_CASE("results.json has exactly the documented schema and parses back") {
   REQUIRE(modes.size() == 2);
   for (const char* name : {"event", "event-elvd"}) {
     const nlohmann::json& m = modes.at(name);
-    REQUIRE(m.size() == 12);
-    for (const char* key : {"matches", "roles", "overlap_total_s_per_min", "packets_per_team",
-                            "agreement", "nearest_is_striker", "strikers_not_one", "inputs",
-                            "goals_for", "goals_against", "shots_for", "shots_against"}) {
+    REQUIRE(m.size() == 13);
+    for (const char* key :
+         {"matches", "roles", "overlap_total_s_per_min", "packets_per_team", "agreement",
+          "nearest_is_striker", "strikers_not_one", "inputs", "goals_for", "goals_against",
+          "shots_for", "shots_against", "shots_against_outcomes"}) {
       REQUIRE(m.contains(key));
     }
     REQUIRE(m.at("strikers_not_one").is_number());
+    const nlohmann::json& so = m.at("shots_against_outcomes");
+    REQUIRE(so.size() == 6);
+    REQUIRE(so.at("stopped_by").size() == 8);  // the seven roles and no_role
+    REQUIRE(so.at("stopped_by").contains("no_role"));
+    REQUIRE(so.at("goal").is_number());
     REQUIRE(m.at("inputs").is_null());  // the test summaries report no inputs digests
     REQUIRE(m.at("packets_per_team").size() == 2);
     REQUIRE(m.at("packets_per_team").at("mean").is_number());

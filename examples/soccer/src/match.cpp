@@ -123,6 +123,7 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
   const auto cognition_every = static_cast<std::size_t>(sp.cognition_every());
   const double dt = sp.dt();
 
+  ShotTracker shots;
   for (std::size_t tick = 0; !world.finished(); ++tick) {
     const double now = world.time();
     const GameState state = world.game_state();
@@ -144,6 +145,7 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
     }
     opponents.decide(world, opp_cmd);
     world.step(team.commands(), opp_cmd);
+    shots.after_step(world, team.recorded_roles());
   }
   if (trace) trace->close();
 
@@ -151,6 +153,7 @@ MatchResult run_match(const MatchConfig& config, const AgentFactory& factory,
   result.mode = std::string(to_string(config.mode));
   result.seed = config.seed;
   finish_result(result, world, team, config.keep_role_trace);
+  result.shots_against_outcomes = shots.outcomes();
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

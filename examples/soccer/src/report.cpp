@@ -65,6 +65,14 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
     ga += r.goals_against;
     sf += r.shots_for;
     sa += r.shots_against;
+    const ShotOutcomes& o = r.shots_against_outcomes;
+    ShotOutcomeMeans& m = s.shot_outcomes;
+    m.goal += o.goal;
+    for (std::size_t i = 0; i < o.stopped_by.size(); ++i) m.stopped_by[i] += o.stopped_by[i];
+    m.played_by_opponent += o.played_by_opponent;
+    m.out += o.out;
+    m.rolled_dead += o.rolled_dead;
+    m.interrupted += o.interrupted;
   }
   const double k = static_cast<double>(results.size());
   s.packets_mean = packets / k;
@@ -77,6 +85,10 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   s.goals_against = ga / k;
   s.shots_for = sf / k;
   s.shots_against = sa / k;
+  ShotOutcomeMeans& m = s.shot_outcomes;
+  for (double* v : {&m.goal, &m.played_by_opponent, &m.out, &m.rolled_dead, &m.interrupted})
+    *v /= k;
+  for (double& v : m.stopped_by) v /= k;
   return s;
 }
 
@@ -122,6 +134,19 @@ nlohmann::ordered_json results_json(const nlohmann::json& config,
     mode["goals_against"] = s.goals_against;
     mode["shots_for"] = s.shots_for;
     mode["shots_against"] = s.shots_against;
+    const ShotOutcomeMeans& so = s.shot_outcomes;
+    ojson stopped = ojson::object();
+    for (Role r : report_roles())
+      stopped[std::string(tacit::to_string(r))] = so.stopped_by[static_cast<std::size_t>(r)];
+    stopped["no_role"] = so.stopped_by[kRoleCount];
+    ojson outcomes;
+    outcomes["goal"] = so.goal;
+    outcomes["stopped_by"] = stopped;
+    outcomes["played_by_opponent"] = so.played_by_opponent;
+    outcomes["out"] = so.out;
+    outcomes["rolled_dead"] = so.rolled_dead;
+    outcomes["interrupted"] = so.interrupted;
+    mode["shots_against_outcomes"] = outcomes;
     m[s.mode] = mode;
   }
   doc["modes"] = m;
@@ -177,6 +202,14 @@ std::string results_markdown(std::span<const ModeSummary> modes, const std::stri
   });
   row("shots on target for / against (per match)", [](const ModeSummary& s) {
     return fixed(s.shots_for, 2) + " / " + fixed(s.shots_against, 2);
+  });
+  row("shots against: in goal / stopped by the keeper / by the others", [](const ModeSummary& s) {
+    const ShotOutcomeMeans& o = s.shot_outcomes;
+    double field = 0.0;
+    for (std::size_t i = 0; i < o.stopped_by.size(); ++i)
+      if (i != static_cast<std::size_t>(Role::goalie)) field += o.stopped_by[i];
+    return fixed(o.goal, 2) + " / " +
+           fixed(o.stopped_by[static_cast<std::size_t>(Role::goalie)], 2) + " / " + fixed(field, 2);
   });
   row("matches", [](const ModeSummary& s) { return std::to_string(s.matches); });
   return md;

@@ -86,6 +86,10 @@ class TeamRuntime {
   std::span<const AgentOutput* const> decisions() const { return decisions_; }
   /// Robot i's role in the last record() (kNoRole when it has none).
   RoleId recorded_role(std::size_t i) const { return tick_roles_[i]; }
+  /// recorded_role() of every robot, index = robot − 1.
+  std::span<const RoleId> recorded_roles() const {
+    return std::span<const RoleId>(tick_roles_.data(), size());
+  }
   RoleTrace& roles() { return roles_; }
   TeamPackets packets() const;
 

@@ -33,6 +33,7 @@
 #include "tacit/packet_path/packet_path.hpp"
 #include "tacit/soccer/metrics.hpp"
 #include "tacit/soccer/opponents.hpp"
+#include "tacit/soccer/shot_outcomes.hpp"
 #include "tacit/soccer/sim_params.hpp"
 #include "tacit/soccer/snapshot_svg.hpp"
 #include "tacit/soccer/world.hpp"
@@ -132,6 +133,8 @@ struct MatchResult {
   /// our team / by the opponents.
   int shots_for = 0;
   int shots_against = 0;
+  /// What became of each shot against (shot_outcomes.hpp).
+  ShotOutcomes shots_against_outcomes;
   double sim_seconds = 0.0;
   double playing_seconds = 0.0;
   int falls = 0;      ///< own team

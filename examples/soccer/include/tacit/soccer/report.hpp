@@ -10,10 +10,14 @@
 //                            "strikers_not_one": z,
 //                            "inputs": null | {"differ": d, "split_given_differ": p},
 //                            "goals_for": g, "goals_against": a,
-//                            "shots_for": sf, "shots_against": sa}}}
+//                            "shots_for": sf, "shots_against": sa,
+//                            "shots_against_outcomes": {"goal": g, "stopped_by": {"<role>": x,
+//                                ..., "no_role": x}, "played_by_opponent": p, "out": o,
+//                                "rolled_dead": d, "interrupted": i}}}}
 //    role keys are tacit::to_string(Role) (striker, defender1, jolly, defender2, libero,
 //    supporter, goalie); means are over the K matches; goals_for / goals_against and shots_for /
-//    shots_against (kicks on target, MatchResult) are means per match; agreement,
+//    shots_against (kicks on target, MatchResult) and the shots' outcomes (shot_outcomes.hpp) are
+//    means per match; agreement,
 //    nearest_is_striker, strikers_not_one and the inputs fractions are the means of the per-match
 //    fractions (metrics.hpp); "inputs" is null for modes whose agents report no inputs digest (all
 //    but tacit). ci95 is the half-width of the 95 % confidence interval of the mean with Student's
@@ -43,6 +47,16 @@ struct MeanCi {
 /// Non-finite values throw std::invalid_argument.
 MeanCi mean_ci95(std::span<const double> values);
 
+/// ShotOutcomes as means per match.
+struct ShotOutcomeMeans {
+  double goal = 0.0;
+  std::array<double, kRoleCount + 1> stopped_by{};  ///< index Role value; kRoleCount = no role
+  double played_by_opponent = 0.0;
+  double out = 0.0;
+  double rolled_dead = 0.0;
+  double interrupted = 0.0;
+};
+
 struct ModeSummary {
   std::string mode;
   int matches = 0;
@@ -60,6 +74,7 @@ struct ModeSummary {
   double goals_against = 0.0;       ///< mean per match
   double shots_for = 0.0;           ///< mean per match (MatchResult::shots_for)
   double shots_against = 0.0;       ///< mean per match
+  ShotOutcomeMeans shot_outcomes;   ///< what became of the shots against (shot_outcomes.hpp)
 };
 
 /// Aggregates the matches of one mode. Throws std::invalid_argument if `results` is empty.
