@@ -2,13 +2,13 @@
 // values, absent keys keep the base, and every bad file is an AgentParamsError naming the key.
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "../support/temp_dir.hpp"
 #include "tacit/services/agent_params_yaml.hpp"
 
 using tacit::agent_params_from_yaml;
@@ -90,22 +90,6 @@ std::string error_of(const std::string& text) {
 bool contains(const std::string& s, const std::string& needle) {
   return s.find(needle) != std::string::npos;
 }
-
-/// A temporary folder removed at scope exit.
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    path = std::filesystem::temp_directory_path() /
-           ("tacit_agent_params_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-};
 
 }  // namespace
 
@@ -219,7 +203,7 @@ TEST_CASE("values the validate functions refuse are named by their key") {
 }
 
 TEST_CASE("files: a written file loads, a missing one is an AgentParamsError") {
-  const TempDir dir;
+  const tacit::test::TempDir dir("agent-params");
   const std::string path = (dir.path / "agent.yaml").string();
   {
     std::ofstream out(path);

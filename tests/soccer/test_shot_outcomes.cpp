@@ -11,18 +11,24 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-/// One opponent shoots from 2 m in front of our goal (−x in the first half) straight at its
-/// centre; our player 1 stands far off, our player 2 on the shot line 1 m in front of the
-/// goal or far off. Returns the tracker's outcomes after the ball has come to rest or 10 s.
-ShotOutcomes shoot(bool blocker, RoleId blocker_role) {
+/// `own` players against one opponent; no falls, no penalties, exact kicks of 0.5 s.
+SimParams scripted_kicks(int own) {
   SimParams p;
-  p.own_players = 2;
+  p.own_players = own;
   p.opponent_players = 1;
   p.fall.rate_per_min = 0.0;
   p.penalty.enabled = false;
   p.kick.duration_min = p.kick.duration_max = 0.5;
   p.kick.direction_stddev = 0.0;
   p.kick.speed_stddev = 0.0;
+  return p;
+}
+
+/// One opponent shoots from 2 m in front of our goal (−x in the first half) straight at its
+/// centre; our player 1 stands far off, our player 2 on the shot line 1 m in front of the
+/// goal or far off. Returns the tracker's outcomes after the ball has come to rest or 10 s.
+ShotOutcomes shoot(bool blocker, RoleId blocker_role) {
+  const SimParams p = scripted_kicks(2);
   SoccerWorld w(p, 3);
   w.start_playing();
   const double goal_x = -p.field.half_length();
@@ -82,13 +88,7 @@ TEST_CASE("a robot without a role that stops a shot counts as no role") {
 }
 
 TEST_CASE("kicks that are not shots on target are not followed") {
-  SimParams p;
-  p.own_players = 1;
-  p.opponent_players = 1;
-  p.fall.rate_per_min = 0.0;
-  p.penalty.enabled = false;
-  p.kick.duration_min = p.kick.duration_max = 0.5;
-  p.kick.direction_stddev = 0.0;
+  const SimParams p = scripted_kicks(1);
   SoccerWorld w(p, 4);
   w.start_playing();
   const double gap = p.walk.robot_radius + p.ball.radius + 0.03;
