@@ -196,12 +196,15 @@ void resolve_params(CommonOptions& c) {
   if (!c.given.count("--minutes")) c.minutes = c.base.game.half_minutes * c.base.game.halves;
 }
 
-int run_params_command(bool defaults, const std::string& out_path) {
+namespace {
+
+/// `tacit-sim <command> --defaults [--out FILE]`: `text` on stdout or into FILE.
+int write_defaults(const char* command, bool defaults, const std::string& out_path,
+                   const std::string& text) {
   if (!defaults) {
-    std::cerr << "tacit-sim params: give --defaults\n";
+    std::cerr << "tacit-sim " << command << ": give --defaults\n";
     return 2;
   }
-  const std::string text = sim_params_yaml(SimParams{});
   if (out_path.empty()) {
     std::cout << text;
   } else {
@@ -210,18 +213,14 @@ int run_params_command(bool defaults, const std::string& out_path) {
   return 0;
 }
 
+}  // namespace
+
+int run_params_command(bool defaults, const std::string& out_path) {
+  return write_defaults("params", defaults, out_path, sim_params_yaml(SimParams{}));
+}
+
 int run_agent_params_command(bool defaults, const std::string& out_path) {
-  if (!defaults) {
-    std::cerr << "tacit-sim agent-params: give --defaults\n";
-    return 2;
-  }
-  const std::string text = agent_params_yaml(AgentParams{});
-  if (out_path.empty()) {
-    std::cout << text;
-  } else {
-    write_text_file(out_path, text);
-  }
-  return 0;
+  return write_defaults("agent-params", defaults, out_path, agent_params_yaml(AgentParams{}));
 }
 
 int run_duel_command(const DuelCommandOptions& o) {
