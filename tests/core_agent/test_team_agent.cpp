@@ -259,6 +259,37 @@ TEST_CASE("the striker is the field player nearest to the ball") {
   CHECK(best_d < 0.5);
 }
 
+TEST_CASE("in defence tacit's jolly blocks the shot line / the paper's modes keep SPQR's") {
+  // The ball in the own half (the defend context): tacit's jolly stands on the ball–goal line
+  // defend_jolly_gap in front of defender1; event's jolly is SPQR's forward one, ahead of the ball.
+  const Vec2 ball{-3.0, 1.0};
+  for (CoordinationMode mode : {CoordinationMode::tacit, CoordinationMode::event}) {
+    INFO("mode " << to_string(mode));
+    auto team = make_team(mode);
+    run_world(team, 5.0, ball, false, true);
+    const TeamAssignment& a = team[1].assignment();
+    REQUIRE(a.context == Context::defend);
+    const auto task = [&](std::string_view name) {
+      for (const Task& t : a.tasks)
+        if (t.name == name) return t.target;
+      FAIL("no task " << name);
+      return Vec2{};
+    };
+    const Vec2 g = AgentConfig{}.params.coordination.field.own_goal();
+    const Vec2 jolly = task("jolly"), defender1 = task("defender1");
+    if (mode == CoordinationMode::tacit) {
+      const TaskParams p;
+      // |b − G| = 1.80: d1 = 1.00, dj = min(1.00 + 0.7, max(1.00, 1.80 − 0.4)) = 1.40.
+      const Vec2 u = (ball - g).normalized();
+      CHECK(distance(jolly, g + u * 1.4028) < 0.02);
+      CHECK(distance(jolly, defender1) == Approx(std::min(p.defend_jolly_gap, 0.4)).margin(0.02));
+    } else {
+      CHECK(jolly.x == Approx(ball.x + 1.5 * 0.4).margin(0.02));
+      CHECK(jolly.y == Approx(-1.8));
+    }
+  }
+}
+
 TEST_CASE("event mode sends rarely / fixed rate on schedule / perfect every tick") {
   for (CoordinationMode mode :
        {CoordinationMode::event, CoordinationMode::fixed, CoordinationMode::perfect}) {

@@ -136,8 +136,32 @@ TEST_CASE("defend context pulls defenders back and forward spots in") {
   const TaskParams p;
   const Vec2 b{0.0, 0.0};
   CHECK(role_target(Role::defender1, b, Context::defend, f, p).x == Approx(-4.5 + 2.2 * 0.8));
-  CHECK(role_target(Role::jolly, b, Context::defend, f, p).x == Approx(1.5 * 0.4));
+  CHECK(role_target(Role::jolly, b, Context::ball_lost, f, p).x == Approx(1.5));
   CHECK(role_target(Role::defender1, b, Context::ball_lost, f, p).x == Approx(-4.5 + 2.2));
+}
+
+TEST_CASE("in defence the jolly blocks the shot line, between defender1 and the ball") {
+  const FieldDimensions f;
+  TaskParams p;
+  // Ball far: d1 = 2.2·0.8 = 1.76, the jolly 0.7 m in front of it on the line to the ball.
+  const Vec2 j = role_target(Role::jolly, {0.0, 0.0}, Context::defend, f, p);
+  CHECK(j.x == Approx(-4.5 + 1.76 + 0.7));
+  CHECK(j.y == Approx(0.0));
+  // Ball near: never nearer the ball than defender_ball_gap / 2 (0.4 m) ...
+  const Vec2 b{-3.0, 1.0};
+  const Vec2 g = f.own_goal();
+  const Vec2 near = role_target(Role::jolly, b, Context::defend, f, p);
+  CHECK(distance(near, b) == Approx(0.4));
+  CHECK(std::abs((near - g).cross(b - g)) < 1e-9);  // on the ball-goal line
+  // ... nor behind defender1 (the ball within its minimum depth: both on one spot).
+  const Vec2 close{-4.2, 0.0};
+  CHECK(distance(role_target(Role::jolly, close, Context::defend, f, p),
+                 role_target(Role::defender1, close, Context::defend, f, p)) == Approx(0.0));
+  // defend_jolly_gap = 0: SPQR's forward jolly, its offset shrunk by fs = 0.4.
+  p.defend_jolly_gap = 0.0;
+  CHECK(role_target(Role::jolly, {0.0, 0.0}, Context::defend, f, p).x == Approx(1.5 * 0.4));
+  p.defend_jolly_gap = -0.1;
+  CHECK_THROWS_AS(validate(p, f), std::invalid_argument);
 }
 
 TEST_CASE("targets are clamped into the field / also for a ball outside it") {

@@ -24,6 +24,8 @@ tacit_add_test(test_repair SOURCES test_repair.cpp LIBS tacit_packet_path tacit_
 # In-process: AgentParams from / to YAML (services/agent_params).
 tacit_add_test(test_agent_params_yaml SOURCES test_agent_params_yaml.cpp
                LIBS tacit_agent_params_yaml)
+target_compile_definitions(test_agent_params_yaml
+  PRIVATE TACIT_EXAMPLE_PARAMS_DIR="${PROJECT_SOURCE_DIR}/examples/soccer/params")
 # In-process: the JSON form of a TeamEvent.
 tacit_add_test(test_cli_event_json SOURCES test_cli_event_json.cpp
                LIBS tacit_cli_solve tacit_core_codec)

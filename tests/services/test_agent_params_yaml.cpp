@@ -59,6 +59,7 @@ std::vector<std::pair<std::string, double*>> fields(AgentParams& p) {
           {"tasks.second_forward_y", &t.second_forward_y},
           {"tasks.defend_depth_scale", &t.defend_depth_scale},
           {"tasks.defend_forward_scale", &t.defend_forward_scale},
+          {"tasks.defend_jolly_gap", &t.defend_jolly_gap},
           {"context.min_ball_confidence", &c.min_ball_confidence},
           {"context.defend_x", &c.defend_x},
           {"context.contest_x", &c.contest_x},
@@ -200,6 +201,15 @@ TEST_CASE("values the validate functions refuse are named by their key") {
   } catch (const AgentParamsError& e) {
     CHECK(e.key() == "striker.stay_bonus");
   }
+}
+
+TEST_CASE("the shipped agent_spqr_jolly.yaml turns the shot-line jolly off, nothing else") {
+  const AgentParams p =
+      load_agent_params_file(std::string(TACIT_EXAMPLE_PARAMS_DIR) + "/agent_spqr_jolly.yaml");
+  CHECK(p.coordination.tasks.defend_jolly_gap == 0.0);
+  AgentParams expected;
+  expected.coordination.tasks.defend_jolly_gap = 0.0;
+  check_equal(p, expected);
 }
 
 TEST_CASE("files: a written file loads, a missing one is an AgentParamsError") {

@@ -51,6 +51,7 @@ ModeTraits traits_of(CoordinationMode mode) {
       t.inputs = CoordinationInputs::shared_records;
       t.local_targets = true;
       t.striker_claims = true;
+      t.shot_line_jolly = true;
       break;
   }
   return t;

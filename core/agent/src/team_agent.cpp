@@ -110,11 +110,19 @@ EventParams event_params(const AgentConfig& c) {
   return e;
 }
 
+/// The coordination parameters a mode uses: the paper's modes keep SPQR's forward jolly.
+CoordinationParams coordination_of(const CoordinationParams& params, const ModeTraits& traits) {
+  CoordinationParams p = params;
+  if (!traits.shot_line_jolly) p.tasks.defend_jolly_gap = 0.0;
+  return p;
+}
+
 }  // namespace
 
 TeamAgent::TeamAgent(const AgentConfig& config, std::uint64_t seed)
     : config_(validated(config)),
       traits_(traits_of(config.mode)),
+      coordination_(coordination_of(config_.params.coordination, traits_)),
       rng_(seed),
       estimator_(config.robot, config.params.local, config.initial_pose, rng_),
       self_as_seen_(config.robot, config.params.teammate),
@@ -217,7 +225,7 @@ void TeamAgent::update_position_generator(const DistributedWorldModel& dwm) {
     }
     sites_.push_back(s);
   }
-  const Bounds bounds = Bounds::of_field(config_.params.coordination.field);
+  const Bounds bounds = Bounds::of_field(coordination_.field);
   if (traits_.generator == PositionGenerator::point_voronoi) {
     std::vector<Vec2> points;
     points.reserve(sites_.size());
@@ -236,7 +244,7 @@ Vec2 TeamAgent::local_target(const LocalModel& lm, const AgentAssignment& mine) 
   if (mine.task < 0 || static_cast<std::size_t>(mine.task) >= assignment_.tasks.size())
     return mine.target;
   const Task& shared = assignment_.tasks[static_cast<std::size_t>(mine.task)];
-  const CoordinationParams& cp = config_.params.coordination;
+  const CoordinationParams& cp = coordination_;
   try {
     // The task targets depend on the ball alone (make_tasks): the ball of f on the private
     // inputs is all of the private DWM that is needed.
@@ -385,8 +393,8 @@ void TeamAgent::coordinate_team(double now) {
       for (const TeammateModel& m : shared_) models.push_back(model_of(m.robot));
       striker = striker_of(model_of(config_.robot), models, now, std::nullopt);
     }
-    assignment_ = coordinate(dwm_, nodes, sites, config_.params.coordination, previous, now,
-                             traits_.method, striker);
+    assignment_ =
+        coordinate(dwm_, nodes, sites, coordination_, previous, now, traits_.method, striker);
     persistence_ = assignment_.persistence;
     have_assignment_ = true;
   } catch (const std::invalid_argument&) {
@@ -407,8 +415,7 @@ std::optional<RobotId> TeamAgent::striker_of(const TeammateModel& self,
   std::vector<StrikerCandidate> candidates = striker_candidates(teammates, self, ball);
   for (StrikerCandidate& c : candidates)
     if (favoured && c.robot == *favoured) c.bonus = config_.params.striker.event_margin;
-  return choose_striker(candidates, config_.params.coordination.field.opponent_goal(),
-                        config_.params.striker);
+  return choose_striker(candidates, coordination_.field.opponent_goal(), config_.params.striker);
 }
 
 std::vector<StrikerCandidate> TeamAgent::striker_candidates(std::span<const TeammateModel> models,
@@ -418,8 +425,7 @@ std::vector<StrikerCandidate> TeamAgent::striker_candidates(std::span<const Team
   out.reserve(models.size() + 1);
   const auto add = [&](const TeammateModel& m, RobotId robot) {
     const AgentState& s = m.state;
-    if (robot == config_.params.coordination.goalie_robot || !s.active || s.fallen || s.penalized)
-      return;
+    if (robot == coordination_.goalie_robot || !s.active || s.fallen || s.penalized) return;
     StrikerCandidate c;
     c.robot = robot;
     c.pose = s.pose;
@@ -434,7 +440,7 @@ std::vector<StrikerCandidate> TeamAgent::striker_candidates(std::span<const Team
 }
 
 void TeamAgent::check_striker_claim(double now, const LocalModel& lm) {
-  if (config_.robot == config_.params.coordination.goalie_robot ||
+  if (config_.robot == coordination_.goalie_robot ||
       now - last_striker_event_ < config_.params.striker_min_interval)
     return;
   // The team once it has committed everything sent so far (the newest records) ...
@@ -480,7 +486,7 @@ void TeamAgent::check_striker_claim(double now, const LocalModel& lm) {
   const DistributedWorldModel dwm =
       merge_world_model(as_local_model(fresh, config_.robot, now), newest, merge);
   const TeamAssignment a =
-      coordinate(dwm, {}, {}, config_.params.coordination, persistence_from_reported(dwm, now), now,
+      coordinate(dwm, {}, {}, coordination_, persistence_from_reported(dwm, now), now,
                  traits_.method, claimed);
   const AgentAssignment* mine = a.find(config_.robot);
   announced_role_ = mine ? to_role_id(mine->role) : kNoRole;

@@ -11,6 +11,7 @@ namespace {
 struct Frame {
   Vec2 b, G, T, u, k;
   double s = 1.0, h = 0.0, ds = 1.0, fs = 1.0;
+  bool defend = false;
 };
 
 Frame make_frame(Vec2 ball, Context context, const FieldDimensions& f, const TaskParams& p) {
@@ -26,6 +27,7 @@ Frame make_frame(Vec2 ball, Context context, const FieldDimensions& f, const Tas
   if (fr.k == Vec2{}) fr.k = {1.0, 0.0};
   fr.s = fr.b.y >= 0.0 ? 1.0 : -1.0;
   if (context == Context::defend) {
+    fr.defend = true;
     fr.ds = p.defend_depth_scale;
     fr.fs = p.defend_forward_scale;
   }
@@ -43,11 +45,15 @@ Vec2 striker(const Frame& fr, const TaskParams& p) {
   return fr.b - fr.k * p.striker_behind;
 }
 
-Vec2 defender1(const Frame& fr, const TaskParams& p) {
+/// d1: defender1's distance from the own goal centre along u.
+double defender1_depth(const Frame& fr, const TaskParams& p) {
   const double far = p.defender1_depth * fr.ds;
-  const double d = std::clamp(distance(fr.b, fr.G) - p.defender_ball_gap,
-                              std::min(p.defender_min_depth, far), far);
-  return fr.G + fr.u * d;
+  return std::clamp(distance(fr.b, fr.G) - p.defender_ball_gap, std::min(p.defender_min_depth, far),
+                    far);
+}
+
+Vec2 defender1(const Frame& fr, const TaskParams& p) {
+  return fr.G + fr.u * defender1_depth(fr, p);
 }
 
 Vec2 defender2(const Frame& fr, const TaskParams& p, double side) {
@@ -55,6 +61,11 @@ Vec2 defender2(const Frame& fr, const TaskParams& p, double side) {
 }
 
 Vec2 jolly(const Frame& fr, const TaskParams& p) {
+  if (fr.defend && p.defend_jolly_gap > 0.0) {
+    const double d1 = defender1_depth(fr, p);
+    const double near_ball = distance(fr.b, fr.G) - 0.5 * p.defender_ball_gap;
+    return fr.G + fr.u * std::min(d1 + p.defend_jolly_gap, std::max(d1, near_ball));
+  }
   return {fr.b.x + p.jolly_ahead * fr.fs, -fr.s * p.jolly_y};
 }
 
@@ -127,15 +138,15 @@ Vec2 clamp_to_field(Vec2 p, const FieldDimensions& f, double margin) {
 }
 
 void validate(const TaskParams& p, const FieldDimensions& f) {
-  const double values[] = {p.field_margin,        p.goalie_radius,
-                           p.striker_behind,      p.defender1_depth,
-                           p.defender2_depth,     p.defender_min_depth,
-                           p.defender_ball_gap,   p.defender2_lateral,
-                           p.jolly_ahead,         p.jolly_y,
-                           p.libero_gap,          p.supporter_behind,
-                           p.supporter_lateral,   p.second_forward_ahead,
-                           p.second_forward_y,    p.defend_depth_scale,
-                           p.defend_forward_scale};
+  const double values[] = {p.field_margin,         p.goalie_radius,
+                           p.striker_behind,       p.defender1_depth,
+                           p.defender2_depth,      p.defender_min_depth,
+                           p.defender_ball_gap,    p.defender2_lateral,
+                           p.jolly_ahead,          p.jolly_y,
+                           p.libero_gap,           p.supporter_behind,
+                           p.supporter_lateral,    p.second_forward_ahead,
+                           p.second_forward_y,     p.defend_depth_scale,
+                           p.defend_forward_scale, p.defend_jolly_gap};
   for (double v : values) {
     if (!std::isfinite(v) || v < 0.0) {
       throw std::invalid_argument("TaskParams: every value must be finite and >= 0");

@@ -83,7 +83,8 @@ std::vector<Group> registry(AgentParams& p) {
         {"second_forward_ahead", &t.second_forward_ahead},
         {"second_forward_y", &t.second_forward_y},
         {"defend_depth_scale", &t.defend_depth_scale},
-        {"defend_forward_scale", &t.defend_forward_scale}},
+        {"defend_forward_scale", &t.defend_forward_scale},
+        {"defend_jolly_gap", &t.defend_jolly_gap}},
        [](const AgentParams& a) { validate(a.coordination.tasks, a.coordination.field); }});
   out.push_back({"context",
                  "when the team attacks, defends or has lost the ball (ContextParams, context.hpp)",

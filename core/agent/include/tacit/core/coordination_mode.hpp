@@ -58,6 +58,9 @@ struct ModeTraits {
   bool local_targets = false;
   /// The robot truly at the ball claims the striker role (striker.hpp); with shared inputs only.
   bool striker_claims = false;
+  /// In defence the jolly blocks the shot line (TaskParams::defend_jolly_gap); without it the
+  /// gap is 0: SPQR's forward jolly, the paper's roles.
+  bool shot_line_jolly = false;
 
   bool shared() const { return inputs != CoordinationInputs::private_models; }
   bool budgeted() const { return send != SendPolicy::every_tick; }

@@ -275,6 +275,8 @@ class TeamAgent {
 
   AgentConfig config_;
   ModeTraits traits_;
+  /// config_.params.coordination as this mode uses it (ModeTraits::shot_line_jolly).
+  CoordinationParams coordination_;
   Rng rng_;
   LocalModelEstimator estimator_;
   std::vector<TeammateModel> teammates_;         ///< robots 1..N except self, ascending

@@ -17,7 +17,10 @@
 //   defender2         G + u·d2 + (0, −s·defender2_lateral), d2 = defender2_depth·ds
 //                                                        (deeper, other side)
 //   defender2_ball_side   same with +s
-//   jolly             (b.x + jolly_ahead·fs, −s·jolly_y) (forward support, other side)
+//   jolly             (b.x + jolly_ahead·fs, −s·jolly_y) (forward support, other side);
+//                     in the defend context with defend_jolly_gap > 0 instead G + u·dj,
+//                     dj = min(d1 + defend_jolly_gap, max(d1, |b − G| − defender_ball_gap/2))
+//                     (a second body on the shot line, between defender1 and the ball)
 //   jolly_centre      (b.x + (jolly_ahead + 0.5)·fs, 0)
 //   libero            (−h + penalty_area_length + libero_gap, clamp(0.25·b.y, ±goal_width/2))
 //   libero_ball_side  (−h + penalty_area_length + libero_gap, s·(penalty_area_width/2 − 0.5))
@@ -54,6 +57,11 @@ struct TaskParams {
   double second_forward_y = 1.2;
   double defend_depth_scale = 0.8;    ///< ds: defenders closer to the own goal when defending
   double defend_forward_scale = 0.4;  ///< fs: forward offsets shrink when defending
+  /// In the defend context the jolly stands on the ball–goal line this far in front of
+  /// defender1 (never nearer the ball than defender_ball_gap/2) instead of forward; 0: SPQR's
+  /// forward jolly in every context. Only modes with ModeTraits::shot_line_jolly (mode tacit)
+  /// use it; the paper's modes keep SPQR's roles.
+  double defend_jolly_gap = 0.7;
 };
 
 /// Throws std::invalid_argument if a value is not finite or a length is negative, or if the
