@@ -383,6 +383,7 @@ void TeamAgent::coordinate_team(double now) {
       // Who plays the ball is decided on the records committed D_s ago.
       const TeammateModelParams& p = config_.params.teammate;
       const double at = now - striker_commit_delay();
+      striker_commit_time_ = at;
       const auto model_of = [&](RobotId robot) {
         const SharedRecord* r = table_.committed(robot, at);
         const TeamEvent e = r ? event_of(*r) : TeamEvent{};
@@ -400,6 +401,13 @@ void TeamAgent::coordinate_team(double now) {
   } catch (const std::invalid_argument&) {
     ++counters_.coordination_errors;  // keep the previous assignment
   }
+}
+
+std::uint64_t TeamAgent::shared_inputs_digest() const {
+  const std::uint64_t roles = table_.digest(commit_time_);
+  if (!traits_.striker_claims) return roles;
+  const std::uint64_t striker = table_.digest(striker_commit_time_);
+  return roles ^ (striker + 0x9e3779b97f4a7c15ULL + (roles << 6) + (roles >> 2));
 }
 
 std::optional<RobotId> TeamAgent::striker_of(const TeammateModel& self,

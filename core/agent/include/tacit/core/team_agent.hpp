@@ -214,8 +214,9 @@ class TeamAgent {
   const TeammateModel& self_as_seen() const;
   /// The team table (mode tacit; empty in the other modes).
   const TeamTable& table() const { return table_; }
-  /// Mode tacit: TeamTable::digest at the commit time of the last tick (what the auction ran on).
-  std::uint64_t shared_inputs_digest() const { return table_.digest(commit_time_); }
+  /// Mode tacit: TeamTable::digest at the last tick's commit times — of the roles (now − D) and
+  /// of the striker decision (now − D_s) — combined: what the auction ran on.
+  std::uint64_t shared_inputs_digest() const;
   /// Mode tacit: the channel's loss L of the last tick and the commit delays it gave (s).
   double team_loss() const { return team_loss_; }
   double commit_delay() const;
@@ -287,7 +288,8 @@ class TeamAgent {
   TeammateModel self_shared_;    ///< shared_records: own committed record, predicted to now
   TeammateModel self_latest_;    ///< shared_records: own newest record, predicted (event policy)
   double commit_time_ = kNever;  ///< shared_records: the last tick's now − commit_delay
-  double last_striker_event_ = kNever;  ///< when this robot last raised kReasonStriker
+  double striker_commit_time_ = kNever;  ///< striker_claims: the last tick's now − D_s
+  double last_striker_event_ = kNever;   ///< when this robot last raised kReasonStriker
   /// The role a pending striker event announces (its claim or release), or kNoRole.
   RoleId announced_role_ = kNoRole;
   DistributedWorldModel dwm_;
