@@ -26,8 +26,8 @@ function(tacit_add_test name)
   if("multiprocess" IN_LIST T_LABELS OR "team" IN_LIST T_LABELS)
     # Whole teams of real-time processes (tacitd, the live simulator) run alone, so that their
     # timing bounds (rejoin within 3 s, daemons stopping within 2 s) do not depend on what else
-    # runs. (The kill -9 case's low agreement once blamed on that was a consistent-input bug,
-    # fixed in 44a68ce: docs/reliability.md, "Faults".)
+    # runs. (Low agreement in the kill -9 case is not a symptom of load: docs/reliability.md,
+    # "Faults".)
     catch_discover_tests(${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
       PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)
   elseif(T_LABELS)

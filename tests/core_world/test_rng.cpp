@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tacit/core/rng.hpp"
+#include "tacit/core/splitmix64.hpp"
 
 using tacit::Rng;
 
@@ -33,6 +34,19 @@ TEST_CASE("Rng: reference values of xoshiro256** seeded by splitmix64 are stable
   const std::uint64_t m = s1 * 5;
   const std::uint64_t expected = ((m << 7) | (m >> 57)) * 9;
   CHECK(first == expected);
+}
+
+TEST_CASE(
+    "hash_combine: the golden-ratio combine through splitmix64's finaliser, order-dependent") {
+  using tacit::hash_combine;
+  using tacit::splitmix64_mix;
+  // From hash 0 and value 0 it is splitmix64_next's first value from state 0.
+  STATIC_REQUIRE(hash_combine(0, 0) == 0xe220a8397b1dcdafULL);
+  const std::uint64_t h = 0x0123456789abcdefULL, v = 42;
+  CHECK(hash_combine(h, v) ==
+        splitmix64_mix(h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2))));
+  CHECK(hash_combine(hash_combine(0, 1), 2) != hash_combine(hash_combine(0, 2), 1));
+  CHECK(hash_combine(h, 1) != hash_combine(h, 2));
 }
 
 TEST_CASE("Rng: uniform() is in (0 /1) with mean 1/2 and variance 1/12") {

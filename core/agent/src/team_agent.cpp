@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tacit/core/small_stable_sort.hpp"
+#include "tacit/core/splitmix64.hpp"
 
 namespace tacit {
 
@@ -407,7 +408,7 @@ std::uint64_t TeamAgent::shared_inputs_digest() const {
   const std::uint64_t roles = table_.digest(commit_time_);
   if (!traits_.striker_claims) return roles;
   const std::uint64_t striker = table_.digest(striker_commit_time_);
-  return roles ^ (striker + 0x9e3779b97f4a7c15ULL + (roles << 6) + (roles >> 2));
+  return hash_combine(roles, striker);
 }
 
 std::optional<RobotId> TeamAgent::striker_of(const TeammateModel& self,

@@ -29,11 +29,6 @@ auto order_key(const SharedRecord& r) {
                          r.ball_velocity.x, r.ball_velocity.y, r.ball_confidence);
 }
 
-std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
-  // splitmix64's finaliser over the running hash (order-dependent).
-  return splitmix64_mix(h ^ (v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2)));
-}
-
 std::uint64_t bits(double v) {
   return std::bit_cast<std::uint64_t>(v);
 }
@@ -262,16 +257,17 @@ std::uint64_t TeamTable::digest(double at) const {
   for (RobotId robot = 1; robot <= team_size(); ++robot) {
     const SharedRecord* r = committed(robot, at);
     if (!r) {
-      h = mix(h, 0);
+      h = hash_combine(h, 0);
       continue;
     }
-    h = mix(h, static_cast<std::uint64_t>(r->origin) << 8 | r->counter);
+    h = hash_combine(h, static_cast<std::uint64_t>(r->origin) << 8 | r->counter);
     for (double v : {r->stamp, r->pose.position.x, r->pose.position.y, r->pose.heading, r->loss,
                      r->walk_target.x, r->walk_target.y, r->ball_position.x, r->ball_position.y,
                      r->ball_velocity.x, r->ball_velocity.y, r->ball_confidence})
-      h = mix(h, bits(v));
-    h = mix(h, static_cast<std::uint64_t>(r->role + 1) << 4 | (r->restart ? 8u : 0u) |
-                   (r->fallen ? 4u : 0u) | (r->penalized ? 2u : 0u) | (r->ball_valid ? 1u : 0u));
+      h = hash_combine(h, bits(v));
+    h = hash_combine(h, static_cast<std::uint64_t>(r->role + 1) << 4 | (r->restart ? 8u : 0u) |
+                            (r->fallen ? 4u : 0u) | (r->penalized ? 2u : 0u) |
+                            (r->ball_valid ? 1u : 0u));
   }
   return h;
 }

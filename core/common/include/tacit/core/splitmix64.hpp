@@ -18,4 +18,10 @@ constexpr std::uint64_t splitmix64_next(std::uint64_t& state) {
   return splitmix64_mix(state += 0x9e3779b97f4a7c15ULL);
 }
 
+/// Folds `value` into the running hash `hash` (order-dependent): the golden-ratio combine, then
+/// splitmix64's finaliser, so every bit of both reaches every bit of the result.
+constexpr std::uint64_t hash_combine(std::uint64_t hash, std::uint64_t value) {
+  return splitmix64_mix(hash ^ (value + 0x9e3779b97f4a7c15ULL + (hash << 6) + (hash >> 2)));
+}
+
 }  // namespace tacit
