@@ -17,6 +17,7 @@
 #include "tacit/daemon/game_controller_input.hpp"
 #include "tacit/daemon/shaped_link.hpp"
 #include "tacit/transport/inproc.hpp"
+#include "tacit/transport/local_types.hpp"
 
 namespace {
 
@@ -74,10 +75,23 @@ tacit::GameControllerConfig link_config(std::uint16_t return_port) {
 
 }  // namespace
 
+TEST_CASE("gc link: the link states by name, as the status topic numbers them") {
+  using tacit::GameControllerLink;
+  CHECK(tacit::to_string(GameControllerLink::off) == "off");
+  CHECK(tacit::to_string(GameControllerLink::waiting) == "waiting");
+  CHECK(tacit::to_string(GameControllerLink::live) == "live");
+  CHECK(tacit::to_string(GameControllerLink::lost) == "lost");
+  CHECK(tacit::local::game_controller_name(2) == "live");
+  CHECK(tacit::local::game_controller_name(4) == "unknown");
+  CHECK(tacit::DaemonStatus{}.game_controller == GameControllerLink::off);
+  CHECK(tacit::local::RobotStatus{}.game_controller == 0);
+  CHECK(tacit::local::RobotStatus{}.gc_message_budget == -1);
+}
+
 TEST_CASE("gc link: control data of our team is used, refused datagrams are counted by cause") {
   Peer gc;
   tacit::GameControllerInput in(link_config(gc.port), 7, 3);
-  CHECK(in.status(0.0) == "waiting");
+  CHECK(in.status(0.0) == tacit::GameControllerLink::waiting);
   auto good = tacit::serialize_gc_control_data(control(7, tacit::GcState::ready, 1100));
   auto v15 = good;
   v15[tacit::gc_offset::version] = 15;
@@ -100,10 +114,10 @@ TEST_CASE("gc link: control data of our team is used, refused datagrams are coun
   REQUIRE(in.view(1.0));
   CHECK(in.view(1.0)->state == tacit::GameState::ready);
   CHECK(in.view(1.0)->message_budget == 1100);
-  CHECK(in.status(1.0) == "live");
+  CHECK(in.status(1.0) == tacit::GameControllerLink::live);
   // No control data for longer than the timeout: lost, and the perception's state counts again.
   in.poll(3.5);
-  CHECK(in.status(3.5) == "lost");
+  CHECK(in.status(3.5) == tacit::GameControllerLink::lost);
   CHECK_FALSE(in.view(3.5));
   CHECK(in.losses() == 1);
   CHECK(tacit::effective_game_state(in.view(1.0), tacit::GameState::set) ==

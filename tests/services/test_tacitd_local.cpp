@@ -183,6 +183,8 @@ TEST_CASE("role and status go out on the local topics with the team view and its
   s.teammates = {{1, 0.5}, {3, -1.0}};
   s.team_roles = report.team_roles;
   s.rejects = {{"packet.truncated", 2}, {"perception.ball", 3}};
+  s.game_controller = GameControllerLink::lost;
+  s.gc_message_budget = 37;
   sink.publish_status(s);
 
   std::vector<local::RoleOutput> roles;
@@ -206,6 +208,9 @@ TEST_CASE("role and status go out on the local topics with the team view and its
   CHECK(st.packets_rejected == 2);
   CHECK(st.perception_rejected == 3);
   CHECK(st.rejects.size() == 2);
+  CHECK(st.game_controller == 3);
+  CHECK(local::game_controller_name(st.game_controller) == "lost");
+  CHECK(st.gc_message_budget == 37);
   CHECK(sink.refused().empty());
 }
 

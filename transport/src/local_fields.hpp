@@ -28,8 +28,10 @@
   X(robot) X(stamp_ns) X(match_time) X(role) X(target_x) X(target_y)
 
 // RobotStatus without teammates, rejects and backend.
+// clang-format off
 #define TACIT_LOCAL_STATUS_FIELDS(X)                                                        \
-  X(robot)                                                                                  \
-  X(team) X(stamp_ns) X(match_time) X(role) X(body) X(target_x) X(target_y) X(packets_sent) \
-      X(team_packets_used) X(budget_remaining) X(assignment_digest) X(packets_rejected)     \
-          X(perception_rejected) X(events_applied)
+  X(robot) X(team) X(stamp_ns) X(match_time) X(role) X(body) X(target_x) X(target_y)        \
+  X(packets_sent) X(team_packets_used) X(budget_remaining) X(assignment_digest)             \
+  X(packets_rejected) X(perception_rejected) X(events_applied) X(game_controller)           \
+  X(gc_message_budget)
+// clang-format on

@@ -53,24 +53,27 @@ nlohmann::ordered_json status_json(const std::map<int, local::RobotStatus>& late
     }
     nlohmann::ordered_json rejects = nlohmann::ordered_json::object();
     for (const local::CauseCount& c : s.rejects) rejects[c.cause] = c.count;
-    robots.push_back({{"team", s.team},
-                      {"robot", s.robot},
-                      {"role", role_name(s.role)},
-                      {"body", std::string(local::body_name(s.body))},
-                      {"target", {s.target_x, s.target_y}},
-                      {"match_time", s.match_time},
-                      {"packets_sent", s.packets_sent},
-                      {"team_packets_used", s.team_packets_used},
-                      {"budget_remaining", s.budget_remaining},
-                      {"oldest_teammate_event_age_s", max_age},
-                      {"teammates_never_heard", never},
-                      {"agrees", s.assignment_digest == majority},
-                      {"assignment_digest", s.assignment_digest},
-                      {"status_age_s", (now_wall_ns - s.stamp_ns) / 1e9},
-                      {"backend", s.backend},
-                      {"packets_rejected", s.packets_rejected},
-                      {"perception_rejected", s.perception_rejected},
-                      {"rejects", rejects}});
+    robots.push_back(
+        {{"team", s.team},
+         {"robot", s.robot},
+         {"role", role_name(s.role)},
+         {"body", std::string(local::body_name(s.body))},
+         {"target", {s.target_x, s.target_y}},
+         {"match_time", s.match_time},
+         {"packets_sent", s.packets_sent},
+         {"team_packets_used", s.team_packets_used},
+         {"budget_remaining", s.budget_remaining},
+         {"oldest_teammate_event_age_s", max_age},
+         {"teammates_never_heard", never},
+         {"agrees", s.assignment_digest == majority},
+         {"assignment_digest", s.assignment_digest},
+         {"status_age_s", (now_wall_ns - s.stamp_ns) / 1e9},
+         {"backend", s.backend},
+         {"game_controller", std::string(local::game_controller_name(s.game_controller))},
+         {"gc_message_budget", s.gc_message_budget},
+         {"packets_rejected", s.packets_rejected},
+         {"perception_rejected", s.perception_rejected},
+         {"rejects", rejects}});
   }
   const bool all_agree = votes.size() == 1 && !latest.empty();
   return {{"robots", robots}, {"robots_heard", latest.size()}, {"all_agree", all_agree}};
@@ -79,9 +82,9 @@ nlohmann::ordered_json status_json(const std::map<int, local::RobotStatus>& late
 std::string status_table(const nlohmann::ordered_json& status) {
   std::ostringstream o;
   char line[256];
-  std::snprintf(line, sizeof line, "%-4s %-5s %-16s %-14s %5s %9s %6s %9s %-6s %-10s\n", "team",
-                "robot", "role", "target", "sent", "team used", "left", "heard age", "agrees",
-                "backend");
+  std::snprintf(line, sizeof line, "%-4s %-5s %-16s %-14s %5s %9s %6s %9s %-6s %-10s %-7s\n",
+                "team", "robot", "role", "target", "sent", "team used", "left", "heard age",
+                "agrees", "backend", "gc");
   o << line;
   for (const auto& r : status["robots"]) {
     const double age = r["oldest_teammate_event_age_s"].get<double>();
@@ -96,11 +99,12 @@ std::string status_table(const nlohmann::ordered_json& status) {
     // A robot without a role says why when its body is the reason: "none/fallen".
     std::string role = r["role"].get<std::string>();
     if (r["body"] != "active") role += "/" + r["body"].get<std::string>();
-    std::snprintf(line, sizeof line, "%-4d %-5d %-16s %-14s %5u %9u %6u %9s %-6s %-10s\n",
+    std::snprintf(line, sizeof line, "%-4d %-5d %-16s %-14s %5u %9u %6u %9s %-6s %-10s %-7s\n",
                   r["team"].get<int>(), r["robot"].get<int>(), role.c_str(), target,
                   r["packets_sent"].get<unsigned>(), r["team_packets_used"].get<unsigned>(),
                   r["budget_remaining"].get<unsigned>(), heard.c_str(),
-                  r["agrees"].get<bool>() ? "yes" : "NO", r["backend"].get<std::string>().c_str());
+                  r["agrees"].get<bool>() ? "yes" : "NO", r["backend"].get<std::string>().c_str(),
+                  r["game_controller"].get<std::string>().c_str());
     o << line;
   }
   o << status["robots_heard"].get<std::size_t>() << " robots heard; "

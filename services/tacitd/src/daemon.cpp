@@ -215,9 +215,9 @@ std::optional<GameControllerView> Daemon::poll_game_controller(double steady) {
   gc_->poll(steady);
   std::optional<GameControllerView> view = gc_->view(steady);
   core_->set_game_controller(view);
-  const std::string status = gc_->status(steady);
+  const GameControllerLink status = gc_->status(steady);
   if (status != gc_status_) {
-    if (status == "live")
+    if (status == GameControllerLink::live)
       spdlog::info(
           "GameController live (control data version {}): its game state, penalties "
           "and message budget are used",

@@ -17,7 +17,8 @@ std::string status_line(const DaemonStatus& s) {
       "role " + role_name(s.role) + ", budget left " + std::to_string(s.budget_remaining) +
       ", sent " + std::to_string(s.events_sent) + ", heard " + std::to_string(s.events_received) +
       ", peers " + std::to_string(s.matched_peers);
-  if (s.game_controller != "off") line += ", GameController " + s.game_controller;
+  if (s.game_controller != GameControllerLink::off)
+    line += ", GameController " + std::string(to_string(s.game_controller));
   return line;
 }
 
@@ -77,7 +78,7 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   if (gc != nullptr) {
     for (const auto& [cause, n] : gc->rejects()) rejects[cause] += n;
     const auto left = core.agent().budget().reported_remaining();
-    j["game_controller"] = {{"status", gc->last_status()},
+    j["game_controller"] = {{"status", std::string(to_string(gc->last_status()))},
                             {"accepted", gc->accepted()},
                             {"returns_sent", gc->returns_sent()},
                             {"losses", gc->losses()},

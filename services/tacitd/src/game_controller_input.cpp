@@ -137,9 +137,9 @@ std::optional<GameControllerView> GameControllerInput::view(double steady) const
   return latest_;
 }
 
-std::string GameControllerInput::status(double steady) const {
-  if (live(steady)) return "live";
-  return latest_ ? "lost" : "waiting";
+GameControllerLink GameControllerInput::status(double steady) const {
+  if (live(steady)) return GameControllerLink::live;
+  return latest_ ? GameControllerLink::lost : GameControllerLink::waiting;
 }
 
 bool GameControllerInput::maybe_send_return(double steady, const GcReturnData& data) {

@@ -23,6 +23,10 @@ std::string_view to_string(BodyState b) {
   return local::body_name(static_cast<std::uint8_t>(b));
 }
 
+std::string_view to_string(GameControllerLink link) {
+  return local::game_controller_name(static_cast<std::uint8_t>(link));
+}
+
 std::string role_name(RoleId role) {
   const auto r = role_from_id(role);
   return r ? std::string(to_string(*r)) : std::string("none");

@@ -227,6 +227,8 @@ local::RobotStatus to_robot_status(const DaemonStatus& s, std::uint16_t team,
   o.perception_rejected = u32(perception);
   o.events_applied = u32(s.events_applied);
   o.backend = cut(backend);
+  o.game_controller = static_cast<std::uint8_t>(s.game_controller);
+  o.gc_message_budget = static_cast<std::int32_t>(s.gc_message_budget);
   return o;
 }
 

@@ -90,6 +90,8 @@ inline local::RobotStatus full_status(std::uint16_t robot, std::uint32_t k) {
     s.rejects.push_back({text_of(local::kMaxCauseLength, static_cast<std::uint32_t>(i) + k),
                          static_cast<std::uint32_t>(i) * 3 + 1});
   s.backend = text_of(local::kMaxNameLength, k + 1);
+  s.game_controller = static_cast<std::uint8_t>(1 + k % 3);
+  s.gc_message_budget = -1 - static_cast<std::int32_t>(k);
   return s;
 }
 
@@ -146,7 +148,8 @@ inline bool same(const local::RobotStatus& a, const local::RobotStatus& b) {
          a.team_packets_used == b.team_packets_used && a.budget_remaining == b.budget_remaining &&
          a.assignment_digest == b.assignment_digest && a.packets_rejected == b.packets_rejected &&
          a.perception_rejected == b.perception_rejected && a.events_applied == b.events_applied &&
-         a.backend == b.backend;
+         a.backend == b.backend && a.game_controller == b.game_controller &&
+         a.gc_message_budget == b.gc_message_budget;
 }
 
 }  // namespace tacit::test

@@ -115,6 +115,10 @@ struct RobotStatus {
   std::uint32_t events_applied = 0;       ///< teammates' events applied to their models
   std::vector<CauseCount> rejects;        ///< by cause, <= kMaxCauses, only non-zero ones
   std::string backend;                    ///< transport backend name, <= kMaxNameLength
+  /// The GameController link: 0 off (not configured), 1 waiting (no control data yet), 2 live
+  /// (its game state, penalties and budget are used), 3 lost (none within the timeout).
+  std::uint8_t game_controller = 0;
+  std::int32_t gc_message_budget = -1;  ///< the team's messageBudget it last reported, -1 unknown
 };
 
 /// RobotStatus::body by name: "active", "fallen", "penalized", or "unknown" for other values.
@@ -126,6 +130,22 @@ inline std::string_view body_name(std::uint8_t body) {
       return "fallen";
     case 2:
       return "penalized";
+    default:
+      return "unknown";
+  }
+}
+
+/// RobotStatus::game_controller by name: "off", "waiting", "live", "lost", or "unknown".
+inline std::string_view game_controller_name(std::uint8_t link) {
+  switch (link) {
+    case 0:
+      return "off";
+    case 1:
+      return "waiting";
+    case 2:
+      return "live";
+    case 3:
+      return "lost";
     default:
       return "unknown";
   }

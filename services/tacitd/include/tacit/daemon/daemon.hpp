@@ -107,7 +107,7 @@ class Daemon {
   std::uint64_t saved_sends_ = 0;
   double match_time_ = 0.0;
   bool waiting_logged_ = false;
-  std::string gc_status_ = "waiting";  ///< the link's status at the last tick (change log)
+  GameControllerLink gc_status_ = GameControllerLink::waiting;  ///< at the last tick (change log)
 };
 
 }  // namespace tacit

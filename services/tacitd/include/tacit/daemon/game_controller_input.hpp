@@ -13,6 +13,7 @@
 #include "tacit/core/game_controller.hpp"
 #include "tacit/core/world_types.hpp"
 #include "tacit/daemon/config.hpp"
+#include "tacit/daemon/io.hpp"
 
 namespace tacit {
 
@@ -56,10 +57,10 @@ class GameControllerInput {
   bool live(double steady) const;
   /// The newest valid control data, while live; std::nullopt otherwise.
   std::optional<GameControllerView> view(double steady) const;
-  /// "live", "lost" (had control data, none within the timeout) or "waiting" (never had any).
-  std::string status(double steady) const;
+  /// live, lost (had control data, none within the timeout) or waiting (never had any).
+  GameControllerLink status(double steady) const;
   /// status() at the time of the last poll.
-  std::string last_status() const { return status(last_poll_); }
+  GameControllerLink last_status() const { return status(last_poll_); }
 
   /// Sends `data` to the GameController when one is known and return_rate allows (sends
   /// nothing before the first control data unless return_address is set). Returns whether it

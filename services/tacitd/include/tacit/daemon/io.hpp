@@ -82,6 +82,15 @@ enum class BodyState : std::uint8_t { active = 0, fallen = 1, penalized = 2 };
 /// "active", "fallen" or "penalized".
 std::string_view to_string(BodyState b);
 
+/// The GameController link: off (not configured), waiting (no control data yet), live (its game
+/// state, penalties and budget are used) or lost (none within the timeout: the perception
+/// input's game state and the daemon's own budget count again). The values are those of the
+/// status topic's RobotStatus::game_controller.
+enum class GameControllerLink : std::uint8_t { off = 0, waiting = 1, live = 2, lost = 3 };
+
+/// "off", "waiting", "live" or "lost".
+std::string_view to_string(GameControllerLink link);
+
 struct DaemonStatus {
   double match_time = 0.0;
   RobotId robot = 0;
@@ -98,10 +107,7 @@ struct DaemonStatus {
   std::vector<std::pair<RobotId, RoleId>> team_roles;
   std::map<std::string, std::uint64_t> rejects;  ///< rejected input by cause, non-zero only
   bool waiting_for_input = false;  ///< no perception has arrived yet (the agent does not tick)
-  /// The GameController link: "off" (not configured), "waiting" (no control data yet), "live"
-  /// (its game state, penalties and budget are used) or "lost" (none within the timeout: the
-  /// perception input's game state and the daemon's own budget count again).
-  std::string game_controller = "off";
+  GameControllerLink game_controller = GameControllerLink::off;
   /// Our team's messageBudget as the GameController last reported it, −1 unknown.
   int gc_message_budget = -1;
 };
