@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -333,6 +334,20 @@ TEST_CASE("team table: the own newest record goes out again while a teammate may
   CHECK(own_relayed({2, 0, 0}, {}, OwnRecord::include));               // 3 sent no acks: may lack
   CHECK_FALSE(own_relayed({2, 0, 0}, {2, 0, 0}, OwnRecord::include));  // both hold it
   CHECK_FALSE(own_relayed({1, 0, N}, {2, 0, 0}, OwnRecord::exclude));  // the repair check
+}
+
+TEST_CASE("team table: an older own record a teammate lacks goes out again, not the newest") {
+  // Own records 0, 1, 2 (sent within the commit delay); robot 2 holds 0 but lost 1, robot 3 holds
+  // all: the own next event repairs robot 2 with record 1 (the newest it holds already).
+  TeamTable t(1, 3);
+  for (std::uint8_t k = 0; k <= 2; ++k) t.on_own(rec(1, k, 10.0 + 0.5 * k));
+  t.on_direct(direct(rec(2, 0, 12.0), {0, 0, N}));
+  t.on_direct(direct(rec(3, 0, 12.0), {2, 0, 0}));
+  std::optional<SharedRecord> own;
+  for (const SharedRecord& r : t.relays(7, OwnRecord::include))
+    if (r.origin == 1) own = r;
+  REQUIRE(own);
+  CHECK(*own == rec(1, 1, 10.5));
 }
 
 TEST_CASE("team table: who holds / lacks / may lack a record decides whether it is relayed") {

@@ -213,15 +213,9 @@ std::vector<SharedRecord> TeamTable::relays(std::size_t max, OwnRecord own) cons
   std::array<int, kRecordHistory> need{};
   for (const std::vector<SharedRecord>& history : records_) {
     if (history.empty()) continue;
-    if (history.front().origin == self_) {
-      if (own == OwnRecord::exclude) continue;
-      // Sent again with the own next event, which supersedes it (file comment).
-      int own_need = 0;
-      for (RobotId k = 1; k <= team_size(); ++k)
-        if (k != self_) own_need += need_of(history, k).level;
-      if (own_need > 0) candidates.push_back({own_need, &history.front()});
-      continue;
-    }
+    // The own records go out again with the own next event, which supersedes them (file
+    // comment), by the same rule as a teammate's.
+    if (history.front().origin == self_ && own == OwnRecord::exclude) continue;
     // One relay per origin (the codec's rule); need[i]: how much the teammates need history[i].
     need.fill(0);
     for (RobotId k = 1; k <= team_size(); ++k) {
