@@ -12,9 +12,12 @@
 #include "tacit/daemon/config.hpp"
 #include "tacit/daemon/domain_ports.hpp"
 
+#include "../support/temp_dir.hpp"
+
 using tacit::ConfigError;
 using tacit::DaemonConfig;
 using tacit::parse_daemon_config;
+using tacit::test::TempDir;
 
 namespace {
 
@@ -34,26 +37,6 @@ ConfigError error_of(const std::string& text, const std::string& origin = "robot
 bool contains(const std::string& s, const std::string& needle) {
   return s.find(needle) != std::string::npos;
 }
-
-/// A temporary folder removed at scope exit.
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    path = std::filesystem::temp_directory_path() /
-           ("tacitd-config-" + std::to_string(::getpid()) + "-" +
-            std::to_string(reinterpret_cast<std::uintptr_t>(this)));
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const auto p = path / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-};
 
 }  // namespace
 
@@ -281,7 +264,7 @@ TEST_CASE("a device a directory or an oversized file is refused without reading 
     return std::string();
   };
   CHECK(contains(reason_of("/dev/zero"), "not a regular file"));  // would never end
-  const TempDir dir;
+  const TempDir dir("tacitd-config");
   CHECK(contains(reason_of(dir.path.string()), "not a regular file"));
   const std::string big =
       dir.write("big.yaml", kMinimal + "# " + std::string(tacit::kMaxDaemonConfigBytes, 'x'));
@@ -294,7 +277,7 @@ TEST_CASE("a device a directory or an oversized file is refused without reading 
 }
 
 TEST_CASE("shaper profile is relative to the config folder and validated at load time") {
-  const TempDir dir;
+  const TempDir dir("tacitd-config");
   dir.write("clean.yaml", "budget:\n  enabled: true\n  packets: 77\n");
   dir.write("bad.yaml", "budget:\n  packets: -5\n");
   const std::string good =
@@ -319,7 +302,7 @@ TEST_CASE("shaper profile is relative to the config folder and validated at load
 }
 
 TEST_CASE("agent_params is relative to the config folder and loaded at parse time") {
-  const TempDir dir;
+  const TempDir dir("tacitd-config");
   dir.write("agent.yaml", "commit_delay: 1.25\nstriker:\n  stay_bonus: 5\n");
   const std::string good = dir.write(
       "robot.yaml", kMinimal +
