@@ -39,9 +39,11 @@
 // it soonest), else the superseded one of the largest need (ties: the newer); records with need
 // 0 are not relayed; the rest go out by need (descending), then newer stamp, then lower origin.
 //
-// The own newest record, too (OwnRecord::include): the own next event supersedes it, but the
-// team commits it for D after that event, so a teammate that lost it needs it still. Sending it
-// once more with its successor repairs every teammate that hears the successor directly.
+// The own records, too (OwnRecord::include), by the same rule: the own next event supersedes
+// the newest, but the team commits it for D after that event, so a teammate that lost it needs
+// it still. Sending it once more with its successor repairs every teammate that hears the
+// successor directly; when the acks ask for an older own record (two own events within D), that
+// one goes instead.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -101,8 +103,8 @@ class TeamTable {
   /// successor is stamped at or before it can no longer be committed, so it is not asked for.
   std::vector<std::uint8_t> acks(double horizon) const;
   /// Up to `max` records to relay, best first (file comment).
-  /// With OwnRecord::include (the own next event, which supersedes it) this robot's own newest
-  /// record is a candidate too, by the same need.
+  /// With OwnRecord::include (the own next event, which supersedes them) this robot's own
+  /// records are candidates too, by the same rule.
   std::vector<SharedRecord> relays(std::size_t max, OwnRecord own = OwnRecord::exclude) const;
   /// Teammates whose last acks were sent after the newest record of `origin` and say they lack
   /// that record (they lost it and nobody repaired it yet). 0 without a record.
