@@ -118,7 +118,7 @@ struct RobotStatus {
   /// The GameController link: 0 off (not configured), 1 waiting (no control data yet), 2 live
   /// (its game state, penalties and budget are used), 3 lost (none within the timeout).
   std::uint8_t game_controller = 0;
-  std::int32_t gc_message_budget = -1;  ///< the team's messageBudget it last reported, -1 unknown
+  std::int32_t gc_message_budget = -1;  ///< our team's messageBudget while live, -1 otherwise
 };
 
 /// RobotStatus::body by name: "active", "fallen", "penalized", or "unknown" for other values.

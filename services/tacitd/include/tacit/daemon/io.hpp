@@ -108,7 +108,8 @@ struct DaemonStatus {
   std::map<std::string, std::uint64_t> rejects;  ///< rejected input by cause, non-zero only
   bool waiting_for_input = false;  ///< no perception has arrived yet (the agent does not tick)
   GameControllerLink game_controller = GameControllerLink::off;
-  /// Our team's messageBudget as the GameController last reported it, −1 unknown.
+  /// Our team's messageBudget in the GameController's last packet while the link is live, −1
+  /// otherwise.
   int gc_message_budget = -1;
 };
 
