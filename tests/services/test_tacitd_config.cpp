@@ -2,9 +2,6 @@
 // ConfigError naming origin, line, key and reason.
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
-#include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <string>
 
