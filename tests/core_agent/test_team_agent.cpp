@@ -1,5 +1,7 @@
+#include <array>
 #include <catch2/catch.hpp>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "tacit/core/codec.hpp"
@@ -455,4 +457,121 @@ TEST_CASE("perceive runs Psi only: role, assignment, counters and events wait fo
   }
   a.tick(2.0 / 30.0, world.frame_for(3, 2.0 / 30.0), GameState::playing, 0);
   CHECK(a.counters().events_applied == before.events_applied + 1);
+}
+
+namespace {
+
+/// Robot 1 of a team of 3 in mode tacit; robots 2 and 3 are scripted: each sends an event every
+/// second from its start pose, acking robot 1's newest record. Half a second after robot 1's
+/// first send past t = 8 s, robot 3's event acks the record before it (it lost it) and reports
+/// the role robot 1's assignment gives robot 3 (`same_role`) or another one.
+struct UrgentRun {
+  bool sent_at_once = false;  ///< robot 1 sent within 0.1 s of robot 3's event
+  bool repair_reason = false;
+  std::uint64_t urgent_repairs = 0;
+};
+
+UrgentRun run_urgent(bool same_role, double urgent_repair = 1.0) {
+  AgentConfig c;
+  c.robot = 1;
+  c.team_size = 3;
+  c.mode = CoordinationMode::tacit;
+  c.initial_pose = start_pose(1);
+  c.params.urgent_repair = urgent_repair;
+  TeamAgent agent(c, 77);
+  TestWorld world({0.0, 0.0});
+  const double dt = 1.0 / 30.0;
+  std::array<std::uint8_t, 3> counters{0, 0, 0};  // robots 2 and 3: their next event number
+  std::optional<TeamEvent> own;                   // robot 1's newest record
+  std::vector<std::pair<RobotId, RoleId>> roles;
+  double lost_at = -1.0;   // stamp of robot 1's record robot 3 lost
+  double shown_at = -1.0;  // when robot 3's event showed the lack
+  UrgentRun run;
+  const auto scripted = [&](RobotId r, double t, bool lacks) {
+    TeamEvent e;
+    e.sender = r;
+    e.counter = counters[r - 1];
+    counters[r - 1] = static_cast<std::uint8_t>((counters[r - 1] + 1) % kRecordCounterModulo);
+    e.stamp = t;
+    e.game_state = GameState::playing;
+    e.pose = start_pose(r);
+    e.pose_confidence = 1.0;
+    e.restart = e.counter == 0 && t < 1.0;
+    const std::uint8_t held = own ? own->counter : kNoRecord;
+    const std::uint8_t before =
+        static_cast<std::uint8_t>((held + kRecordCounterModulo - 1) % kRecordCounterModulo);
+    e.acks = {
+        lacks ? before : held,
+        static_cast<std::uint8_t>((counters[1] + kRecordCounterModulo - 1) % kRecordCounterModulo),
+        static_cast<std::uint8_t>((counters[2] + kRecordCounterModulo - 1) % kRecordCounterModulo)};
+    e.role = kNoRole;
+    for (const auto& [robot, role] : roles)
+      if (robot == r) e.role = role;
+    if (lacks && !same_role)
+      e.role = e.role == to_role_id(Role::striker) ? to_role_id(Role::defender1)
+                                                   : to_role_id(Role::striker);
+    agent.on_event(quantize_event(e));
+  };
+  for (int tick = 0; tick * dt <= 12.0; ++tick) {
+    const double t = tick * dt;
+    const AgentOutput o = agent.tick(t, world.frame_for(0, t), GameState::playing, 0);
+    roles = o.team_roles;
+    if (o.event_to_send) {
+      const TeamEvent e = quantize_event(*o.event_to_send);
+      agent.on_event_sent(e, true, t);
+      own = e;
+      if (shown_at >= 0 && t - shown_at <= 0.1 + 1e-9) {
+        run.sent_at_once = true;
+        run.repair_reason = (e.reasons & kReasonRepair) != 0;
+      }
+      if (lost_at < 0 && t > 8.0) lost_at = t;
+    }
+    if (tick % 30 == 10) scripted(2, t, false);
+    const bool show = lost_at >= 0 && shown_at < 0 && t >= lost_at + 0.5;
+    if (show) shown_at = t;
+    if (tick % 30 == 20 || show) scripted(3, t, show || (lost_at >= 0 && shown_at >= 0));
+  }
+  run.urgent_repairs = agent.counters().urgent_repairs;
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("tacit: a teammate that lost an own record and plays another role is repaired at once") {
+  const UrgentRun other_role = run_urgent(false);
+  CHECK(other_role.sent_at_once);  // a priority send in the next ticks, not the next paced one
+  CHECK(other_role.repair_reason);
+  CHECK(other_role.urgent_repairs >= 1);
+  // The same loss with the role robot 1 gives it: the repair waits for the next paced send.
+  const UrgentRun same_role = run_urgent(true);
+  CHECK_FALSE(same_role.sent_at_once);
+  CHECK(same_role.urgent_repairs == 0);
+  // Off: never at once.
+  const UrgentRun off = run_urgent(false, 0.0);
+  CHECK_FALSE(off.sent_at_once);
+  CHECK(off.urgent_repairs == 0);
+}
+
+TEST_CASE("tacit: until the records report the loss the team assumes assumed_loss") {
+  for (double assumed : {0.0, 0.06, 0.2}) {
+    AgentConfig c;
+    c.robot = 1;
+    c.team_size = 2;
+    c.mode = CoordinationMode::tacit;
+    c.params.assumed_loss = assumed;
+    TeamAgent agent(c, 7);
+    PerceptionFrame f;
+    f.time = 0.0;
+    f.external_pose = ExternalPose{start_pose(1), 1.0};
+    const AgentOutput o = agent.tick(0.0, f, GameState::playing, 0);
+    INFO("assumed " << assumed);
+    CHECK(agent.team_loss() == assumed);
+    CHECK(agent.commit_delay() ==
+          Approx(c.params.commit_delay + c.params.commit_delay_per_loss * assumed));
+    REQUIRE(o.event_to_send);
+    CHECK(o.event_to_send->loss == assumed);  // its record reports it until the path measures
+  }
+  AgentConfig bad;
+  bad.params.assumed_loss = 1.01;
+  CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
 }

@@ -308,14 +308,24 @@ TEST_CASE("team table: a teammate whose ack names a gap gets the record after it
       if (r.origin == 2) newest = r == rec(2, 5, 12.0);
     CHECK(newest);
   }
-  // Only a lack of the newest record makes its origin send for it (known_lacks): robot 2
-  // cannot relay its own older record.
+  // A known lack of any record the team may still commit counts for its origin (known_lacks):
+  // robot 3 lacks robot 2's record 4, then 5, then holds them all.
   TeamTable origin(2, 3);
   for (std::uint8_t k = 3; k <= 5; ++k) origin.on_own(rec(2, k, 7.0 + k));
   origin.on_direct(direct(rec(3, 0, 13.0), {N, 3, 0}));
-  CHECK(origin.known_lacks(2) == 0);
+  CHECK(origin.known_lacks(2) == 1);
+  CHECK(origin.known_to_lack(2, 3));
+  CHECK_FALSE(origin.known_to_lack(2, 1));  // never heard: it may lack, not known to
+  CHECK_FALSE(origin.known_to_lack(2, 2));  // the origin itself
+  CHECK_FALSE(origin.known_to_lack(2, 4));  // outside the team
   origin.on_direct(direct(rec(3, 1, 14.0), {N, 4, 1}));
   CHECK(origin.known_lacks(2) == 1);
+  origin.on_direct(direct(rec(3, 2, 15.0), {N, 5, 2}));
+  CHECK(origin.known_lacks(2) == 0);
+  // Acks sent within kAckLatency of the newest record tell nothing yet.
+  origin.on_own(rec(2, 6, 15.1));
+  origin.on_direct(direct(rec(3, 3, 15.2), {N, 5, 3}));
+  CHECK(origin.known_lacks(2) == 0);
 }
 
 TEST_CASE("team table: the own newest record goes out again while a teammate may lack it") {

@@ -32,8 +32,10 @@ std::vector<std::pair<std::string, double*>> fields(AgentParams& p) {
           {"max_record_age", &p.max_record_age},
           {"repair_after", &p.repair_after},
           {"repair_stagger", &p.repair_stagger},
+          {"urgent_repair", &p.urgent_repair},
           {"commit_delay", &p.commit_delay},
           {"commit_delay_per_loss", &p.commit_delay_per_loss},
+          {"assumed_loss", &p.assumed_loss},
           {"striker_commit_delay", &p.striker_commit_delay},
           {"striker_commit_delay_per_loss", &p.striker_commit_delay_per_loss},
           {"striker.walk_speed", &s.walk_speed},
@@ -118,7 +120,9 @@ TEST_CASE("changed values written out read back exactly") {
   double v = 0.1;
   for (auto& [key, ptr] : fields(p)) {
     // Distinct values that keep every constraint (field_margin leaves the field).
-    *ptr = (key == "min_site_confidence" || key == "context.min_ball_confidence") ? 0.3 : v;
+    *ptr = (key == "min_site_confidence" || key == "context.min_ball_confidence") ? 0.3
+           : key == "urgent_repair"                                               ? 0.0  // 0 or 1
+                                                                                  : v;
     v += 0.0123456789;
   }
   const AgentParams back = agent_params_from_yaml(agent_params_yaml(p), "changed.yaml");
@@ -185,6 +189,8 @@ TEST_CASE("values the validate functions refuse are named by their key") {
   CHECK(contains(error_of("commit_delay: -0.5\n"),
                  "agent params file.yaml: commit_delay: must be finite and >= 0"));
   CHECK(contains(error_of("max_record_age: 0\n"), ": max_record_age: must be finite and > 0"));
+  CHECK(contains(error_of("urgent_repair: 0.5\n"), ": urgent_repair: must be 0 or 1"));
+  CHECK(contains(error_of("assumed_loss: 1.5\n"), ": assumed_loss: must be in [0, 1]"));
   CHECK(contains(error_of("striker:\n  walk_speed: 0\n"), ": striker.walk_speed: must be"));
   // TaskParams' message names no field: the key the file set that alone fails is named.
   CHECK(contains(error_of("tasks:\n  jolly_ahead: 1\n  jolly_y: -1\n"), ": tasks.jolly_y: "));

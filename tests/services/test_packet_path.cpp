@@ -337,6 +337,33 @@ TEST_CASE("packet path: rejected packets move neither the duplicate window nor t
   CHECK(rig.path->receive_loss() == 0.0);
 }
 
+TEST_CASE("packet path: the loss estimate starts at the assumed loss and follows the gaps") {
+  PacketPathConfig c = config_3();
+  c.assumed_loss = 0.06;
+  Rig rig(c);
+  CHECK(rig.path->receive_loss() == Approx(0.06));  // nothing measured yet
+  // Ten packets of robot 2 without a gap: the prior's weight falls by kLossMemory per packet.
+  for (std::uint32_t k = 0; k < 10; ++k)
+    rig.publish_numbered(2, 100 + k, payload(event_from(2, 10.0 + 0.1 * k)));
+  rig.path->receive(11.0);
+  const double after_ten = 0.06 * std::pow(PacketPath::kLossMemory, 10);
+  CHECK(rig.path->receive_loss() == Approx(after_ten));
+  // Two packets lost (112 follows 109): the estimate rises by what a memory of packets with two
+  // losses in it gives.
+  rig.publish_numbered(2, 112, payload(event_from(2, 11.1)));
+  rig.path->receive(11.2);
+  CHECK(rig.path->receive_loss() > after_ten + 0.05);
+  // A config outside [0, 1] is refused.
+  c.assumed_loss = 1.5;
+  CHECK_THROWS_AS(c.validate(), std::invalid_argument);
+  c.assumed_loss = -0.1;
+  CHECK_THROWS_AS(c.validate(), std::invalid_argument);
+  // The agent's settings carry it.
+  AgentConfig agent;
+  agent.params.assumed_loss = 0.2;
+  CHECK(PacketPathConfig::for_agent(agent, kEventMaxBytes).assumed_loss == 0.2);
+}
+
 TEST_CASE("packet path: relays of a foreign origin or stamped ahead are removed from the event") {
   Rig rig;
   const double now = 100.0;

@@ -57,6 +57,9 @@ void AgentParams::validate() const {
           "AgentParams.max_record_age must be finite and > 0");
   require(std::isfinite(repair_after) && repair_after > 0.0,
           "AgentParams.repair_after must be finite and > 0");
+  require(std::isfinite(assumed_loss) && assumed_loss >= 0.0 && assumed_loss <= 1.0,
+          "AgentParams.assumed_loss must be in [0, 1]");
+  require(urgent_repair == 0.0 || urgent_repair == 1.0, "AgentParams.urgent_repair must be 0 or 1");
   require(std::isfinite(repair_stagger) && repair_stagger >= 0.0,
           "AgentParams.repair_stagger must be finite and >= 0");
   require(std::isfinite(striker_min_interval) && striker_min_interval >= 0.0,
@@ -143,6 +146,7 @@ TeamAgent::TeamAgent(const AgentConfig& config, std::uint64_t seed)
                                               config_.team_budget, config_.robot - 1);
   }
   target_ = config_.initial_pose.position;
+  receive_loss_ = config_.params.assumed_loss;  // until the packet path has measured the channel
   // The first event of an event-based robot says "I know nothing of you" (mode tacit: it is its
   // restart record, SharedRecord::restart, and its empty acks make the teammates relay to it).
   if (traits_.send == SendPolicy::events) event_policy_.raise(kReasonHello);
@@ -325,7 +329,9 @@ void TeamAgent::update_shared_models(double now) {
       ++reports;
     }
   }
-  if (reports > 0) team_loss_ /= reports;
+  // No record is that old yet (the first D + D per loss seconds of the match): the team has not
+  // measured its channel, and every robot assumes the same loss (AgentParams::assumed_loss).
+  team_loss_ = reports > 0 ? team_loss_ / reports : ap.assumed_loss;
   // The auction runs on the records committed D ago (TeamTable::committed).
   const TeammateModelParams& p = config_.params.teammate;
   commit_time_ = now - commit_delay();
@@ -509,8 +515,22 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
   // out of their auction: it says at once that it is back.
   if (own && ((own->fallen && !lm.self.fallen) || (own->penalized && !lm.self.penalized)))
     event_policy_.raise(kReasonRecovered);
-  // A teammate is known to have lost the own newest record: nobody else can relay it.
-  if (table_.known_lacks(config_.robot) > 0) event_policy_.raise(kReasonRepair);
+  // A teammate is known to have lost an own record (its last acks say so), and nobody may hold
+  // the record to relay it but this robot. If the role its record reports is not the one this
+  // robot's assignment gives it, the loss shows in what it plays: the repair goes out at once,
+  // as a priority send (AgentParams::urgent_repair); else with the next paced send.
+  urgent_repair_ = false;
+  if (table_.known_lacks(config_.robot) > 0) {
+    event_policy_.raise(kReasonRepair);
+    if (config_.params.urgent_repair != 0.0 && have_assignment_)
+      for (RobotId k = 1; k <= config_.team_size && !urgent_repair_; ++k) {
+        if (!table_.known_to_lack(config_.robot, k)) continue;
+        const SharedRecord* theirs = table_.record(k);
+        const AgentAssignment* given = assignment_.find(k);
+        const RoleId role = given && given->role ? to_role_id(given->role) : kNoRole;
+        urgent_repair_ = theirs && theirs->role != kNoRole && theirs->role != role;
+      }
+  }
   // Every packet carries its sender's own record: the newest stamp held is the last packet.
   double last_packet = kNever;
   int older = 0;  // teammates whose newest record is older than ours: they go first
@@ -559,11 +579,17 @@ std::optional<TeamEvent> TeamAgent::decide_send(double now, GameState game_state
   const ModelDrift drift = model_drift(as_seen, lm);
   const EventSnapshot snapshot =
       make_snapshot(lm, game_state, role_, drift.pose_error, drift.ball_error, drift.role_mismatch);
-  const EventDecision decision = event_policy_.update(snapshot);
+  EventDecision decision = event_policy_.update(snapshot);
+  if (urgent_repair_ && decision.priority == Priority::normal) {
+    decision.priority = Priority::priority;
+    decision.send = true;  // not debounced: one per teammate's packet that shows the lack
+  }
   if (!decision.send) return std::nullopt;
   ++counters_.sends_wanted;
-  if (budget_.may_send(played_, decision.priority, std::max(0, team_packets_used)))
+  if (budget_.may_send(played_, decision.priority, std::max(0, team_packets_used))) {
+    if (urgent_repair_) ++counters_.urgent_repairs;
     return make_event(now, game_state, decision.reasons);
+  }
   ++counters_.sends_held_by_budget;
   return std::nullopt;
 }

@@ -191,6 +191,13 @@ TeamTable::Need TeamTable::need_of(const std::vector<SharedRecord>& history, Rob
   return {2, 0};
 }
 
+bool TeamTable::known_to_lack(RobotId origin, RobotId k) const {
+  if (origin < 1 || origin > team_size() || k < 1 || k > team_size()) return false;
+  if (k == origin || k == self_) return false;
+  const std::vector<SharedRecord>& history = records_[static_cast<std::size_t>(origin - 1)];
+  return !history.empty() && need_of(history, k).level == 2;
+}
+
 int TeamTable::known_lacks(RobotId origin) const {
   if (origin < 1 || origin > team_size()) return 0;
   const std::vector<SharedRecord>& history = records_[static_cast<std::size_t>(origin - 1)];
@@ -198,8 +205,7 @@ int TeamTable::known_lacks(RobotId origin) const {
   int n = 0;
   for (RobotId k = 1; k <= team_size(); ++k) {
     if (k == origin || k == self_) continue;
-    const Need need = need_of(history, k);
-    if (need.level == 2 && need.index == 0) ++n;
+    if (need_of(history, k).level == 2) ++n;
   }
   return n;
 }

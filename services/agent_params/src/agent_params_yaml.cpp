@@ -50,8 +50,10 @@ std::vector<Group> registry(AgentParams& p) {
                   {"max_record_age", &p.max_record_age},
                   {"repair_after", &p.repair_after},
                   {"repair_stagger", &p.repair_stagger},
+                  {"urgent_repair", &p.urgent_repair},
                   {"commit_delay", &p.commit_delay},
                   {"commit_delay_per_loss", &p.commit_delay_per_loss},
+                  {"assumed_loss", &p.assumed_loss},
                   {"striker_commit_delay", &p.striker_commit_delay},
                   {"striker_commit_delay_per_loss", &p.striker_commit_delay_per_loss}},
                  [](const AgentParams& a) { a.validate(); }});

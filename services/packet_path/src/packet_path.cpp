@@ -14,6 +14,7 @@ PacketPathConfig PacketPathConfig::for_agent(const AgentConfig& agent, std::size
   c.robot = agent.robot;
   c.team_size = agent.team_size;
   c.max_payload = max_payload;
+  c.assumed_loss = agent.params.assumed_loss;
   c.silence_s = std::max(kSilenceMinSeconds,
                          kSilenceIntervals * agent.match_duration / std::max(1, agent.team_budget));
   return c;
@@ -32,6 +33,8 @@ void PacketPathConfig::validate() const {
           "discovery_settle_s must be finite and >= 0");
   require(std::isfinite(max_lead_s) && max_lead_s >= 0.0, "max_lead_s must be finite and >= 0");
   require(std::isfinite(max_lag_s) && max_lag_s >= 0.0, "max_lag_s must be finite and >= 0");
+  require(std::isfinite(assumed_loss) && assumed_loss >= 0.0 && assumed_loss <= 1.0,
+          "assumed_loss must be in [0, 1]");
 }
 
 namespace {
@@ -57,7 +60,10 @@ PacketPath::PacketPath(const PacketPathConfig& config, Channel& channel, PacketE
       heard_ledger_(heard_ledger),
       duplicates_(filter_options(config)),
       next_sequence_(static_cast<std::size_t>(config_.team_size) + 1, 0),
-      last_counted_(static_cast<std::size_t>(config_.team_size) + 1, kNever) {}
+      last_counted_(static_cast<std::size_t>(config_.team_size) + 1, kNever),
+      // The prior: as if a whole memory of packets had been expected at the assumed loss.
+      lost_(config_.assumed_loss / (1.0 - kLossMemory)),
+      expected_(1.0 / (1.0 - kLossMemory)) {}
 
 void PacketPath::note_sequence(const TeamPacket& packet, SequenceDecision decision) {
   std::uint32_t& next = next_sequence_[packet.sender];

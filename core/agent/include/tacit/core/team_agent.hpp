@@ -85,6 +85,11 @@ struct AgentParams {
   /// sends and the others hear it. Budget-paced like every normal event.
   double repair_after = 1.0;
   double repair_stagger = 0.1;
+  /// Mode tacit: 1 (on) or 0. A teammate whose acks say it lacks an own record, and whose record
+  /// reports another role than this robot's assignment gives it, is repaired at once by a
+  /// priority send (borrowed from the next paced sends, BudgetManager), instead of waiting for
+  /// the own next paced send. A double so that the parameters file can set it.
+  double urgent_repair = 1.0;
   /// Mode tacit: the auction at time t runs on the team table's records committed at t − D
   /// (TeamTable::committed): the relays get D seconds to repair a lost event before any robot
   /// acts on it, at the price of coordinating on news D later. D grows with the channel's loss
@@ -96,6 +101,12 @@ struct AgentParams {
   /// 40 % loss: docs/coordination.md, "Mode tacit".)
   double commit_delay = 2.5;
   double commit_delay_per_loss = 12.0;
+  /// L (in [0, 1]) until the team has records old enough to report it, i.e. for the first
+  /// commit_delay + commit_delay_per_loss seconds of the match: a channel not yet measured is
+  /// taken to lose what a venue's radio typically does, not nothing. 1/15: the SPL profile's
+  /// 6 % as a record stores it (SharedRecord::loss has steps of 1/15), so that L does not jump
+  /// when the records' reports, which start from this value, take over.
+  double assumed_loss = 1.0 / 15.0;
   double striker_commit_delay = 0.6;
   double striker_commit_delay_per_loss = 8.0;
   /// How V finds the ELVD's nodes (ElvdOptions::mode). certified (default): the seeds completed
@@ -142,6 +153,7 @@ struct AgentCounters {
   std::uint64_t sends_refused = 0;        ///< on_event_sent(accepted = false)
   std::uint64_t coordination_errors = 0;  ///< coordinate() threw (kept the previous assignment)
   std::uint64_t striker_events = 0;       ///< striker claims and releases raised (mode tacit)
+  std::uint64_t urgent_repairs = 0;       ///< priority repairs made (AgentParams::urgent_repair)
   /// Accepted sends whose reasons held bit k (EventReason 1 << k), per bit.
   std::array<std::uint64_t, 16> sent_by_reason{};
 };
@@ -310,6 +322,7 @@ class TeamAgent {
   std::uint32_t own_events_ = 0;        ///< events the network took (numbers the records)
   double last_tick_ = kNever;           ///< `now` of the last tick
   double receive_loss_ = 0.0;           ///< set_receive_loss
+  bool urgent_repair_ = false;          ///< check_repair: a teammate is known to lack an own record
   double team_loss_ = 0.0;  ///< shared_records: L of the last tick (AgentParams::commit_delay)
   double played_ = 0.0;     ///< s of playing time so far: the clock the budget is paced on
 };

@@ -107,8 +107,12 @@ class TeamTable {
   /// records are candidates too, by the same rule.
   std::vector<SharedRecord> relays(std::size_t max, OwnRecord own = OwnRecord::exclude) const;
   /// Teammates whose last acks were sent after the newest record of `origin` and say they lack
-  /// that record (they lost it and nobody repaired it yet). 0 without a record.
+  /// one of its records the team may still commit (they lost it and nobody repaired it yet):
+  /// the newest, or an older one (file comment, "lacks one"). 0 without a record.
   int known_lacks(RobotId origin) const;
+  /// Whether teammate `k` is one of those known_lacks(origin) counts (false for k = origin, for
+  /// this robot, and outside 1..team_size).
+  bool known_to_lack(RobotId origin, RobotId k) const;
   /// A hash of committed(j, at) for every robot j (origin order): two tables with equal digests
   /// give the auction the same records (up to hash collisions). For measuring how often robots'
   /// inputs differ.

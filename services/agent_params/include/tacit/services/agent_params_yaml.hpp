@@ -7,7 +7,8 @@
 // struct's value):
 //   top level  the mode-tacit scalars of AgentParams: area_of_interest, min_site_confidence,
 //              striker_min_interval, records_pose_drift, records_ball_drift, max_record_age,
-//              repair_after, repair_stagger, commit_delay, commit_delay_per_loss,
+//              repair_after, repair_stagger, urgent_repair, commit_delay,
+//              commit_delay_per_loss, assumed_loss,
 //              striker_commit_delay, striker_commit_delay_per_loss
 //   striker:   StrikerParams (AgentParams::striker, who plays the ball in mode tacit)
 //   tasks:     TaskParams (AgentParams::coordination.tasks, the role targets)

@@ -120,6 +120,9 @@ struct PacketPathConfig {
   double discovery_settle_s = 0.0;
   double max_lead_s = 2.0;  ///< an event or relay stamped further ahead of now is rejected
   double max_lag_s = 30.0;  ///< a (direct) event stamped further behind now is rejected
+  /// In [0, 1]: receive_loss()'s prior, what it reports before it has measured the channel
+  /// (AgentParams::assumed_loss).
+  double assumed_loss = 0.0;
   /// The settings for `agent` (team, robot, team size, the silence time from its budget).
   static PacketPathConfig for_agent(const AgentConfig& agent, std::size_t max_payload);
   /// Throws std::invalid_argument naming the first bad field.
@@ -170,9 +173,11 @@ class PacketPath {
   std::string unheard_teammates() const;
   /// The fraction of the teammates' packets this robot lost lately: the gaps in each sender's
   /// sequence numbers, exponentially forgotten with kLossMemory per packet expected (about the
-  /// last 35 packets); 0 before any. A sender's restart is not counted as a loss, nor a jump of
-  /// more than SequenceWindow::kSize numbers (a renumbering, e.g. a forger without a key).
-  double receive_loss() const { return expected_ > 0.0 ? lost_ / expected_ : 0.0; }
+  /// last 35 packets), starting from PacketPathConfig::assumed_loss as if a whole memory of
+  /// packets had been expected at that loss (its weight halves in about 23 packets). A sender's
+  /// restart is not counted as a loss, nor a jump of more than SequenceWindow::kSize numbers (a
+  /// renumbering, e.g. a forger without a key).
+  double receive_loss() const { return lost_ / expected_; }
   static constexpr double kLossMemory = 0.97;
 
  private:
