@@ -322,7 +322,7 @@ class TeamAgent {
   std::uint32_t own_events_ = 0;        ///< events the network took (numbers the records)
   double last_tick_ = kNever;           ///< `now` of the last tick
   double receive_loss_ = 0.0;           ///< set_receive_loss
-  bool urgent_repair_ = false;          ///< check_repair: a teammate is known to lack an own record
+  bool urgent_repair_ = false;          ///< check_repair: repair at once (urgent_repair)
   double team_loss_ = 0.0;  ///< shared_records: L of the last tick (AgentParams::commit_delay)
   double played_ = 0.0;     ///< s of playing time so far: the clock the budget is paced on
 };
