@@ -520,16 +520,14 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
   // robot's assignment gives it, the loss shows in what it plays: the repair goes out at once,
   // as a priority send (AgentParams::urgent_repair); else with the next paced send.
   urgent_repair_ = false;
-  if (table_.known_lacks(config_.robot) > 0) {
+  for (RobotId k = 1; k <= config_.team_size; ++k) {
+    if (!table_.known_to_lack(config_.robot, k)) continue;
     event_policy_.raise(kReasonRepair);
-    if (config_.params.urgent_repair != 0.0 && have_assignment_)
-      for (RobotId k = 1; k <= config_.team_size && !urgent_repair_; ++k) {
-        if (!table_.known_to_lack(config_.robot, k)) continue;
-        const SharedRecord* theirs = table_.record(k);
-        const AgentAssignment* given = assignment_.find(k);
-        const RoleId role = given && given->role ? to_role_id(given->role) : kNoRole;
-        urgent_repair_ = theirs && theirs->role != kNoRole && theirs->role != role;
-      }
+    if (config_.params.urgent_repair == 0.0 || !have_assignment_) continue;
+    const SharedRecord* theirs = table_.record(k);
+    const AgentAssignment* given = assignment_.find(k);
+    const RoleId role = given && given->role ? to_role_id(given->role) : kNoRole;
+    urgent_repair_ = urgent_repair_ || (theirs && theirs->role != kNoRole && theirs->role != role);
   }
   // Every packet carries its sender's own record: the newest stamp held is the last packet.
   double last_packet = kNever;

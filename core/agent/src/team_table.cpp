@@ -199,14 +199,8 @@ bool TeamTable::known_to_lack(RobotId origin, RobotId k) const {
 }
 
 int TeamTable::known_lacks(RobotId origin) const {
-  if (origin < 1 || origin > team_size()) return 0;
-  const std::vector<SharedRecord>& history = records_[static_cast<std::size_t>(origin - 1)];
-  if (history.empty()) return 0;
   int n = 0;
-  for (RobotId k = 1; k <= team_size(); ++k) {
-    if (k == origin || k == self_) continue;
-    if (need_of(history, k).level == 2) ++n;
-  }
+  for (RobotId k = 1; k <= team_size(); ++k) n += known_to_lack(origin, k) ? 1 : 0;
   return n;
 }
 
