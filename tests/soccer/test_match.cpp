@@ -132,9 +132,10 @@ TEST_CASE("the trace file has one JSON line per traced tick") {
     REQUIRE(j.at("robots").size() == 7);
     const auto& r0 = j.at("robots").at(0);
     for (const char* key :
-         {"n", "role", "target", "status", "pose_err", "heading_err", "ball_err"}) {
+         {"n", "role", "pose", "target", "status", "pose_err", "heading_err", "ball_err"}) {
       REQUIRE(r0.contains(key));
     }
+    REQUIRE(r0.at("pose").size() == 3);
     REQUIRE(r0.at("role") == "goalie");
     if (j.at("state") == "playing") saw_playing = true;
     ++lines;

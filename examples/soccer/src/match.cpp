@@ -56,6 +56,7 @@ void write_trace(TraceWriter& trace, const SoccerWorld& world, const detail::Tea
     TraceRobot& t = robots[i];
     t.number = static_cast<int>(i) + 1;
     t.role = team.recorded_role(i);
+    t.pose = body.pose;
     t.target = team.decisions()[i]->target;
     t.status = body.status;
     t.pose_error = distance(b.pose.position, body.pose.position);

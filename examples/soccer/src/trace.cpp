@@ -66,7 +66,13 @@ void TraceWriter::write(double time, GameState state, Vec2 true_ball,
     line_ += "{\"n\":" + std::to_string(r.number) + ",\"role\":\"";
     const auto role = role_from_id(r.role);
     line_ += role ? std::string(tacit::to_string(*role)) : std::string("none");
-    line_ += "\",\"target\":";
+    line_ += "\",\"pose\":[";
+    append_number(line_, r.pose.position.x);
+    line_ += ',';
+    append_number(line_, r.pose.position.y);
+    line_ += ',';
+    append_number(line_, r.pose.heading);
+    line_ += "],\"target\":";
     append_vec(line_, r.target);
     line_ += ",\"status\":\"";
     line_ += to_string(r.status);

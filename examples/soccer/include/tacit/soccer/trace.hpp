@@ -1,7 +1,9 @@
 #pragma once
 // Per-match trace: one JSON object per line (JSON Lines), one line per traced tick:
 //   {"t":12.033,"state":"playing","ball":[x,y],"robots":[{"n":1,"role":"goalie",
-//    "target":[x,y],"status":"active","pose_err":0.084,"heading_err":0.021,"ball_err":0.31},...]}
+//    "pose":[x,y,heading],"target":[x,y],"status":"active","pose_err":0.084,"heading_err":0.021,
+//    "ball_err":0.31},...]}
+// pose: the robot's true pose (m, rad; field frame of its team).
 // pose_err: |believed - true position| (m); heading_err: |wrapped believed - true heading| (rad);
 // ball_err: |believed - true ball| (m), null when the robot has no valid ball belief. Numbers have
 // 3 decimals (mm / mrad). Role names as tacit::to_string(Role), "none" for no role.
@@ -19,6 +21,7 @@ namespace tacit::soccer {
 struct TraceRobot {
   int number = 0;
   RoleId role = kNoRole;
+  Pose2 pose;  ///< true pose
   Vec2 target;
   BodyStatus status = BodyStatus::active;
   double pose_error = 0.0;
