@@ -1,5 +1,6 @@
 #include <array>
 #include <catch2/catch.hpp>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -461,6 +462,21 @@ TEST_CASE("perceive runs Psi only: role, assignment, counters and events wait fo
 
 namespace {
 
+/// The next event of scripted robot `r` (of a team of 3) at `t`, standing at `pose`: numbered by
+/// `counters` (advanced), its first event (t < 1 s) a restart record.
+TeamEvent scripted_event(std::array<std::uint8_t, 3>& counters, RobotId r, double t, Pose2 pose) {
+  TeamEvent e;
+  e.sender = r;
+  e.counter = counters[r - 1];
+  counters[r - 1] = static_cast<std::uint8_t>((counters[r - 1] + 1) % kRecordCounterModulo);
+  e.stamp = t;
+  e.game_state = GameState::playing;
+  e.pose = pose;
+  e.pose_confidence = 1.0;
+  e.restart = e.counter == 0 && t < 1.0;
+  return e;
+}
+
 /// Robot 1 of a team of 3 in mode tacit; robots 2 and 3 are scripted: each sends an event every
 /// second from its start pose, acking robot 1's newest record. Half a second after robot 1's
 /// first send past t = 8 s, robot 3's event acks the record before it (it lost it) and reports
@@ -488,15 +504,7 @@ UrgentRun run_urgent(bool same_role, double urgent_repair = 1.0) {
   double shown_at = -1.0;  // when robot 3's event showed the lack
   UrgentRun run;
   const auto scripted = [&](RobotId r, double t, bool lacks) {
-    TeamEvent e;
-    e.sender = r;
-    e.counter = counters[r - 1];
-    counters[r - 1] = static_cast<std::uint8_t>((counters[r - 1] + 1) % kRecordCounterModulo);
-    e.stamp = t;
-    e.game_state = GameState::playing;
-    e.pose = start_pose(r);
-    e.pose_confidence = 1.0;
-    e.restart = e.counter == 0 && t < 1.0;
+    TeamEvent e = scripted_event(counters, r, t, start_pose(r));
     const std::uint8_t held = own ? own->counter : kNoRecord;
     const std::uint8_t before =
         static_cast<std::uint8_t>((held + kRecordCounterModulo - 1) % kRecordCounterModulo);
@@ -573,5 +581,85 @@ TEST_CASE("tacit: until the records report the loss the team assumes assumed_los
   }
   AgentConfig bad;
   bad.params.assumed_loss = 1.01;
+  CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
+}
+
+namespace {
+
+/// Robot 2 of a team of 3 in mode tacit (robot 1 the goalie, robot 3 a field player) sees the
+/// ball 3 m away; robots 1 and 3 are scripted, one event a second each, robot 3 standing at the
+/// ball and reporting the striker role. At t = 6 s robot 3's event reports it fallen (the release
+/// a striker sends when it falls). Returns how long after that event robot 2 holds the striker
+/// role (infinity: not within 4 s), and whether it held it before.
+struct FallRun {
+  double taken_after = std::numeric_limits<double>::infinity();
+  bool striker_before = false;
+};
+
+FallRun run_striker_falls(double out_delay) {
+  AgentConfig c;
+  c.robot = 2;
+  c.team_size = 3;
+  c.mode = CoordinationMode::tacit;
+  c.initial_pose = {{-3.0, 0.0}, 0.0};
+  c.params.striker_out_delay = out_delay;
+  TeamAgent agent(c, 78);
+  TestWorld world({0.0, 0.0});
+  world.poses[1] = c.initial_pose;
+  const double dt = 1.0 / 30.0;
+  std::array<std::uint8_t, 3> counters{0, 0, 0};
+  const auto scripted = [&](RobotId r, double t, bool fallen) {
+    TeamEvent e =
+        scripted_event(counters, r, t, r == 1 ? Pose2{{-4.3, 0.0}, 0.0} : Pose2{{-0.3, 0.0}, 0.0});
+    e.role = to_role_id(r == 1 ? Role::goalie : Role::striker);
+    e.fallen = fallen;
+    e.ball_valid = true;
+    e.ball_position = world.ball;
+    e.ball_confidence = 1.0;
+    agent.on_event(quantize_event(e));
+  };
+  FallRun run;
+  double fell_at = -1.0;
+  for (int tick = 0; tick * dt <= 10.0; ++tick) {
+    const double t = tick * dt;
+    if (tick % 30 == 0) scripted(1, t, false);
+    if (tick % 30 == 15) {
+      const bool falls = fell_at < 0 && t >= 6.0;
+      if (falls) fell_at = t;
+      scripted(3, t, fell_at >= 0);
+    }
+    const AgentOutput o = agent.tick(t, world.frame_for(1, t), GameState::playing, 0);
+    if (o.event_to_send) agent.on_event_sent(quantize_event(*o.event_to_send), true, t);
+    const bool striker = o.role == to_role_id(Role::striker);
+    if (fell_at < 0 && t > 4.0) run.striker_before = run.striker_before || striker;
+    if (fell_at >= 0 && striker) {
+      run.taken_after = t - fell_at;
+      break;
+    }
+  }
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("tacit: a striker that says it fell is replaced at once, not after D_s") {
+  const FallRun at_once = run_striker_falls(0.0);
+  CHECK_FALSE(at_once.striker_before);
+  CHECK(at_once.taken_after <= 1e-9);  // the tick that applies the event
+  // With the fall committed like any record (out delay >= D_s, the default): D_s later. The
+  // team assumes L = 1/15 this early: D_s = 0.6 + 8 L = 1.133 s.
+  AgentParams defaults;
+  const double l = defaults.assumed_loss;
+  const double d_s = defaults.striker_commit_delay + defaults.striker_commit_delay_per_loss * l +
+                     defaults.striker_commit_delay_per_loss_squared * l * l;
+  const FallRun later = run_striker_falls(AgentParams{}.striker_out_delay);
+  CHECK_FALSE(later.striker_before);
+  CHECK(later.taken_after >= d_s - 1e-9);
+  CHECK(later.taken_after <= d_s + 1.0 / 30.0 + 1e-9);
+  AgentParams bad;
+  bad.striker_out_delay = -0.1;
+  CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
+  bad = AgentParams{};
+  bad.striker_commit_delay_per_loss_squared = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
 }

@@ -240,6 +240,41 @@ TEST_CASE("team table: a restart record voids the older ones until it is committ
   CHECK(t.digest(12.0) != never.digest(12.0));
 }
 
+TEST_CASE("team table: a record that reports its robot out is committed from out_at") {
+  TeamTable t(1, 3);
+  t.on_direct(direct(rec(2, 1, 10.0)));
+  SharedRecord fallen = rec(2, 2, 11.0);
+  fallen.fallen = true;
+  t.on_direct(direct(fallen));
+  // Before the roles' or the striker's commit time reaches it, out_at does.
+  CHECK(*t.committed(2, 10.5) == rec(2, 1, 10.0));
+  CHECK(*t.committed(2, 10.5, 11.0) == fallen);
+  CHECK(*t.committed(2, 10.5, 10.9) == rec(2, 1, 10.0));  // not yet stamped at out_at
+  CHECK(*t.committed(2, 10.5, 10.0) == rec(2, 1, 10.0));  // out_at <= at: committed(at)
+  CHECK(t.digest(10.5, 11.0) != t.digest(10.5));
+  CHECK(t.digest(10.5, 10.9) == t.digest(10.5));
+  // A newer record that reports it up again: out_at's newest is not out, committed(at) counts.
+  t.on_direct(direct(rec(2, 3, 12.0)));
+  CHECK(*t.committed(2, 10.5, 12.0) == rec(2, 1, 10.0));
+  CHECK(*t.committed(2, 11.5, 12.0) == fallen);
+  // Penalised counts as out; an ordinary record newer than `at` does not.
+  TeamTable p(1, 3);
+  p.on_direct(direct(rec(3, 1, 10.0)));
+  SharedRecord penalized = rec(3, 2, 11.0);
+  penalized.penalized = true;
+  p.on_direct(direct(penalized));
+  CHECK(*p.committed(3, 10.5, 11.0) == penalized);
+  TeamTable q(1, 3);
+  q.on_direct(direct(rec(3, 1, 10.0)));
+  q.on_direct(direct(rec(3, 2, 11.0)));
+  CHECK(*q.committed(3, 10.5, 11.0) == rec(3, 1, 10.0));
+  // A restart record that is not committed voids the older ones for out_at too.
+  SharedRecord restart = rec(2, 0, 13.0);
+  restart.restart = true;
+  t.on_direct(direct(restart));
+  CHECK(t.committed(2, 12.5, 12.9) == nullptr);
+}
+
 TEST_CASE("team table: acks name the counter held of each robot (own entry included)") {
   TeamTable t(2, 4);
   t.on_own(rec(2, 9, 5.0));

@@ -38,6 +38,8 @@ std::vector<std::pair<std::string, double*>> fields(AgentParams& p) {
           {"assumed_loss", &p.assumed_loss},
           {"striker_commit_delay", &p.striker_commit_delay},
           {"striker_commit_delay_per_loss", &p.striker_commit_delay_per_loss},
+          {"striker_commit_delay_per_loss_squared", &p.striker_commit_delay_per_loss_squared},
+          {"striker_out_delay", &p.striker_out_delay},
           {"striker.walk_speed", &s.walk_speed},
           {"striker.turn_speed", &s.turn_speed},
           {"striker.behind", &s.behind},

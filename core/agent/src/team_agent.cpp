@@ -48,6 +48,11 @@ void AgentParams::validate() const {
           "AgentParams.commit_delay_per_loss must be finite and >= 0");
   require(std::isfinite(striker_commit_delay_per_loss) && striker_commit_delay_per_loss >= 0.0,
           "AgentParams.striker_commit_delay_per_loss must be finite and >= 0");
+  require(std::isfinite(striker_commit_delay_per_loss_squared) &&
+              striker_commit_delay_per_loss_squared >= 0.0,
+          "AgentParams.striker_commit_delay_per_loss_squared must be finite and >= 0");
+  require(std::isfinite(striker_out_delay) && striker_out_delay >= 0.0,
+          "AgentParams.striker_out_delay must be finite and >= 0");
   striker.validate();
   require(std::isfinite(records_pose_drift) && records_pose_drift >= 0.0,
           "AgentParams.records_pose_drift must be finite and >= 0");
@@ -158,7 +163,8 @@ double TeamAgent::commit_delay() const {
 
 double TeamAgent::striker_commit_delay() const {
   return config_.params.striker_commit_delay +
-         config_.params.striker_commit_delay_per_loss * team_loss_;
+         config_.params.striker_commit_delay_per_loss * team_loss_ +
+         config_.params.striker_commit_delay_per_loss_squared * team_loss_ * team_loss_;
 }
 
 std::size_t TeamAgent::slot_of(RobotId robot) const {
@@ -387,12 +393,15 @@ void TeamAgent::coordinate_team(double now) {
         v_in_auction ? std::span<const AsymmetricSite>(sites_) : std::span<const AsymmetricSite>();
     std::optional<RobotId> striker;
     if (traits_.striker_claims) {
-      // Who plays the ball is decided on the records committed D_s ago.
+      // Who plays the ball is decided on the records committed D_s ago, a robot that reports
+      // itself out (fallen, penalised) taken out from striker_out_delay after its stamp.
       const TeammateModelParams& p = config_.params.teammate;
       const double at = now - striker_commit_delay();
       striker_commit_time_ = at;
+      const double out_at = std::max(at, now - config_.params.striker_out_delay);
+      striker_out_time_ = out_at;
       const auto model_of = [&](RobotId robot) {
-        const SharedRecord* r = table_.committed(robot, at);
+        const SharedRecord* r = table_.committed(robot, at, out_at);
         const TeamEvent e = r ? event_of(*r) : TeamEvent{};
         return update_teammate_model(make_teammate_model(robot), r ? &e : nullptr, now, {}, p);
       };
@@ -413,7 +422,7 @@ void TeamAgent::coordinate_team(double now) {
 std::uint64_t TeamAgent::shared_inputs_digest() const {
   const std::uint64_t roles = table_.digest(commit_time_);
   if (!traits_.striker_claims) return roles;
-  const std::uint64_t striker = table_.digest(striker_commit_time_);
+  const std::uint64_t striker = table_.digest(striker_commit_time_, striker_out_time_);
   return hash_combine(roles, striker);
 }
 

@@ -150,6 +150,13 @@ const SharedRecord* TeamTable::committed(RobotId robot, double at) const {
   return nullptr;
 }
 
+const SharedRecord* TeamTable::committed(RobotId robot, double at, double out_at) const {
+  const SharedRecord* r = committed(robot, at);
+  if (out_at <= at) return r;
+  const SharedRecord* newest = committed(robot, out_at);
+  return newest && (newest->fallen || newest->penalized) ? newest : r;
+}
+
 std::uint8_t held_through(const std::vector<SharedRecord>& history, double horizon) {
   if (history.empty()) return kNoRecord;
   // history[i] is newer than history[i + 1]; a gap between them (counters not consecutive) is a
@@ -246,10 +253,10 @@ std::vector<SharedRecord> TeamTable::relays(std::size_t max, OwnRecord own) cons
   return out;
 }
 
-std::uint64_t TeamTable::digest(double at) const {
+std::uint64_t TeamTable::digest(double at, double out_at) const {
   std::uint64_t h = 0;
   for (RobotId robot = 1; robot <= team_size(); ++robot) {
-    const SharedRecord* r = committed(robot, at);
+    const SharedRecord* r = committed(robot, at, out_at);
     if (!r) {
       h = hash_combine(h, 0);
       continue;

@@ -96,9 +96,12 @@ struct AgentParams {
   /// L, the mean receive loss the team's records report (SharedRecord::loss; taken from the
   /// records committed at the largest D, so every robot computes the same D):
   ///   D = commit_delay + commit_delay_per_loss · L       (roles)
-  ///   D_s = striker_commit_delay + striker_commit_delay_per_loss · L   (who plays the ball)
+  ///   D_s = striker_commit_delay + striker_commit_delay_per_loss · L
+  ///         + striker_commit_delay_per_loss_squared · L²                 (who plays the ball)
   /// All >= 0. (2.5 / 0.6 s on a clean radio, about 3.3 / 1.1 s at the SPL's 6 %, 7.3 / 3.8 s at
-  /// 40 % loss: docs/coordination.md, "Mode tacit".)
+  /// 40 % loss: docs/coordination.md, "Mode tacit". The squared term, 0 by default, lets D_s stay
+  /// short at low loss and grow fast where repairs need several packets: docs/results.md, "On
+  /// other seeds", measures 4·L + 20·L².)
   double commit_delay = 2.5;
   double commit_delay_per_loss = 12.0;
   /// L (in [0, 1]) until the team has records old enough to report it, i.e. for the first
@@ -109,6 +112,16 @@ struct AgentParams {
   double assumed_loss = 1.0 / 15.0;
   double striker_commit_delay = 0.6;
   double striker_commit_delay_per_loss = 8.0;
+  double striker_commit_delay_per_loss_squared = 0.0;
+  /// Mode tacit: s (>= 0) after its stamp from which a record that reports its robot fallen or
+  /// penalised counts in who plays the ball (TeamTable::committed with out_at), when that is
+  /// sooner than D_s; a value >= D_s leaves such records to D_s like any other. Default 10 s:
+  /// off (D_s is at most 8.6 s with the default delays). A striker that falls is out for 5-10 s
+  /// and says so at once (a release); with D_s the ball has no striker for D_s after every such
+  /// fall. 0 (at once) raised nearest-is-striker in the simulator but, on real DDS, applies the
+  /// record at each robot's arrival time instead of a common commit time (docs/results.md, "On
+  /// other seeds").
+  double striker_out_delay = 10.0;
   /// How V finds the ELVD's nodes (ElvdOptions::mode). certified (default): the seeds completed
   /// by the parity certificate; the seeds alone miss 5-25 % of the nodes on dense scenes,
   /// certified about 1 in 1000, at 1.1-1.5x the seeds' cost for up to 20 opponents. traced also
@@ -301,6 +314,7 @@ class TeamAgent {
   TeammateModel self_latest_;    ///< shared_records: own newest record, predicted (event policy)
   double commit_time_ = kNever;  ///< shared_records: the last tick's now − commit_delay
   double striker_commit_time_ = kNever;  ///< striker_claims: the last tick's now − D_s
+  double striker_out_time_ = kNever;     ///< and its now − striker_out_delay (>= the former)
   double last_striker_event_ = kNever;   ///< when this robot last raised kReasonStriker
   /// The role a pending striker event announces (its claim or release), or kNoRole.
   RoleId announced_role_ = kNoRole;

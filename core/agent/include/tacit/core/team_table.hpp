@@ -98,6 +98,10 @@ class TeamTable {
   const SharedRecord* record(RobotId robot) const;
   /// The newest record of `robot` stamped at or before `at`, or nullptr (none kept).
   const SharedRecord* committed(RobotId robot, double at) const;
+  /// Who plays the ball takes a robot out of play sooner than it commits anything else: the
+  /// newest record of `robot` stamped at or before `out_at` if that one reports it fallen or
+  /// penalised, else committed(robot, at). Precondition: out_at >= at (else it is committed()).
+  const SharedRecord* committed(RobotId robot, double at, double out_at) const;
   /// The own event's acks: entry k = held_through(robot k+1's records, horizon), kNoRecord if
   /// none. `horizon` is the oldest commit time still to come (now − D): a lost record whose
   /// successor is stamped at or before it can no longer be committed, so it is not asked for.
@@ -116,7 +120,9 @@ class TeamTable {
   /// A hash of committed(j, at) for every robot j (origin order): two tables with equal digests
   /// give the auction the same records (up to hash collisions). For measuring how often robots'
   /// inputs differ.
-  std::uint64_t digest(double at) const;
+  std::uint64_t digest(double at) const { return digest(at, at); }
+  /// The same of committed(j, at, out_at).
+  std::uint64_t digest(double at, double out_at) const;
 
   RobotId self() const { return self_; }
   int team_size() const { return static_cast<int>(records_.size()); }

@@ -9,7 +9,8 @@
 //              striker_min_interval, records_pose_drift, records_ball_drift, max_record_age,
 //              repair_after, repair_stagger, urgent_repair, commit_delay,
 //              commit_delay_per_loss, assumed_loss,
-//              striker_commit_delay, striker_commit_delay_per_loss
+//              striker_commit_delay, striker_commit_delay_per_loss,
+//              striker_commit_delay_per_loss_squared, striker_out_delay
 //   striker:   StrikerParams (AgentParams::striker, who plays the ball in mode tacit)
 //   tasks:     TaskParams (AgentParams::coordination.tasks, the role targets)
 //   context:   ContextParams (AgentParams::coordination.context, attack / defend / ball lost)
