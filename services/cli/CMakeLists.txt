@@ -25,7 +25,7 @@ target_include_directories(tacit_cli_team PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(tacit_cli_team
   PUBLIC tacit_transport nlohmann_json::nlohmann_json
-  PRIVATE tacit_core_agent tacit_process yaml-cpp tacit_warnings)
+  PRIVATE tacit_core_agent tacit_agent_params_yaml tacit_process yaml-cpp tacit_warnings)
 target_compile_definitions(tacit_cli_team PRIVATE TACIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(tacit src/main.cpp)

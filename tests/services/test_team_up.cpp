@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -40,6 +42,24 @@ void require_clean_team(const nlohmann::json& j) {
     CHECK(d["stopped_in_s"].get<double>() < 2.0);
   }
   CHECK(j["first_agreement_at"].get<double>() >= 0.0);
+}
+
+/// team_up(args) on a thread and, `after_s` seconds into it, `tacit status status_args`; both
+/// once the team-up has finished.
+struct TeamAndStatus {
+  nlohmann::json team;
+  tacit::test::RunResult status;
+};
+TeamAndStatus team_up_with_status(const std::vector<std::string>& args,
+                                  const std::vector<std::string>& status_args, int after_s) {
+  TeamAndStatus out;
+  std::thread run([&out, &args] { out.team = team_up(args); });
+  std::this_thread::sleep_for(std::chrono::seconds(after_s));
+  std::vector<std::string> st = {"status"};
+  st.insert(st.end(), status_args.begin(), status_args.end());
+  out.status = run_tacit(st, "");
+  run.join();
+  return out;
 }
 
 }  // namespace
@@ -165,16 +185,11 @@ TEST_CASE("a blackout phase of the shaper: the team keeps running and agrees aft
 }
 
 TEST_CASE("tacit status shows every daemon of a running team with its role") {
-  nlohmann::json team;
-  std::thread run([&team] {
-    team =
-        team_up({"--robots", "3", "--transport", "fastdds", "--duration", "12", "--domain", "67"});
-  });
-  std::this_thread::sleep_for(std::chrono::seconds(5));
-  const tacit::test::RunResult st = run_tacit({"status", "--once", "--json", "--transport",
-                                               "cyclonedds", "--domain", "67", "--listen", "4"},
-                                              "");
-  run.join();
+  const TeamAndStatus run = team_up_with_status(
+      {"--robots", "3", "--transport", "fastdds", "--duration", "12", "--domain", "67"},
+      {"--once", "--json", "--transport", "cyclonedds", "--domain", "67", "--listen", "4"}, 5);
+  const nlohmann::json& team = run.team;
+  const tacit::test::RunResult& st = run.status;
   INFO("status: " << st.out << st.err);
   REQUIRE(st.exit_code == 0);
   const auto j = nlohmann::json::parse(st.out);
@@ -212,9 +227,26 @@ TEST_CASE("team-up over spl-udp: three daemons agree over loopback broadcasts") 
 // than tacit sent (messages in the initial state, or before its socket was bound, do not count),
 // never more, and nothing illegal (oversize or over budget).
 TEST_CASE("team-up over spl-udp with the GameController stand-in: its count beside ours") {
-  const auto j = team_up({"--robots", "3", "--transport", "spl-udp", "--game-controller",
-                          "--duration", "12", "--domain", "69", "--shaper", "clean", "--team-port",
-                          "61069", "--gc-port", "61169", "--gc-return-port", "61269"});
+  // While the stand-in plays (6 s into the run): `tacit status` shows every daemon's
+  // GameController link live and the messageBudget it last heard.
+  const TeamAndStatus run =
+      team_up_with_status({"--robots", "3", "--transport", "spl-udp", "--game-controller",
+                           "--duration", "12", "--domain", "69", "--shaper", "clean", "--team-port",
+                           "61069", "--gc-port", "61169", "--gc-return-port", "61269"},
+                          {"--once", "--json", "--domain", "69", "--listen", "3"}, 6);
+  const nlohmann::json& j = run.team;
+  const tacit::test::RunResult& st = run.status;
+  {
+    INFO("status: " << st.out << st.err);
+    REQUIRE(st.exit_code == 0);
+    const auto status = nlohmann::json::parse(st.out);
+    REQUIRE(status["robots"].size() == 3);
+    for (const auto& r : status["robots"]) {
+      CHECK(r["game_controller"] == "live");
+      CHECK(r["gc_message_budget"].get<int>() > 0);
+      CHECK(r["gc_message_budget"].get<int>() <= 12);  // the run's budget: 1 per second
+    }
+  }
   require_clean_team(j);
   INFO(j.dump(2));
   REQUIRE(j.contains("game_controller"));
@@ -237,4 +269,38 @@ TEST_CASE("team-up over spl-udp with the GameController stand-in: its count besi
     CHECK(d["game_controller"]["status"] != "waiting");
   }
   CHECK(j["agreement_last_10s"].get<double>() >= 0.8);
+}
+
+// --agent-params: a file the parser refuses stops team-up before anything starts (exit 2, the
+// key named); a good one is copied into the run directory and every daemon loads the copy.
+TEST_CASE("team-up --agent-params: a bad file refused at once, a good one loaded by every daemon") {
+  tacit::test::TempDir dir;
+  const std::string bad = (dir.path / "bad.yaml").string();
+  std::ofstream(bad) << "striker_out_delay: -1\n";
+  const tacit::test::RunResult refused =
+      run_tacit({"team-up", "--robots", "2", "--duration", "3", "--domain", "72", "--shaper",
+                 "clean", "--agent-params", bad, "--keep", (dir.path / "bad-run").string()},
+                "");
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.err.find("--agent-params") != std::string::npos);
+  CHECK(refused.err.find("striker_out_delay") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.path / "bad-run"));
+
+  const std::string good = (dir.path / "good.yaml").string();
+  std::ofstream(good) << "striker_out_delay: 0.15\n";
+  const auto run = dir.path / "run";
+  const auto j =
+      team_up({"--robots", "2", "--transport", "cyclonedds", "--duration", "4", "--domain", "72",
+               "--shaper", "clean", "--agent-params", good, "--keep", run.string()});
+  INFO(j.dump(2));
+  CHECK(j["exit_code"] == 0);
+  CHECK(j["agent_params"] == good);
+  CHECK(tacit::test::slurp(run / "agent-params.yaml") == "striker_out_delay: 0.15\n");
+  for (int r = 1; r <= 2; ++r) {
+    const std::string n = std::to_string(r);
+    CHECK(tacit::test::slurp(run / ("robot-" + n + ".yaml"))
+              .find("agent_params: agent-params.yaml") != std::string::npos);
+    CHECK(tacit::test::slurp(run / ("robot-" + n + ".log")).find("agent params from") !=
+          std::string::npos);
+  }
 }

@@ -133,6 +133,8 @@ int main(int argc, char** argv) {
   team_up->add_option("--keep", tu.keep_dir, "keep configs, logs and results in this directory");
   team_up->add_option("--log-level", tu.log_level, "of every daemon (debug: every event)")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  team_up->add_option("--agent-params", tu.agent_params,
+                      "AgentParams YAML every daemon loads (default: the built-in defaults)");
   team_up->add_option("--fault", faults, "kill:R@S, restart:R@S, stop:R@S, cont:R@S (repeatable)");
   team_up->add_flag("--json", tu.json, "print the result as JSON");
 

@@ -24,6 +24,7 @@
 #include "tacit/cli/team_tools.hpp"
 #include "tacit/core/coordination_mode.hpp"
 #include "tacit/process/child_process.hpp"
+#include "tacit/services/agent_params_yaml.hpp"
 
 namespace fs = std::filesystem;
 
@@ -191,6 +192,7 @@ void write_robot_config(const TeamUpOptions& o, const RunSetup& run, int r) {
     << "\ntick_rate: 30\nlog_level: " << o.log_level << "\nmatch_duration: " << o.duration
     << "\nteam_budget: " << run.budget << "\nperception: dds\nseed: " << (o.seed * 100 + r)
     << "\nstate_file: state-" << r << ".json\n";
+  if (!o.agent_params.empty()) c << "agent_params: agent-params.yaml\n";
   if (o.transport == "spl-udp")
     c << "spl_udp:\n  broadcast_address: 127.255.255.255\n  port: " << o.team_port << "\n";
   if (o.game_controller)
@@ -218,6 +220,14 @@ std::optional<int> prepare_run(const TeamUpOptions& o, RunSetup& run) {
     std::cerr << "tacit team-up: --shaper: " << e.what() << "\n";
     return 2;
   }
+  if (!o.agent_params.empty()) {
+    try {
+      (void)load_agent_params_file(o.agent_params);  // refused here, not by five daemons
+    } catch (const AgentParamsError& e) {
+      std::cerr << "tacit team-up: --agent-params: " << e.what() << "\n";
+      return 2;
+    }
+  }
   // The run directory: configs, the shaper profile with the run's budget, logs, results.
   if (!o.keep_dir.empty()) {
     run.dir = o.keep_dir;
@@ -236,6 +246,17 @@ std::optional<int> prepare_run(const TeamUpOptions& o, RunSetup& run) {
     std::ofstream(run.dir / "shaper.yaml")
         << "# " << run.profile_path << " with this run's budget\n"
         << profile << "\n";
+  }
+  if (!o.agent_params.empty()) {
+    // The daemons load the copy, so the kept directory says what the run used.
+    std::error_code ec;
+    fs::copy_file(o.agent_params, run.dir / "agent-params.yaml",
+                  fs::copy_options::overwrite_existing, ec);
+    if (ec) {
+      std::cerr << "tacit team-up: --agent-params: cannot copy " << o.agent_params << ": "
+                << ec.message() << "\n";
+      return 1;
+    }
   }
   for (int r = 1; r <= o.robots; ++r) write_robot_config(o, run, r);
   return std::nullopt;
@@ -448,11 +469,17 @@ nlohmann::json result_json(const TeamUpOptions& o, const RunSetup& run, TeamProc
   std::uint64_t packets = 0;
   bool all_clean = true;
   const nlohmann::json robots = daemon_rows(o, run, p, stop_s, summary, packets, all_clean);
-  nlohmann::json out{{"robots", o.robots},      {"transport", o.transport},
-                     {"mode", o.mode},          {"duration_s", o.duration},
-                     {"budget", run.budget},    {"shaper", run.profile_path},
-                     {"dir", run.dir.string()}, {"daemons", robots},
-                     {"faults", fault_log},     {"simulator", outcome(p.simulator)}};
+  nlohmann::json out{{"robots", o.robots},
+                     {"transport", o.transport},
+                     {"mode", o.mode},
+                     {"duration_s", o.duration},
+                     {"budget", run.budget},
+                     {"shaper", run.profile_path},
+                     {"agent_params", o.agent_params},
+                     {"dir", run.dir.string()},
+                     {"daemons", robots},
+                     {"faults", fault_log},
+                     {"simulator", outcome(p.simulator)}};
   bool ok = sim_done && exited_zero(p.simulator) && summary.is_object() && all_clean;
   if (summary.is_object()) {
     for (const char* k :
@@ -465,6 +492,10 @@ nlohmann::json result_json(const TeamUpOptions& o, const RunSetup& run, TeamProc
   out["team_packets"] = packets;
   out["within_budget"] = packets <= static_cast<std::uint64_t>(run.budget);
   ok = ok && packets <= static_cast<std::uint64_t>(run.budget);
+  // Every mode sends at least its first event: a team that sent nothing never coordinated (seen
+  // with a second team-up on the same DDS domain: the daemons refused the other simulator's
+  // perception as time jumps, counted in their rejects).
+  ok = ok && packets > 0;
   // With the GameController: it must not have seen an illegal message (oversize, over budget).
   if (o.game_controller)
     ok = ok && out.contains("game_controller") &&
@@ -518,6 +549,10 @@ int run_team_up(const TeamUpOptions& o) {
     fs::remove_all(run.dir);
   else if (!ok)
     std::cerr << "tacit team-up: files kept in " << run.dir.string() << "\n";
+  if (out["team_packets"].get<std::uint64_t>() == 0)
+    std::cerr << "tacit team-up: no daemon sent a team packet, the team never coordinated "
+                 "(another team on DDS domain "
+              << o.domain << "? see the daemons' rejects)\n";
   return ok ? 0 : 1;
 }
 

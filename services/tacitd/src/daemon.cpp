@@ -99,6 +99,7 @@ Daemon::Daemon(const DaemonConfig& config, const RunOptions& options)
 Daemon::~Daemon() = default;
 
 void Daemon::log_started() const {
+  if (config_.agent_params) spdlog::info("agent params from {}", config_.agent_params_path);
   if (config_.team_key)
     spdlog::info("team packets are authenticated (key {} fingerprint {})", config_.team_key_file,
                  team_key_fingerprint(*config_.team_key));

@@ -53,6 +53,9 @@ struct TeamUpOptions {
   std::string bin_dir;   ///< where tacitd and tacit-sim-live are; empty: next to this program
   std::string keep_dir;  ///< keep configs, logs and results here; empty: a temp dir, removed
   std::string log_level = "info";  ///< of every daemon (debug: every event sent and heard)
+  /// AgentParams file (services/agent_params) every daemon loads; empty: the defaults. Checked
+  /// before anything starts and copied into the run directory.
+  std::string agent_params;
   bool json = false;
   std::vector<Fault> faults;
   /// tacit-sim-live plays the GameController (control data, the team message count) and the
