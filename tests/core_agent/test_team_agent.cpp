@@ -561,7 +561,7 @@ TEST_CASE("tacit: a teammate that lost an own record and plays another role is r
 }
 
 TEST_CASE("tacit: until the records report the loss the team assumes assumed_loss") {
-  for (double assumed : {0.0, 0.06, 0.2}) {
+  for (double assumed : {0.0, 0.06, 0.2, 0.8}) {
     AgentConfig c;
     c.robot = 1;
     c.team_size = 2;
@@ -574,8 +574,15 @@ TEST_CASE("tacit: until the records report the loss the team assumes assumed_los
     const AgentOutput o = agent.tick(0.0, f, GameState::playing, 0);
     INFO("assumed " << assumed);
     CHECK(agent.team_loss() == assumed);
-    CHECK(agent.commit_delay() ==
-          Approx(c.params.commit_delay + c.params.commit_delay_per_loss * assumed));
+    const double d = c.params.commit_delay + c.params.commit_delay_per_loss * assumed;
+    CHECK(agent.commit_delay() == Approx(d));
+    // D_s = 0.6 + 4 L + 20 L², at most D: 0.6, 0.912, 2.2 s, and at 80 % D (12.1 s, not 16.6).
+    const double d_s = c.params.striker_commit_delay +
+                       c.params.striker_commit_delay_per_loss * assumed +
+                       c.params.striker_commit_delay_per_loss_squared * assumed * assumed;
+    CHECK(agent.striker_commit_delay() == Approx(std::min(d, d_s)));
+    if (assumed == 0.8) CHECK(agent.striker_commit_delay() == Approx(12.1));
+    if (assumed == 0.2) CHECK(agent.striker_commit_delay() == Approx(2.2));
     REQUIRE(o.event_to_send);
     CHECK(o.event_to_send->loss == assumed);  // its record reports it until the path measures
   }
@@ -642,17 +649,24 @@ FallRun run_striker_falls(double out_delay) {
 
 }  // namespace
 
-TEST_CASE("tacit: a striker that says it fell is replaced at once, not after D_s") {
+TEST_CASE("tacit: a striker that says it fell is replaced after the out delay, not after D_s") {
   const FallRun at_once = run_striker_falls(0.0);
   CHECK_FALSE(at_once.striker_before);
   CHECK(at_once.taken_after <= 1e-9);  // the tick that applies the event
-  // With the fall committed like any record (out delay >= D_s, the default): D_s later. The
-  // team assumes L = 1/15 this early: D_s = 0.6 + 8 L = 1.133 s.
+  // The default: the fall counts striker_out_delay after its stamp, on every robot that has the
+  // record by then (the first tick at or after it).
   AgentParams defaults;
+  const FallRun common = run_striker_falls(defaults.striker_out_delay);
+  CHECK_FALSE(common.striker_before);
+  CHECK(common.taken_after >= defaults.striker_out_delay - 1e-9);
+  CHECK(common.taken_after <= defaults.striker_out_delay + 1.0 / 30.0 + 1e-9);
+  // With the fall committed like any record (an out delay >= D_s): D_s later. The team assumes
+  // L = 1/15 this early: D_s = 0.6 + 4 L + 20 L² = 0.956 s.
   const double l = defaults.assumed_loss;
   const double d_s = defaults.striker_commit_delay + defaults.striker_commit_delay_per_loss * l +
                      defaults.striker_commit_delay_per_loss_squared * l * l;
-  const FallRun later = run_striker_falls(AgentParams{}.striker_out_delay);
+  REQUIRE(d_s == Approx(0.6 + 4.0 / 15.0 + 20.0 / 225.0));
+  const FallRun later = run_striker_falls(10.0);
   CHECK_FALSE(later.striker_before);
   CHECK(later.taken_after >= d_s - 1e-9);
   CHECK(later.taken_after <= d_s + 1.0 / 30.0 + 1e-9);

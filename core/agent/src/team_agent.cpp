@@ -162,9 +162,12 @@ double TeamAgent::commit_delay() const {
 }
 
 double TeamAgent::striker_commit_delay() const {
-  return config_.params.striker_commit_delay +
-         config_.params.striker_commit_delay_per_loss * team_loss_ +
-         config_.params.striker_commit_delay_per_loss_squared * team_loss_ * team_loss_;
+  // Never longer than D: above about 55 % loss the L² term would have the striker decision wait
+  // for older records than the roles do.
+  return std::min(commit_delay(), config_.params.striker_commit_delay +
+                                      config_.params.striker_commit_delay_per_loss * team_loss_ +
+                                      config_.params.striker_commit_delay_per_loss_squared *
+                                          team_loss_ * team_loss_);
 }
 
 std::size_t TeamAgent::slot_of(RobotId robot) const {

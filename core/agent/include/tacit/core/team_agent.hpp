@@ -97,11 +97,11 @@ struct AgentParams {
   /// records committed at the largest D, so every robot computes the same D):
   ///   D = commit_delay + commit_delay_per_loss · L       (roles)
   ///   D_s = striker_commit_delay + striker_commit_delay_per_loss · L
-  ///         + striker_commit_delay_per_loss_squared · L²                 (who plays the ball)
-  /// All >= 0. (2.5 / 0.6 s on a clean radio, about 3.3 / 1.1 s at the SPL's 6 %, 7.3 / 3.8 s at
-  /// 40 % loss: docs/coordination.md, "Mode tacit". The squared term, 0 by default, lets D_s stay
-  /// short at low loss and grow fast where repairs need several packets: docs/results.md, "On
-  /// other seeds", measures 4·L + 20·L².)
+  ///         + striker_commit_delay_per_loss_squared · L²,  at most D     (who plays the ball)
+  /// All >= 0. (2.5 / 0.6 s on a clean radio, about 3.3 / 0.96 s at the SPL's 6 %, 7.3 / 5.4 s
+  /// at 40 % loss: docs/coordination.md, "Mode tacit". The squared term keeps D_s short at low
+  /// loss, where one packet repairs a loss, and lets it grow fast where repairs need several:
+  /// docs/results.md, "On other seeds".)
   double commit_delay = 2.5;
   double commit_delay_per_loss = 12.0;
   /// L (in [0, 1]) until the team has records old enough to report it, i.e. for the first
@@ -111,17 +111,16 @@ struct AgentParams {
   /// when the records' reports, which start from this value, take over.
   double assumed_loss = 1.0 / 15.0;
   double striker_commit_delay = 0.6;
-  double striker_commit_delay_per_loss = 8.0;
-  double striker_commit_delay_per_loss_squared = 0.0;
+  double striker_commit_delay_per_loss = 4.0;
+  double striker_commit_delay_per_loss_squared = 20.0;
   /// Mode tacit: s (>= 0) after its stamp from which a record that reports its robot fallen or
   /// penalised counts in who plays the ball (TeamTable::committed with out_at), when that is
-  /// sooner than D_s; a value >= D_s leaves such records to D_s like any other. Default 10 s:
-  /// off (D_s is at most 8.6 s with the default delays). A striker that falls is out for 5-10 s
-  /// and says so at once (a release); with D_s the ball has no striker for D_s after every such
-  /// fall. 0 (at once) raised nearest-is-striker in the simulator but, on real DDS, applies the
-  /// record at each robot's arrival time instead of a common commit time (docs/results.md, "On
-  /// other seeds").
-  double striker_out_delay = 10.0;
+  /// sooner than D_s; a value >= D_s leaves such records to D_s like any other. A striker that
+  /// falls is out for 5-10 s and says so at once (a release); with D_s the ball would have no
+  /// striker for D_s after every such fall. 0.15 s, not 0: a common commit time longer than the
+  /// radio's delivery (ms) plus a tick, so that every robot that has the record takes the striker
+  /// out on the same tick instead of at its own arrival time (docs/results.md, "On other seeds").
+  double striker_out_delay = 0.15;
   /// How V finds the ELVD's nodes (ElvdOptions::mode). certified (default): the seeds completed
   /// by the parity certificate; the seeds alone miss 5-25 % of the nodes on dense scenes,
   /// certified about 1 in 1000, at 1.1-1.5x the seeds' cost for up to 20 opponents. traced also
@@ -245,6 +244,7 @@ class TeamAgent {
   /// Mode tacit: the channel's loss L of the last tick and the commit delays it gave (s).
   double team_loss() const { return team_loss_; }
   double commit_delay() const;
+  /// D_s, at most D (commit_delay()).
   double striker_commit_delay() const;
   /// The models of the teammates the auction ran on in the last tick: the shared ones of mode
   /// tacit (from the table), otherwise teammates().
