@@ -130,6 +130,42 @@ TEST_CASE("nearest is striker: the fraction of playing time the nearest field pl
                     std::invalid_argument);
 }
 
+TEST_CASE("striker split and 10 s windows below 0.9 agreement") {
+  RoleTrace t(3);
+  const std::array<RoleId, 3> roles{G, S, D1};
+  // Robot 3 names itself striker (a striker split); robot 2 swaps defender1 and jolly only.
+  const std::array<RoleId, 9> striker_split{G, S, D1, G, S, D1, G, D1, S};
+  const std::array<RoleId, 9> other_split{G, S, D1, G, S, J, G, S, D1};
+  // Window 1 (10 s): 1.5 s split (agreement 0.85 < 0.9): split; 1 s of it about the striker.
+  add(t, {8.5, true, roles, ALL, ALL, same(G, S, D1)});
+  add(t, {1.0, true, roles, ALL, ALL, striker_split});
+  add(t, {0.5, true, roles, ALL, ALL, other_split});
+  // Not playing: no window time, whatever the views.
+  add(t, {30.0, false, roles, ALL, ALL, striker_split});
+  // Window 2 (10 s): exactly 1 s split (agreement 0.9, not below): not split. Robot 3 fallen
+  // for 2 s while naming another striker: not active, no split.
+  add(t, {1.0, true, roles, ALL, ALL, other_split});
+  add(t, {2.0, true, roles, ALL, {true, true, false}, striker_split});
+  add(t, {7.0, true, roles, ALL, ALL, same(G, S, D1)});
+  // Window 3 in 300 ticks of 1/30 s, 40 of them split (agreement 0.867): split.
+  for (int k = 0; k < 300; ++k)
+    add(t, {1.0 / 30.0, true, roles, ALL, ALL, k < 40 ? striker_split : same(G, S, D1)});
+  // 5 s more, all split: a shorter last window is dropped.
+  add(t, {5.0, true, roles, ALL, ALL, striker_split});
+  const RoleMetrics m = compute_role_metrics(t);
+  CHECK(m.playing_seconds == Approx(35.0));
+  CHECK(m.windows == 3);
+  CHECK(m.split_windows == 2);
+  CHECK(m.split_windows_fraction == Approx(2.0 / 3.0));
+  CHECK(m.striker_split_seconds == Approx(1.0 + 40.0 / 30.0 + 5.0));
+  CHECK(m.striker_split == Approx((1.0 + 40.0 / 30.0 + 5.0) / 35.0));
+  CHECK(m.agreement_seconds == Approx(35.0 - 1.5 - 1.0 - 40.0 / 30.0 - 5.0));
+  const RoleMetrics none = compute_role_metrics(RoleTrace(2));
+  CHECK(none.windows == 0);
+  CHECK(none.split_windows_fraction == 0.0);
+  CHECK(none.striker_split == 0.0);
+}
+
 TEST_CASE("bad trace input is refused") {
   REQUIRE_THROWS_AS(RoleTrace(0), std::invalid_argument);
   REQUIRE_THROWS_AS(RoleTrace(8), std::invalid_argument);

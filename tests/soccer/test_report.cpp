@@ -97,14 +97,16 @@ TEST_CASE("results.json has exactly the documented schema and parses back") {
   REQUIRE(modes.size() == 2);
   for (const char* name : {"event", "event-elvd"}) {
     const nlohmann::json& m = modes.at(name);
-    REQUIRE(m.size() == 13);
+    REQUIRE(m.size() == 15);
     for (const char* key :
          {"matches", "roles", "overlap_total_s_per_min", "packets_per_team", "agreement",
-          "nearest_is_striker", "strikers_not_one", "inputs", "goals_for", "goals_against",
-          "shots_for", "shots_against", "shots_against_outcomes"}) {
+          "nearest_is_striker", "strikers_not_one", "striker_split", "split_windows", "inputs",
+          "goals_for", "goals_against", "shots_for", "shots_against", "shots_against_outcomes"}) {
       REQUIRE(m.contains(key));
     }
     REQUIRE(m.at("strikers_not_one").is_number());
+    REQUIRE(m.at("striker_split").is_number());
+    REQUIRE(m.at("split_windows").is_number());
     const nlohmann::json& so = m.at("shots_against_outcomes");
     REQUIRE(so.size() == 6);
     REQUIRE(so.at("stopped_by").size() == 8);  // the seven roles and no_role

@@ -92,9 +92,21 @@ RoleId RoleTrace::assigned(std::size_t tick, int robot, int of) const {
   return assignments_[row * static_cast<std::size_t>(n_) + static_cast<std::size_t>(of - 1)];
 }
 
+namespace {
+
+/// The robot `robot` assigned the striker role at `tick` (the first, robots 1..n), 0 for none.
+int striker_in_view(const RoleTrace& trace, std::size_t tick, int robot) {
+  for (int of = 1; of <= trace.team_size(); ++of)
+    if (trace.assigned(tick, robot, of) == to_role_id(Role::striker)) return of;
+  return 0;
+}
+
+}  // namespace
+
 RoleMetrics compute_role_metrics(const RoleTrace& trace) {
   RoleMetrics m;
   const int n = trace.team_size();
+  double window_seconds = 0.0, window_split_seconds = 0.0;  // the open window (file comment)
   for (std::size_t t = 0; t < trace.ticks(); ++t) {
     if (!trace.playing(t)) continue;
     const double dt = trace.dt(t);
@@ -110,20 +122,31 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
     if (holders[static_cast<std::size_t>(Role::striker)] != 1) m.strikers_not_one_seconds += dt;
     int first = 0;
     bool agree = true;
-    for (int r = 1; r <= n && agree; ++r) {
+    bool striker_split = false;
+    int first_striker = 0;
+    for (int r = 1; r <= n; ++r) {
       if (!trace.active(t, r)) continue;
+      const int striker = striker_in_view(trace, t, r);
       if (first == 0) {
         first = r;
+        first_striker = striker;
         continue;
       }
-      for (int of = 1; of <= n; ++of) {
-        if (trace.assigned(t, r, of) != trace.assigned(t, first, of)) {
-          agree = false;
-          break;
-        }
+      striker_split = striker_split || striker != first_striker;
+      for (int of = 1; of <= n && agree; ++of) {
+        if (trace.assigned(t, r, of) != trace.assigned(t, first, of)) agree = false;
       }
     }
     if (agree) m.agreement_seconds += dt;
+    if (striker_split) m.striker_split_seconds += dt;
+    window_seconds += dt;
+    if (!agree) window_split_seconds += dt;
+    if (window_seconds >= kAgreementWindow - 1e-9) {  // 300 ticks of 1/30 s sum to 10 − ε
+      ++m.windows;
+      const double agreement = 1.0 - window_split_seconds / window_seconds;
+      if (agreement < kWindowAgreement - 1e-9) ++m.split_windows;  // exactly 0.9 is not below
+      window_seconds = window_split_seconds = 0.0;
+    }
     if (const std::optional<bool> inputs = trace.inputs_agree(t)) {
       m.inputs_known_seconds += dt;
       if (!*inputs) m.inputs_differ_seconds += dt;
@@ -134,6 +157,7 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
       if (trace.role(t, near) == to_role_id(Role::striker)) m.nearest_striker_seconds += dt;
     }
   }
+  if (m.windows > 0) m.split_windows_fraction = static_cast<double>(m.split_windows) / m.windows;
   if (m.nearest_seconds > 0.0) m.nearest_is_striker = m.nearest_striker_seconds / m.nearest_seconds;
   if (m.inputs_known_seconds > 0.0)
     m.inputs_differ = m.inputs_differ_seconds / m.inputs_known_seconds;
@@ -147,6 +171,7 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
     }
     m.agreement = m.agreement_seconds / m.playing_seconds;
     m.strikers_not_one = m.strikers_not_one_seconds / m.playing_seconds;
+    m.striker_split = m.striker_split_seconds / m.playing_seconds;
   } else {
     m.agreement = 1.0;
   }

@@ -52,8 +52,12 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   s.overlap_total = mean_ci95(v);
   double packets = 0.0, agreement = 0.0, nearest = 0.0, gf = 0.0, ga = 0.0, not_one = 0.0,
          differ = 0.0, split = 0.0, sf = 0.0, sa = 0.0;
+  int windows = 0, split_windows = 0;
   for (const MatchResult& r : results) {
     not_one += r.roles.strikers_not_one;
+    s.striker_split += r.roles.striker_split;
+    windows += r.roles.windows;
+    split_windows += r.roles.split_windows;
     if (r.roles.inputs_known_seconds > 0.0) s.has_inputs = true;
     differ += r.roles.inputs_differ;
     split += r.roles.split_given_differ;
@@ -79,6 +83,8 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   s.agreement = agreement / k;
   s.nearest_is_striker = nearest / k;
   s.strikers_not_one = not_one / k;
+  s.striker_split /= k;
+  s.split_windows = windows > 0 ? static_cast<double>(split_windows) / windows : 0.0;
   s.inputs_differ = differ / k;
   s.split_given_differ = split / k;
   s.goals_for = gf / k;
@@ -122,6 +128,8 @@ nlohmann::ordered_json results_json(const nlohmann::json& config,
     mode["agreement"] = s.agreement;
     mode["nearest_is_striker"] = s.nearest_is_striker;
     mode["strikers_not_one"] = s.strikers_not_one;
+    mode["striker_split"] = s.striker_split;
+    mode["split_windows"] = s.split_windows;
     if (s.has_inputs) {
       ojson inputs;
       inputs["differ"] = s.inputs_differ;
@@ -193,6 +201,9 @@ std::string results_markdown(std::span<const ModeSummary> modes, const std::stri
   row("agreement", [](const ModeSummary& s) { return fixed(s.agreement, 3); });
   row("nearest is striker", [](const ModeSummary& s) { return fixed(s.nearest_is_striker, 3); });
   row("strikers ≠ 1", [](const ModeSummary& s) { return fixed(s.strikers_not_one, 3); });
+  row("striker split", [](const ModeSummary& s) { return fixed(s.striker_split, 3); });
+  row("10 s windows below 0.9 agreement",
+      [](const ModeSummary& s) { return fixed(s.split_windows, 3); });
   row("inputs differ / split when they differ", [](const ModeSummary& s) {
     return s.has_inputs ? fixed(s.inputs_differ, 3) + " / " + fixed(s.split_given_differ, 3)
                         : std::string("–");

@@ -17,6 +17,12 @@
 // robot has no overlap and a low value here. 0 when no tick had a nearest player.
 // Strikers ≠ 1: fraction of playing time in which no robot on the field, or several, held the
 // striker role (the ball unplayed, or contested by teammates).
+// Striker split: fraction of playing time in which the active agents named different strikers
+// (or some none) in their assignments — the part of the disagreement about who plays the ball.
+// Split windows: the playing time cut into consecutive windows of kAgreementWindow seconds (a
+// last, shorter one is dropped); the fraction of them whose agreement is below
+// kWindowAgreement. It is the README demo's "agreement >= 0.9 in the last 10 s" asked of every
+// 10 s of a match: a run of the demo misses that target about this often. 0 without a window.
 // Shared inputs (modes whose agents report an inputs digest, MatchAgent::inputs_digest): the
 // fraction of playing time in which the active agents' digests differed (they coordinated on
 // different team tables, e.g. while a lost event was not yet repaired), and how often the
@@ -33,6 +39,11 @@
 #include "tacit/core/world_types.hpp"
 
 namespace tacit::soccer {
+
+/// s of play per window of the split-windows metric (file comment).
+inline constexpr double kAgreementWindow = 10.0;
+/// A window whose agreement is below this is split.
+inline constexpr double kWindowAgreement = 0.9;
 
 /// The per-tick record of our team. Roles are tacit::Role values as RoleId (kNoRole = none).
 class RoleTrace {
@@ -93,6 +104,11 @@ struct RoleMetrics {
   double nearest_is_striker = 0.0;         ///< their ratio; 0 when nearest_seconds is 0
   double strikers_not_one_seconds = 0.0;   ///< playing time with no striker or several
   double strikers_not_one = 0.0;           ///< ... / playing_seconds (0 when nothing was played)
+  double striker_split_seconds = 0.0;      ///< playing time the agents named different strikers
+  double striker_split = 0.0;              ///< ... / playing_seconds (0 when nothing was played)
+  int windows = 0;                         ///< whole kAgreementWindow windows of play
+  int split_windows = 0;                   ///< ... with agreement below kWindowAgreement
+  double split_windows_fraction = 0.0;     ///< split_windows / windows (0 without a window)
   double inputs_known_seconds = 0.0;       ///< playing time with inputs digests
   double inputs_differ_seconds = 0.0;      ///< ... during which they differed
   double split_when_differ_seconds = 0.0;  ///< ... and the assignment split too
