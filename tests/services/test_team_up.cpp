@@ -304,3 +304,39 @@ TEST_CASE("team-up --agent-params: a bad file refused at once, a good one loaded
           std::string::npos);
   }
 }
+
+// Two team-ups on one DDS domain, the second 3 s after the first: each simulator's perception
+// reaches the other team's daemons, whose match clocks differ by those 3 s, so every daemon
+// refuses samples as time jumps. Neither run measured its own team: both fail and say why.
+TEST_CASE("team-up: a second simulator on the same DDS domain fails both runs") {
+  const std::vector<std::string> args = {"--robots",   "2",    "--transport", "cyclonedds",
+                                         "--duration", "8",    "--domain",    "73",
+                                         "--shaper",   "clean"};
+  nlohmann::json first;
+  tacit::test::RunResult second;
+  std::thread run([&first, &args] {
+    std::vector<std::string> a = {"team-up", "--json"};
+    a.insert(a.end(), args.begin(), args.end());
+    const tacit::test::RunResult r = run_tacit(a, "");
+    first = nlohmann::json::parse(r.out, nullptr, false);
+    if (!first.is_object()) first = nlohmann::json::object();  // not JSON: the checks fail
+    first["exit_code"] = r.exit_code;
+    first["stderr"] = r.err;
+  });
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  std::vector<std::string> a = {"team-up", "--json"};
+  a.insert(a.end(), args.begin(), args.end());
+  second = run_tacit(a, "");
+  run.join();
+  INFO(first.dump(2));
+  INFO("second: " << second.out << second.err);
+  CHECK(first["exit_code"] == 1);
+  CHECK(first.value("foreign_perception", false) == true);
+  CHECK(first.value("ok", true) == false);
+  CHECK(first["stderr"].get<std::string>().find("another simulator") != std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(second.out, nullptr, false);
+  CHECK(second.exit_code == 1);
+  REQUIRE(j.is_object());
+  CHECK(j.value("foreign_perception", false) == true);
+  CHECK(second.err.find("DDS domain 73") != std::string::npos);
+}

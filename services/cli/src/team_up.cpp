@@ -462,6 +462,23 @@ void print_text(const TeamUpOptions& o, const nlohmann::json& out, const nlohman
   std::cout << (out["ok"].get<bool>() ? "ok" : "FAILED") << "\n";
 }
 
+/// Whether every daemon that no fault hit refused perception samples as time jumps: what the
+/// perception of a second simulator on the same DDS domain (another team-up) does to them, its
+/// match clock being another. A fault (a stopped or restarted daemon) may cause a jump of its own.
+bool foreign_perception(const nlohmann::json& robots, const nlohmann::json& fault_log) {
+  int checked = 0;
+  for (const auto& row : robots) {
+    const int robot = row["robot"].get<int>();
+    bool hit = false;
+    for (const auto& f : fault_log) hit = hit || f.value("robot", 0) == robot;
+    if (hit) continue;
+    ++checked;
+    const nlohmann::json rejects = row.value("rejects", nlohmann::json::object());
+    if (rejects.value("perception.time_jump", std::uint64_t{0}) == 0) return false;
+  }
+  return checked > 0;
+}
+
 /// The result document (the JSON of --json) from the run's outcome.
 nlohmann::json result_json(const TeamUpOptions& o, const RunSetup& run, TeamProcesses& p,
                            const nlohmann::json& summary, const nlohmann::json& fault_log,
@@ -496,6 +513,10 @@ nlohmann::json result_json(const TeamUpOptions& o, const RunSetup& run, TeamProc
   // with a second team-up on the same DDS domain: the daemons refused the other simulator's
   // perception as time jumps, counted in their rejects).
   ok = ok && packets > 0;
+  // A run that another simulator's perception reached did not measure this team.
+  const bool foreign = foreign_perception(robots, fault_log);
+  out["foreign_perception"] = foreign;
+  ok = ok && !foreign;
   // With the GameController: it must not have seen an illegal message (oversize, over budget).
   if (o.game_controller)
     ok = ok && out.contains("game_controller") &&
@@ -549,6 +570,10 @@ int run_team_up(const TeamUpOptions& o) {
     fs::remove_all(run.dir);
   else if (!ok)
     std::cerr << "tacit team-up: files kept in " << run.dir.string() << "\n";
+  if (out["foreign_perception"].get<bool>())
+    std::cerr << "tacit team-up: every daemon refused perception samples as time jumps: another "
+                 "simulator (a second team-up?) publishes on DDS domain "
+              << o.domain << "; run one team per domain (--domain)\n";
   if (out["team_packets"].get<std::uint64_t>() == 0)
     std::cerr << "tacit team-up: no daemon sent a team packet, the team never coordinated "
                  "(another team on DDS domain "
