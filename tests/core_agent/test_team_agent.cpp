@@ -487,12 +487,18 @@ struct UrgentRun {
   std::uint64_t urgent_repairs = 0;
 };
 
-UrgentRun run_urgent(bool same_role, double urgent_repair = 1.0) {
+/// Robot 1 of a team of 3 in mode tacit at its start pose.
+AgentConfig robot_1_of_3() {
   AgentConfig c;
   c.robot = 1;
   c.team_size = 3;
   c.mode = CoordinationMode::tacit;
   c.initial_pose = start_pose(1);
+  return c;
+}
+
+UrgentRun run_urgent(bool same_role, double urgent_repair = 1.0) {
+  AgentConfig c = robot_1_of_3();
   c.params.urgent_repair = urgent_repair;
   TeamAgent agent(c, 77);
   TestWorld world({0.0, 0.0});
@@ -558,6 +564,91 @@ TEST_CASE("tacit: a teammate that lost an own record and plays another role is r
   const UrgentRun off = run_urgent(false, 0.0);
   CHECK_FALSE(off.sent_at_once);
   CHECK(off.urgent_repairs == 0);
+}
+
+namespace {
+
+/// Robot 1 of a team of 3 in mode tacit; robots 2 and 3 are scripted, each sending an event every
+/// second from its start pose and acking every record it holds. Robot 2 reports defender1, and at
+/// about 8.3 s the striker role (`striker_record`) or defender1 again; robot 3 lost that record:
+/// its next event (0.33 s later) acks robot 2's record before it. Robot 1 holds the record.
+struct RelayRun {
+  bool sent_at_once = false;  ///< robot 1 sent within 0.1 s of robot 3's event ...
+  bool relayed = false;       ///< ... relaying robot 2's lost record
+  std::uint64_t urgent_relays = 0;
+};
+
+RelayRun run_relay(bool striker_record, double urgent_relay) {
+  AgentConfig c = robot_1_of_3();
+  c.params.urgent_relay = urgent_relay;
+  TeamAgent agent(c, 77);
+  TestWorld world({0.0, 0.0});
+  const double dt = 1.0 / 30.0;
+  std::array<std::uint8_t, 3> counters{0, 0, 0};  // robots 2 and 3: their next event number
+  std::optional<TeamEvent> own;                   // robot 1's newest record
+  const auto last = [&](RobotId r) {
+    return static_cast<std::uint8_t>((counters[r - 1] + kRecordCounterModulo - 1) %
+                                     kRecordCounterModulo);
+  };
+  int lost = -1;           // counter of robot 2's record robot 3 lost
+  double shown_at = -1.0;  // when robot 3's event showed the lack
+  RelayRun run;
+  for (int tick = 0; tick * dt <= 10.0; ++tick) {
+    const double t = tick * dt;
+    const AgentOutput o = agent.tick(t, world.frame_for(0, t), GameState::playing, 0);
+    if (o.event_to_send) {
+      const TeamEvent e = quantize_event(*o.event_to_send);
+      agent.on_event_sent(e, true, t);
+      own = e;
+      if (shown_at >= 0 && t - shown_at <= 0.1 + 1e-9) {
+        run.sent_at_once = true;
+        for (const SharedRecord& r : e.relays)
+          run.relayed = run.relayed || (r.origin == 2 && r.counter == lost);
+      }
+    }
+    const std::uint8_t held_own = own ? own->counter : kNoRecord;
+    if (tick % 30 == 10) {
+      TeamEvent e = scripted_event(counters, 2, t, start_pose(2));
+      e.role = to_role_id(Role::defender1);
+      if (lost < 0 && t > 8.0) {
+        lost = e.counter;
+        if (striker_record) e.role = to_role_id(Role::striker);
+      }
+      e.acks = {held_own, e.counter, last(3)};
+      agent.on_event(quantize_event(e));
+    }
+    if (tick % 30 == 20) {
+      TeamEvent e = scripted_event(counters, 3, t, start_pose(3));
+      const bool lacks = lost >= 0 && shown_at < 0;
+      if (lacks) shown_at = t;
+      e.role = to_role_id(Role::jolly);
+      e.acks = {held_own, lacks ? static_cast<std::uint8_t>(lost - 1) : last(2), e.counter};
+      agent.on_event(quantize_event(e));
+    }
+  }
+  run.urgent_relays = agent.counters().urgent_relays;
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("tacit urgent_relay: a teammate that lost another's striker record gets it at once") {
+  const RelayRun on = run_relay(true, 1.0);
+  CHECK(on.sent_at_once);  // robot 1 is the first relayer (neither robot 2 nor robot 3)
+  CHECK(on.relayed);
+  CHECK(on.urgent_relays >= 1);
+  // A record that neither holds nor leaves the striker role waits for the next paced send.
+  const RelayRun defender = run_relay(false, 1.0);
+  CHECK_FALSE(defender.sent_at_once);
+  CHECK(defender.urgent_relays == 0);
+  // Off (the default): the same loss waits too.
+  CHECK(AgentParams{}.urgent_relay == 0.0);
+  const RelayRun off = run_relay(true, 0.0);
+  CHECK_FALSE(off.sent_at_once);
+  CHECK(off.urgent_relays == 0);
+  AgentParams bad;
+  bad.urgent_relay = 0.5;
+  CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
 }
 
 TEST_CASE("tacit: until the records report the loss the team assumes assumed_loss") {

@@ -33,6 +33,7 @@ std::vector<std::pair<std::string, double*>> fields(AgentParams& p) {
           {"repair_after", &p.repair_after},
           {"repair_stagger", &p.repair_stagger},
           {"urgent_repair", &p.urgent_repair},
+          {"urgent_relay", &p.urgent_relay},
           {"commit_delay", &p.commit_delay},
           {"commit_delay_per_loss", &p.commit_delay_per_loss},
           {"assumed_loss", &p.assumed_loss},
@@ -124,6 +125,7 @@ TEST_CASE("changed values written out read back exactly") {
     // Distinct values that keep every constraint (field_margin leaves the field).
     *ptr = (key == "min_site_confidence" || key == "context.min_ball_confidence") ? 0.3
            : key == "urgent_repair"                                               ? 0.0  // 0 or 1
+           : key == "urgent_relay"                                                ? 1.0  // 0 or 1
                                                                                   : v;
     v += 0.0123456789;
   }
@@ -192,6 +194,7 @@ TEST_CASE("values the validate functions refuse are named by their key") {
                  "agent params file.yaml: commit_delay: must be finite and >= 0"));
   CHECK(contains(error_of("max_record_age: 0\n"), ": max_record_age: must be finite and > 0"));
   CHECK(contains(error_of("urgent_repair: 0.5\n"), ": urgent_repair: must be 0 or 1"));
+  CHECK(contains(error_of("urgent_relay: 2\n"), ": urgent_relay: must be 0 or 1"));
   CHECK(contains(error_of("assumed_loss: 1.5\n"), ": assumed_loss: must be in [0, 1]"));
   CHECK(contains(error_of("striker:\n  walk_speed: 0\n"), ": striker.walk_speed: must be"));
   // TaskParams' message names no field: the key the file set that alone fails is named.

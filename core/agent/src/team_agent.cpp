@@ -13,6 +13,10 @@ namespace tacit {
 
 namespace {
 
+/// s after the lacking teammate's event before the first robot relays (AgentParams::urgent_relay):
+/// a packet another robot sent in the same instant carried the relay already.
+constexpr double kUrgentRelayWait = 0.05;
+
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
@@ -65,6 +69,7 @@ void AgentParams::validate() const {
   require(std::isfinite(assumed_loss) && assumed_loss >= 0.0 && assumed_loss <= 1.0,
           "AgentParams.assumed_loss must be in [0, 1]");
   require(urgent_repair == 0.0 || urgent_repair == 1.0, "AgentParams.urgent_repair must be 0 or 1");
+  require(urgent_relay == 0.0 || urgent_relay == 1.0, "AgentParams.urgent_relay must be 0 or 1");
   require(std::isfinite(repair_stagger) && repair_stagger >= 0.0,
           "AgentParams.repair_stagger must be finite and >= 0");
   require(std::isfinite(striker_min_interval) && striker_min_interval >= 0.0,
@@ -541,6 +546,9 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
     const RoleId role = given && given->role ? to_role_id(given->role) : kNoRole;
     urgent_repair_ = urgent_repair_ || (theirs && theirs->role != kNoRole && theirs->role != role);
   }
+  urgent_relay_ = !urgent_repair_ && config_.params.urgent_relay != 0.0 && have_assignment_ &&
+                  striker_record_lacked(now);
+  urgent_repair_ = urgent_repair_ || urgent_relay_;
   // Every packet carries its sender's own record: the newest stamp held is the last packet.
   double last_packet = kNever;
   int older = 0;  // teammates whose newest record is older than ours: they go first
@@ -554,6 +562,30 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
   if (last_packet == kNever) return;
   const double wait = config_.params.repair_after + config_.params.repair_stagger * older;
   if (now - last_packet >= wait && !table_.relays(1).empty()) event_policy_.raise(kReasonRepair);
+}
+
+bool TeamAgent::striker_record_lacked(double now) const {
+  const RoleId striker = to_role_id(Role::striker);
+  double newest = kNever;  // every packet carries its sender's record: the last packet heard
+  for (RobotId r = 1; r <= config_.team_size; ++r)
+    if (const SharedRecord* rec = table_.record(r)) newest = std::max(newest, rec->stamp);
+  for (RobotId j = 1; j <= config_.team_size; ++j) {
+    if (j == config_.robot) continue;
+    const SharedRecord* r = table_.record(j);
+    if (!r) continue;
+    const SharedRecord* before = table_.committed(j, std::nextafter(r->stamp, kNever));
+    if (r->role != striker && !(before && before->role == striker)) continue;
+    for (RobotId k = 1; k <= config_.team_size; ++k) {
+      if (k == config_.robot || k == j || !table_.known_to_lack(j, k)) continue;
+      const SharedRecord* theirs = table_.record(k);
+      if (!theirs || newest > theirs->stamp) continue;  // a packet since k's: it relayed
+      int rank = 0;                                     // robots before this one that may relay it
+      for (RobotId q = 1; q < config_.robot; ++q) rank += q != j && q != k;
+      if (now - theirs->stamp >= kUrgentRelayWait + config_.params.repair_stagger * rank)
+        return true;
+    }
+  }
+  return false;
 }
 
 std::optional<TeamEvent> TeamAgent::decide_send(double now, GameState game_state,
@@ -598,6 +630,7 @@ std::optional<TeamEvent> TeamAgent::decide_send(double now, GameState game_state
   ++counters_.sends_wanted;
   if (budget_.may_send(played_, decision.priority, std::max(0, team_packets_used))) {
     if (urgent_repair_) ++counters_.urgent_repairs;
+    if (urgent_relay_) ++counters_.urgent_relays;
     return make_event(now, game_state, decision.reasons);
   }
   ++counters_.sends_held_by_budget;

@@ -52,6 +52,7 @@ std::vector<Group> registry(AgentParams& p) {
         {"repair_after", &p.repair_after},
         {"repair_stagger", &p.repair_stagger},
         {"urgent_repair", &p.urgent_repair},
+        {"urgent_relay", &p.urgent_relay},
         {"commit_delay", &p.commit_delay},
         {"commit_delay_per_loss", &p.commit_delay_per_loss},
         {"assumed_loss", &p.assumed_loss},

@@ -46,12 +46,17 @@ nlohmann::json stats_json(const DaemonConfig& config, const DaemonCore& core,
   j["events_published"] = c.events_published;
   j["publish_refused"] = c.publish_refused;
   j["heard_from"] = std::vector<int>(c.heard_from.begin(), c.heard_from.end());
-  j["agent"] = {
-      {"events_received", a.events_received}, {"events_applied", a.events_applied},
-      {"events_stale", a.events_stale},       {"events_invalid", a.events_invalid},
-      {"sends_wanted", a.sends_wanted},       {"sends_held_by_budget", a.sends_held_by_budget},
-      {"sends_accepted", a.sends_accepted},   {"sends_refused", a.sends_refused},
-      {"urgent_repairs", a.urgent_repairs},   {"coordination_errors", a.coordination_errors}};
+  j["agent"] = {{"events_received", a.events_received},
+                {"events_applied", a.events_applied},
+                {"events_stale", a.events_stale},
+                {"events_invalid", a.events_invalid},
+                {"sends_wanted", a.sends_wanted},
+                {"sends_held_by_budget", a.sends_held_by_budget},
+                {"sends_accepted", a.sends_accepted},
+                {"sends_refused", a.sends_refused},
+                {"urgent_repairs", a.urgent_repairs},
+                {"urgent_relays", a.urgent_relays},
+                {"coordination_errors", a.coordination_errors}};
   j["table"] = {{"direct_applied", t.direct_applied}, {"direct_stale", t.direct_stale},
                 {"direct_same", t.direct_same},       {"relays_applied", t.relays_applied},
                 {"relays_same", t.relays_same},       {"relays_stale", t.relays_stale},

@@ -90,6 +90,14 @@ struct AgentParams {
   /// priority send (borrowed from the next paced sends, BudgetManager), instead of waiting for
   /// the own next paced send. A double so that the parameters file can set it.
   double urgent_repair = 1.0;
+  /// Mode tacit: 1 (on) or 0 (default). A teammate k whose acks say it lacks another teammate
+  /// j's newest record, where j holds the striker role or has just left it, names another
+  /// striker than the team until the repair. The robots other than j (whose link to k may still
+  /// be in the burst that lost the record) and k relay it at once, as a priority send: the lowest
+  /// number 0.05 s after k's event, each next one repair_stagger later, each standing down once
+  /// any packet newer than k's event is held (it carried the relay). Off by default: the tables
+  /// of docs/results.md are measured without it; its own rows are in "The README demo" there.
+  double urgent_relay = 0.0;
   /// Mode tacit: the auction at time t runs on the team table's records committed at t − D
   /// (TeamTable::committed): the relays get D seconds to repair a lost event before any robot
   /// acts on it, at the price of coordinating on news D later. D grows with the channel's loss
@@ -166,6 +174,7 @@ struct AgentCounters {
   std::uint64_t coordination_errors = 0;  ///< coordinate() threw (kept the previous assignment)
   std::uint64_t striker_events = 0;       ///< striker claims and releases raised (mode tacit)
   std::uint64_t urgent_repairs = 0;       ///< priority repairs made (AgentParams::urgent_repair)
+  std::uint64_t urgent_relays = 0;        ///< ... of them for AgentParams::urgent_relay
   /// Accepted sends whose reasons held bit k (EventReason 1 << k), per bit.
   std::array<std::uint64_t, 16> sent_by_reason{};
 };
@@ -290,6 +299,9 @@ class TeamAgent {
   /// holds it fallen or penalised, and raises kReasonRepair after a team silence while a
   /// teammate may lack a record (AgentParams::repair_after).
   void check_repair(double now, const LocalModel& lm);
+  /// AgentParams::urgent_relay: whether this robot's turn has come to relay a teammate's
+  /// striker record that another teammate is known to lack (the parameter's comment).
+  bool striker_record_lacked(double now) const;
   /// The event to send this tick, if any (policy and budget).
   std::optional<TeamEvent> decide_send(double now, GameState game_state, int team_packets_used,
                                        const LocalModel& lm, const TeammateModel& as_seen);
@@ -337,6 +349,7 @@ class TeamAgent {
   double last_tick_ = kNever;           ///< `now` of the last tick
   double receive_loss_ = 0.0;           ///< set_receive_loss
   bool urgent_repair_ = false;          ///< check_repair: repair at once (urgent_repair)
+  bool urgent_relay_ = false;           ///< ... for urgent_relay
   double team_loss_ = 0.0;  ///< shared_records: L of the last tick (AgentParams::commit_delay)
   double played_ = 0.0;     ///< s of playing time so far: the clock the budget is paced on
 };
