@@ -641,8 +641,8 @@ TEST_CASE("tacit urgent_relay: a teammate that lost another's striker record get
   const RelayRun defender = run_relay(false, 1.0);
   CHECK_FALSE(defender.sent_at_once);
   CHECK(defender.urgent_relays == 0);
-  // Off (the default): the same loss waits too.
-  CHECK(AgentParams{}.urgent_relay == 0.0);
+  // On by default; off, the same loss waits too.
+  CHECK(AgentParams{}.urgent_relay == 1.0);
   const RelayRun off = run_relay(true, 0.0);
   CHECK_FALSE(off.sent_at_once);
   CHECK(off.urgent_relays == 0);

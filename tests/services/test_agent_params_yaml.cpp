@@ -125,7 +125,7 @@ TEST_CASE("changed values written out read back exactly") {
     // Distinct values that keep every constraint (field_margin leaves the field).
     *ptr = (key == "min_site_confidence" || key == "context.min_ball_confidence") ? 0.3
            : key == "urgent_repair"                                               ? 0.0  // 0 or 1
-           : key == "urgent_relay"                                                ? 1.0  // 0 or 1
+           : key == "urgent_relay"                                                ? 0.0  // 0 or 1
                                                                                   : v;
     v += 0.0123456789;
   }

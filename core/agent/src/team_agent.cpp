@@ -546,9 +546,6 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
     const RoleId role = given && given->role ? to_role_id(given->role) : kNoRole;
     urgent_repair_ = urgent_repair_ || (theirs && theirs->role != kNoRole && theirs->role != role);
   }
-  urgent_relay_ = !urgent_repair_ && config_.params.urgent_relay != 0.0 && have_assignment_ &&
-                  striker_record_lacked(now);
-  urgent_repair_ = urgent_repair_ || urgent_relay_;
   // Every packet carries its sender's own record: the newest stamp held is the last packet.
   double last_packet = kNever;
   int older = 0;  // teammates whose newest record is older than ours: they go first
@@ -559,16 +556,16 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
     last_packet = std::max(last_packet, s);
     if (r != config_.robot && (s < mine || (s == mine && r < config_.robot))) ++older;
   }
+  urgent_relay_ = !urgent_repair_ && config_.params.urgent_relay != 0.0 && have_assignment_ &&
+                  striker_record_lacked(now, last_packet);
+  urgent_repair_ = urgent_repair_ || urgent_relay_;
   if (last_packet == kNever) return;
   const double wait = config_.params.repair_after + config_.params.repair_stagger * older;
   if (now - last_packet >= wait && !table_.relays(1).empty()) event_policy_.raise(kReasonRepair);
 }
 
-bool TeamAgent::striker_record_lacked(double now) const {
+bool TeamAgent::striker_record_lacked(double now, double last_packet) const {
   const RoleId striker = to_role_id(Role::striker);
-  double newest = kNever;  // every packet carries its sender's record: the last packet heard
-  for (RobotId r = 1; r <= config_.team_size; ++r)
-    if (const SharedRecord* rec = table_.record(r)) newest = std::max(newest, rec->stamp);
   for (RobotId j = 1; j <= config_.team_size; ++j) {
     if (j == config_.robot) continue;
     const SharedRecord* r = table_.record(j);
@@ -578,8 +575,10 @@ bool TeamAgent::striker_record_lacked(double now) const {
     for (RobotId k = 1; k <= config_.team_size; ++k) {
       if (k == config_.robot || k == j || !table_.known_to_lack(j, k)) continue;
       const SharedRecord* theirs = table_.record(k);
-      if (!theirs || newest > theirs->stamp) continue;  // a packet since k's: it relayed
-      int rank = 0;                                     // robots before this one that may relay it
+      if (!theirs || last_packet > theirs->stamp) continue;  // a packet since k's: it relayed
+      // The lowest number first, so robot 1 (the goalie) makes most relays; turns from j + 1
+      // on, which spread them, measured worse (docs/results.md).
+      int rank = 0;
       for (RobotId q = 1; q < config_.robot; ++q) rank += q != j && q != k;
       if (now - theirs->stamp >= kUrgentRelayWait + config_.params.repair_stagger * rank)
         return true;

@@ -90,14 +90,14 @@ struct AgentParams {
   /// priority send (borrowed from the next paced sends, BudgetManager), instead of waiting for
   /// the own next paced send. A double so that the parameters file can set it.
   double urgent_repair = 1.0;
-  /// Mode tacit: 1 (on) or 0 (default). A teammate k whose acks say it lacks another teammate
+  /// Mode tacit: 1 (on, default) or 0. A teammate k whose acks say it lacks another teammate
   /// j's newest record, where j holds the striker role or has just left it, names another
   /// striker than the team until the repair. The robots other than j (whose link to k may still
-  /// be in the burst that lost the record) and k relay it at once, as a priority send: the lowest
-  /// number 0.05 s after k's event, each next one repair_stagger later, each standing down once
-  /// any packet newer than k's event is held (it carried the relay). Off by default: the tables
-  /// of docs/results.md are measured without it; its own rows are in "The README demo" there.
-  double urgent_relay = 0.0;
+  /// be in the burst that lost the record) and k relay it at once, as a priority send, the
+  /// lowest number 0.05 s after k's event, each next one repair_stagger later, each standing down
+  /// once any packet newer than k's event is held (it carried the relay). docs/results.md,
+  /// "Relaying a lacked striker record", measures it.
+  double urgent_relay = 1.0;
   /// Mode tacit: the auction at time t runs on the team table's records committed at t − D
   /// (TeamTable::committed): the relays get D seconds to repair a lost event before any robot
   /// acts on it, at the price of coordinating on news D later. D grows with the channel's loss
@@ -301,7 +301,8 @@ class TeamAgent {
   void check_repair(double now, const LocalModel& lm);
   /// AgentParams::urgent_relay: whether this robot's turn has come to relay a teammate's
   /// striker record that another teammate is known to lack (the parameter's comment).
-  bool striker_record_lacked(double now) const;
+  /// `last_packet`: the newest record stamp held (every packet carries its sender's record).
+  bool striker_record_lacked(double now, double last_packet) const;
   /// The event to send this tick, if any (policy and budget).
   std::optional<TeamEvent> decide_send(double now, GameState game_state, int team_packets_used,
                                        const LocalModel& lm, const TeammateModel& as_seen);
