@@ -309,8 +309,10 @@ TEST_CASE("team-up --agent-params: a bad file refused at once, a good one loaded
 // reaches the other team's daemons, whose match clocks differ by those 3 s, so every daemon
 // refuses samples as time jumps. Neither run measured its own team: both fail and say why.
 TEST_CASE("team-up: a second simulator on the same DDS domain fails both runs") {
+  // 3 s apart: the clocks differ by more than the 2 s of a time jump; 0.5 s apart, by less.
+  const auto [delay_ms, domain] = GENERATE(table<int, std::string>({{3000, "73"}, {500, "74"}}));
   const std::vector<std::string> args = {"--robots",   "2",    "--transport", "cyclonedds",
-                                         "--duration", "8",    "--domain",    "73",
+                                         "--duration", "8",    "--domain",    domain,
                                          "--shaper",   "clean"};
   nlohmann::json first;
   tacit::test::RunResult second;
@@ -323,7 +325,7 @@ TEST_CASE("team-up: a second simulator on the same DDS domain fails both runs") 
     first["exit_code"] = r.exit_code;
     first["stderr"] = r.err;
   });
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
   std::vector<std::string> a = {"team-up", "--json"};
   a.insert(a.end(), args.begin(), args.end());
   second = run_tacit(a, "");
@@ -338,5 +340,5 @@ TEST_CASE("team-up: a second simulator on the same DDS domain fails both runs") 
   CHECK(second.exit_code == 1);
   REQUIRE(j.is_object());
   CHECK(j.value("foreign_perception", false) == true);
-  CHECK(second.err.find("DDS domain 73") != std::string::npos);
+  CHECK(second.err.find("DDS domain " + domain) != std::string::npos);
 }

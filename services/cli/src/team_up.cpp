@@ -462,9 +462,11 @@ void print_text(const TeamUpOptions& o, const nlohmann::json& out, const nlohman
   std::cout << (out["ok"].get<bool>() ? "ok" : "FAILED") << "\n";
 }
 
-/// Whether every daemon that no fault hit refused perception samples as time jumps: what the
-/// perception of a second simulator on the same DDS domain (another team-up) does to them, its
-/// match clock being another. A fault (a stopped or restarted daemon) may cause a jump of its own.
+/// Whether every daemon that no fault hit refused perception samples as time jumps or as going
+/// backwards: what the perception of a second simulator on the same DDS domain (another team-up)
+/// does to them, its match clock being another — more than 2 s away (a jump) or less (the
+/// clock that is behind sends samples older than the last one used). One simulator's samples
+/// reach a daemon in order. A fault (a stopped or restarted daemon) may cause either of its own.
 bool foreign_perception(const nlohmann::json& robots, const nlohmann::json& fault_log) {
   int checked = 0;
   for (const auto& row : robots) {
@@ -474,7 +476,9 @@ bool foreign_perception(const nlohmann::json& robots, const nlohmann::json& faul
     if (hit) continue;
     ++checked;
     const nlohmann::json rejects = row.value("rejects", nlohmann::json::object());
-    if (rejects.value("perception.time_jump", std::uint64_t{0}) == 0) return false;
+    if (rejects.value("perception.time_jump", std::uint64_t{0}) == 0 &&
+        rejects.value("perception.time_went_backwards", std::uint64_t{0}) == 0)
+      return false;
   }
   return checked > 0;
 }
@@ -571,8 +575,8 @@ int run_team_up(const TeamUpOptions& o) {
   else if (!ok)
     std::cerr << "tacit team-up: files kept in " << run.dir.string() << "\n";
   if (out["foreign_perception"].get<bool>())
-    std::cerr << "tacit team-up: every daemon refused perception samples as time jumps: another "
-                 "simulator (a second team-up?) publishes on DDS domain "
+    std::cerr << "tacit team-up: every daemon refused perception samples from another match "
+                 "clock: another simulator (a second team-up?) publishes on DDS domain "
               << o.domain << "; run one team per domain (--domain)\n";
   if (out["team_packets"].get<std::uint64_t>() == 0)
     std::cerr << "tacit team-up: no daemon sent a team packet, the team never coordinated "
