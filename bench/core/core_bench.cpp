@@ -497,7 +497,9 @@ std::string format_markdown(const CoreBenchReport& r) {
   for (const Target& t : targets(r)) {
     std::snprintf(cell, sizeof cell, "%.2f", t.value);
     row({t.name, t.figure, t.measured ? std::string(cell) : std::string("—"),
-         !t.measured ? "not measured" : t.met ? "**met**" : "**not met**"});
+         !t.measured ? "not measured"
+         : t.met     ? "**met**"
+                     : "**not met**"});
   }
   return out;
 }
