@@ -305,11 +305,11 @@ TEST_CASE("team-up --agent-params: a bad file refused at once, a good one loaded
   }
 }
 
-// Two team-ups on one DDS domain, the second 3 s after the first: each simulator's perception
-// reaches the other team's daemons, whose match clocks differ by those 3 s, so every daemon
-// refuses samples as time jumps. Neither run measured its own team: both fail and say why.
+// Two team-ups on one DDS domain, the second 3 s or 0.5 s after the first: each simulator's
+// perception reaches the other team's daemons, whose match clocks differ by that much, so every
+// daemon refuses samples as time jumps (3 s, more than the 2 s of a jump) or as going backwards
+// (0.5 s: the clock behind). Neither run measured its own team: both fail and say why.
 TEST_CASE("team-up: a second simulator on the same DDS domain fails both runs") {
-  // 3 s apart: the clocks differ by more than the 2 s of a time jump; 0.5 s apart, by less.
   const auto [delay_ms, domain] = GENERATE(table<int, std::string>({{3000, "73"}, {500, "74"}}));
   const std::vector<std::string> args = {"--robots",   "2",    "--transport", "cyclonedds",
                                          "--duration", "8",    "--domain",    domain,
