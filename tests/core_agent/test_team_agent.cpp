@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
 
 #include "tacit/core/codec.hpp"
 #include "tacit/core/team_agent.hpp"
@@ -464,7 +465,7 @@ namespace {
 
 /// The next event of scripted robot `r` (of a team of 3) at `t`, standing at `pose`: numbered by
 /// `counters` (advanced), its first event (t < 1 s) a restart record.
-TeamEvent scripted_event(std::array<std::uint8_t, 3>& counters, RobotId r, double t, Pose2 pose) {
+TeamEvent scripted_event(std::span<std::uint8_t> counters, RobotId r, double t, Pose2 pose) {
   TeamEvent e;
   e.sender = r;
   e.counter = counters[r - 1];
@@ -649,6 +650,96 @@ TEST_CASE("tacit urgent_relay: a teammate that lost another's striker record get
   AgentParams bad;
   bad.urgent_relay = 0.5;
   CHECK_THROWS_AS(bad.validate(), std::invalid_argument);
+}
+
+namespace {
+
+/// Robot 2 of a team of 5 in mode tacit; robots 1, 3, 4 and 5 are scripted, each sending an event
+/// every second and acking every record it holds. Robot 3 takes the striker role at about 8.2 s;
+/// robot 5 lost that record: its next event (0.5 s later) acks robot 3's record before it. The
+/// turns after robot 5's event: robot 1 (the lowest number other than 3 and 5) at 0.05 s, robot 2
+/// repair_stagger (0.1 s) later. With `robot_1_relays`, robot 1 sends 2 ticks after robot 5's
+/// event, as the first relayer does.
+struct RelayOrderRun {
+  int ticks_to_send = -1;  ///< robot 2's first send after robot 5's event, in ticks
+  bool relayed = false;    ///< that send relays robot 3's lost record
+  std::uint64_t urgent_relays = 0;
+};
+
+RelayOrderRun run_relay_order(bool robot_1_relays) {
+  AgentConfig c;
+  c.robot = 2;
+  c.team_size = 5;
+  c.mode = CoordinationMode::tacit;
+  c.initial_pose = start_pose(2);
+  TeamAgent agent(c, 77);
+  TestWorld world({0.0, 0.0});
+  const double dt = 1.0 / 30.0;
+  std::array<std::uint8_t, 5> counters{0, 0, 0, 0, 0};  // each robot's next event number
+  std::optional<TeamEvent> own;                         // robot 2's newest record
+  const auto last = [&](RobotId r) {
+    return static_cast<std::uint8_t>((counters[r - 1] + kRecordCounterModulo - 1) %
+                                     kRecordCounterModulo);
+  };
+  int lost = -1;      // counter of robot 3's record robot 5 lost
+  int shown_at = -1;  // the tick of robot 5's event that showed the lack
+  RelayOrderRun run;
+  const auto scripted = [&](RobotId r, double t, RoleId role) {
+    TeamEvent e = scripted_event(counters, r, t, start_pose(r));
+    e.role = role;
+    e.acks = {last(1), own ? own->counter : kNoRecord, last(3), last(4), last(5)};
+    return e;
+  };
+  for (int tick = 0; tick * dt <= 10.0; ++tick) {
+    const double t = tick * dt;
+    const AgentOutput o = agent.tick(t, world.frame_for(1, t), GameState::playing, 0);
+    if (o.event_to_send) {
+      const TeamEvent e = quantize_event(*o.event_to_send);
+      agent.on_event_sent(e, true, t);
+      own = e;
+      if (shown_at >= 0 && run.ticks_to_send < 0) {
+        run.ticks_to_send = tick - shown_at;
+        for (const SharedRecord& r : e.relays)
+          run.relayed = run.relayed || (r.origin == 3 && r.counter == lost);
+      }
+    }
+    if (tick % 30 == 5) {
+      const bool claim = lost < 0 && t > 8.0;
+      TeamEvent e = scripted(3, t, to_role_id(claim ? Role::striker : Role::defender1));
+      if (claim) lost = e.counter;
+      agent.on_event(quantize_event(e));
+    }
+    if (tick % 30 == 10) agent.on_event(quantize_event(scripted(4, t, to_role_id(Role::jolly))));
+    if (tick % 30 == 20) {
+      TeamEvent e = scripted(5, t, to_role_id(Role::defender2));
+      if (lost >= 0 && shown_at < 0) {
+        shown_at = tick;
+        e.acks[2] = static_cast<std::uint8_t>(lost - 1);
+      }
+      agent.on_event(quantize_event(e));
+    }
+    const bool relay_tick = robot_1_relays && shown_at >= 0 && tick == shown_at + 2;
+    if (tick % 30 == 0 || relay_tick)
+      agent.on_event(quantize_event(scripted(1, t, to_role_id(Role::goalie))));
+  }
+  run.urgent_relays = agent.counters().urgent_relays;
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("tacit urgent_relay: the lowest number relays first, the next one stagger later") {
+  // Robot 1 silent: robot 2's turn is 0.05 + 0.1 s after robot 5's event, the first tick at or
+  // after it is the 5th (turns from robot 3 + 1 on would make robot 2 third: 0.25 s, tick 8).
+  const RelayOrderRun alone = run_relay_order(false);
+  CHECK(alone.ticks_to_send == 5);
+  CHECK(alone.relayed);
+  CHECK(alone.urgent_relays == 1);
+  // Robot 1 sent first (a packet newer than robot 5's event carried the relay): robot 2 stands
+  // down, nothing in the turns of the first three relayers (0.25 s, 8 ticks), no urgent relay.
+  const RelayOrderRun after_robot_1 = run_relay_order(true);
+  CHECK((after_robot_1.ticks_to_send < 0 || after_robot_1.ticks_to_send > 8));
+  CHECK(after_robot_1.urgent_relays == 0);
 }
 
 TEST_CASE("tacit: until the records report the loss the team assumes assumed_loss") {

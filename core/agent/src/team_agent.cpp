@@ -556,10 +556,11 @@ void TeamAgent::check_repair(double now, const LocalModel& lm) {
     last_packet = std::max(last_packet, s);
     if (r != config_.robot && (s < mine || (s == mine && r < config_.robot))) ++older;
   }
+  urgent_relay_ = false;
+  if (last_packet == kNever) return;  // no record held yet: nothing to relay
   urgent_relay_ = !urgent_repair_ && config_.params.urgent_relay != 0.0 && have_assignment_ &&
                   striker_record_lacked(now, last_packet);
   urgent_repair_ = urgent_repair_ || urgent_relay_;
-  if (last_packet == kNever) return;
   const double wait = config_.params.repair_after + config_.params.repair_stagger * older;
   if (now - last_packet >= wait && !table_.relays(1).empty()) event_policy_.raise(kReasonRepair);
 }
