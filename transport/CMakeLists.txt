@@ -9,7 +9,8 @@ add_library(tacit_transport
   src/inproc.cpp
   src/inproc_local.cpp
   src/local_base.cpp
-  src/spl_udp.cpp)
+  src/spl_udp.cpp
+  src/udp_socket.cpp)
 add_library(tacit::transport ALIAS tacit_transport)
 target_include_directories(tacit_transport PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

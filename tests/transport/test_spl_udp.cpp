@@ -1,6 +1,7 @@
 // The spl-udp backend (transport/spl_udp.hpp) on loopback: payload-only UDP broadcasts to the
 // team port, own echoes told by the send socket's address and port, oversize datagrams dropped,
-// other teams' ports not heard, and the team-key authentication on top of it. Every test case
+// other teams' ports not heard, the team-key authentication on top of it, and the socket helper
+// it shares with the GameController input and stand-in (udp_socket.hpp). Every test case
 // uses its own port (kernel-chosen free port), so parallel ctest runs do not collide.
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -8,6 +9,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -16,6 +18,7 @@
 #include "tacit/transport/spl_udp.hpp"
 #include "tacit/transport/team_key.hpp"
 #include "tacit/transport/transport.hpp"
+#include "tacit/transport/udp_socket.hpp"
 
 using namespace tacit;
 
@@ -214,4 +217,29 @@ TEST_CASE("spl-udp: authenticated packets pass and the tag covers the sender byt
   other.send(port, forged);
   CHECK(take_all(b, 2).size() == 1);  // the real second packet only
   CHECK(b.auth_counters().rejected_bad_mac == 1);
+}
+
+TEST_CASE("bound_udp_socket: bound to the port asked for, a taken port refused by name") {
+  const std::uint32_t loopback = htonl(INADDR_LOOPBACK);
+  const int any = bound_udp_socket(loopback, 0, {}, "test socket");
+  const std::uint16_t port = bound_udp_port(any);
+  CHECK(port != 0);
+  // Without SO_REUSEADDR a second socket on the same address and port is refused, the error
+  // naming the socket; with it on both, the port is shared.
+  try {
+    bound_udp_socket(loopback, port, {}, "second socket");
+    FAIL("the second bind succeeded");
+  } catch (const TransportError& e) {
+    CHECK(std::string(e.what()).rfind("second socket: bind: ", 0) == 0);
+  }
+  ::close(any);
+  UdpSocketOptions shared;
+  shared.reuse_address = true;
+  const int first = bound_udp_socket(loopback, port, shared, "first");
+  const int second = bound_udp_socket(loopback, port, shared, "second");
+  CHECK(bound_udp_port(first) == port);
+  CHECK(bound_udp_port(second) == port);
+  ::close(first);
+  ::close(second);
+  CHECK(bound_udp_port(-1) == 0);
 }

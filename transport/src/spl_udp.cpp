@@ -11,32 +11,14 @@
 
 #include <array>
 #include <cerrno>
-#include <cstring>
 #include <map>
 #include <string>
 
 #include "backends.hpp"
+#include "tacit/transport/udp_socket.hpp"
 
 namespace tacit {
 namespace {
-
-int make_socket(const std::string& what) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw TransportError("spl-udp: " + what + ": socket: " + std::strerror(errno));
-  return fd;
-}
-
-void bind_or_throw(int fd, std::uint32_t addr_n, std::uint16_t port, const std::string& what) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = addr_n;
-  a.sin_port = htons(port);
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-    const int e = errno;
-    ::close(fd);
-    throw TransportError("spl-udp: " + what + ": bind: " + std::strerror(e));
-  }
-}
 
 std::uint32_t ipv4(const std::string& text, const char* key) {
   in_addr a{};
@@ -57,19 +39,17 @@ class SplUdpChannel final : public Channel {
     // Receiver: the team port on every address (broadcasts arrive there), shared with the
     // teammates and a GameController on this host (SO_REUSEADDR: GameController3 sets it on
     // Linux; SO_REUSEPORT as well, which alone would load-balance unicast among us).
-    rx_ = make_socket(where);
-    const int one = 1;
-    ::setsockopt(rx_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    ::setsockopt(rx_, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one);
-    const int rcvbuf = 256 * 1024;
-    ::setsockopt(rx_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
-    bind_or_throw(rx_, htonl(INADDR_ANY), port_, where);
+    UdpSocketOptions shared;
+    shared.reuse_address = true;
+    shared.reuse_port = true;
+    shared.receive_buffer = 256 * 1024;
+    rx_ = bound_udp_socket(htonl(INADDR_ANY), port_, shared, "spl-udp: " + where);
     // Sender: its own socket on the interface address and a port of its own, so that our own
     // broadcasts, which come back to rx_, are told by their source address and port.
-    tx_ = make_socket("send socket on " + tc.interface_address);
-    ::setsockopt(tx_, SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
+    UdpSocketOptions sender;
+    sender.broadcast = true;
     try {
-      bind_or_throw(tx_, iface, 0, "send socket on " + tc.interface_address);
+      tx_ = bound_udp_socket(iface, 0, sender, "spl-udp: send socket on " + tc.interface_address);
     } catch (...) {
       ::close(rx_);
       throw;

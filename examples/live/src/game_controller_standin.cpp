@@ -6,31 +6,21 @@
 #include <unistd.h>
 
 #include <array>
-#include <cerrno>
-#include <cstring>
 #include <stdexcept>
+#include <string>
 #include <variant>
+
+#include "tacit/transport/udp_socket.hpp"
 
 namespace tacit::live {
 namespace {
 
 int bound_socket(std::uint16_t port, bool broadcast, const char* what) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw std::runtime_error(std::string(what) + ": socket: " + std::strerror(errno));
-  const int one = 1;
-  ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  if (broadcast) ::setsockopt(fd, SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_ANY);
-  a.sin_port = htons(port);
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-    const int e = errno;
-    ::close(fd);
-    throw std::runtime_error(std::string(what) + " port " + std::to_string(port) +
-                             ": bind: " + std::strerror(e));
-  }
-  return fd;
+  UdpSocketOptions options;
+  options.reuse_address = true;
+  options.broadcast = broadcast;
+  return bound_udp_socket(htonl(INADDR_ANY), port, options,
+                          std::string(what) + " port " + std::to_string(port));
 }
 
 GcState to_gc_state(GameState s) {

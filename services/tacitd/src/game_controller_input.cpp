@@ -7,10 +7,11 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <cstring>
 #include <stdexcept>
+#include <string>
 #include <variant>
+
+#include "tacit/transport/udp_socket.hpp"
 
 namespace tacit {
 
@@ -57,28 +58,16 @@ GameControllerInput::GameControllerInput(const GameControllerConfig& config, std
                                          int robot)
     : config_(config), team_(team), robot_(robot) {
   const std::string where =
-      "GameController socket " + config.address + ":" + std::to_string(config.port) + ": ";
-  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) throw std::runtime_error(where + "socket: " + std::strerror(errno));
-  const int one = 1;
-  ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  ::setsockopt(fd_, SOL_SOCKET, SO_REUSEPORT, &one, sizeof one);
-  ::setsockopt(fd_, SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(config.port);
-  if (inet_pton(AF_INET, config.address.c_str(), &addr.sin_addr) != 1) {
-    ::close(fd_);
-    throw std::runtime_error(where + "not an IPv4 address");
-  }
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-    const int e = errno;
-    ::close(fd_);
-    throw std::runtime_error(where + "bind: " + std::strerror(e));
-  }
-  socklen_t len = sizeof addr;
-  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len);
-  local_port_ = ntohs(addr.sin_port);
+      "GameController socket " + config.address + ":" + std::to_string(config.port);
+  in_addr address{};
+  if (inet_pton(AF_INET, config.address.c_str(), &address) != 1)
+    throw std::runtime_error(where + ": not an IPv4 address");
+  UdpSocketOptions options;
+  options.reuse_address = true;  // the teammates on this host and the GameController share it
+  options.reuse_port = true;
+  options.broadcast = true;
+  fd_ = bound_udp_socket(address.s_addr, config.port, options, where);
+  local_port_ = bound_udp_port(fd_);
   if (!config.return_address.empty()) {
     in_addr ra{};
     if (inet_pton(AF_INET, config.return_address.c_str(), &ra) == 1) gc_addr_ = ra.s_addr;
