@@ -1,6 +1,7 @@
 // Role overlap and agreement on synthetic traces with exactly known answers.
 #include <array>
 #include <catch2/catch.hpp>
+#include <optional>
 #include <vector>
 
 #include "tacit/soccer/metrics.hpp"
@@ -164,6 +165,34 @@ TEST_CASE("striker split and 10 s windows below 0.9 agreement") {
   CHECK(none.windows == 0);
   CHECK(none.split_windows_fraction == 0.0);
   CHECK(none.striker_split == 0.0);
+}
+
+TEST_CASE("team silence: play in gaps of more than 2 s between team packets, each gap whole") {
+  RoleTrace t(2);
+  const std::array<RoleId, 2> r{G, S};
+  const std::array<bool, 2> yes{true, true};
+  const std::array<RoleId, 4> a{G, S, G, S};
+  const auto tick = [&](double dt, bool playing, bool sent) {
+    t.add_tick(dt, playing, r, yes, yes, a, 0, std::nullopt, sent ? 1 : 0);
+  };
+  // 3 s before the first packet (a silence, whole), a packet, 2 s of gap (not more than 2 s:
+  // no silence), a packet, then 30 ticks of 0.1 s: a 3 s gap, whole, with 5 s of stoppage in
+  // it that do not count, and a last packet.
+  for (int k = 0; k < 30; ++k) tick(0.1, true, false);
+  tick(0.1, true, true);
+  for (int k = 0; k < 20; ++k) tick(0.1, true, false);
+  tick(0.1, true, true);
+  for (int k = 0; k < 15; ++k) tick(0.1, true, false);
+  tick(5.0, false, false);
+  for (int k = 0; k < 15; ++k) tick(0.1, true, false);
+  tick(0.1, true, true);
+  const RoleMetrics m = compute_role_metrics(t);
+  CHECK(m.playing_seconds == Approx(8.3));
+  CHECK(m.silence_seconds == Approx(6.0));
+  CHECK(m.team_silence == Approx(6.0 / 8.3));
+  CHECK_THROWS_AS(t.add_tick(0.1, true, r, yes, yes, a, 0, std::nullopt, -1),
+                  std::invalid_argument);
+  CHECK(compute_role_metrics(RoleTrace(2)).team_silence == 0.0);
 }
 
 TEST_CASE("bad trace input is refused") {

@@ -22,6 +22,7 @@ MatchResult fake_result(double striker, double jolly, std::uint64_t packets, int
   r.roles.overlap_total_s_per_min = striker + jolly;
   r.roles.agreement = agreement;
   r.roles.nearest_is_striker = agreement / 2.0;
+  r.roles.team_silence = 1.0 - agreement;
   r.packets_sent = packets;
   r.goals_for = gf;
   r.goals_against = ga;
@@ -74,6 +75,7 @@ TEST_CASE("summaries aggregate the matches of a mode") {
   REQUIRE(s[0].packets_max == 1200);
   REQUIRE(s[0].agreement == Approx(0.8));
   REQUIRE(s[0].nearest_is_striker == Approx(0.4));
+  REQUIRE(s[0].team_silence == Approx(0.2));
   REQUIRE(s[0].goals_for == Approx(1.0));
   REQUIRE(s[0].goals_against == Approx(1.0 / 3.0));
   REQUIRE(s[0].shots_for == Approx(3.0));
@@ -97,16 +99,17 @@ TEST_CASE("results.json has exactly the documented schema and parses back") {
   REQUIRE(modes.size() == 2);
   for (const char* name : {"event", "event-elvd"}) {
     const nlohmann::json& m = modes.at(name);
-    REQUIRE(m.size() == 15);
-    for (const char* key :
-         {"matches", "roles", "overlap_total_s_per_min", "packets_per_team", "agreement",
-          "nearest_is_striker", "strikers_not_one", "striker_split", "split_windows", "inputs",
-          "goals_for", "goals_against", "shots_for", "shots_against", "shots_against_outcomes"}) {
+    REQUIRE(m.size() == 16);
+    for (const char* key : {"matches", "roles", "overlap_total_s_per_min", "packets_per_team",
+                            "agreement", "nearest_is_striker", "strikers_not_one", "striker_split",
+                            "split_windows", "team_silence", "inputs", "goals_for", "goals_against",
+                            "shots_for", "shots_against", "shots_against_outcomes"}) {
       REQUIRE(m.contains(key));
     }
     REQUIRE(m.at("strikers_not_one").is_number());
     REQUIRE(m.at("striker_split").is_number());
     REQUIRE(m.at("split_windows").is_number());
+    REQUIRE(m.at("team_silence").is_number());
     const nlohmann::json& so = m.at("shots_against_outcomes");
     REQUIRE(so.size() == 6);
     REQUIRE(so.at("stopped_by").size() == 8);  // the seven roles and no_role

@@ -25,14 +25,16 @@ void RoleTrace::reserve(std::size_t ticks) {
   assignments_.reserve(ticks * n * n);
   nearest_.reserve(ticks);
   inputs_.reserve(ticks);
+  sent_.reserve(ticks);
 }
 
 void RoleTrace::add_tick(double dt, bool playing, std::span<const RoleId> roles,
                          std::span<const bool> on_field, std::span<const bool> active,
                          std::span<const RoleId> assignments, int nearest_to_ball,
-                         std::optional<bool> inputs_agree) {
+                         std::optional<bool> inputs_agree, int team_packets) {
   const std::size_t n = static_cast<std::size_t>(n_);
   if (!std::isfinite(dt) || dt <= 0.0) throw std::invalid_argument("RoleTrace: dt must be > 0");
+  if (team_packets < 0) throw std::invalid_argument("RoleTrace::add_tick: team_packets < 0");
   if (nearest_to_ball < 0 || nearest_to_ball > n_) {
     throw std::invalid_argument("RoleTrace::add_tick: nearest_to_ball must be in 0..team size");
   }
@@ -57,6 +59,7 @@ void RoleTrace::add_tick(double dt, bool playing, std::span<const RoleId> roles,
   for (RoleId r : assignments) assignments_.push_back(static_cast<std::int8_t>(r));
   nearest_.push_back(static_cast<std::int8_t>(nearest_to_ball));
   inputs_.push_back(static_cast<std::int8_t>(inputs_agree ? (*inputs_agree ? 1 : 0) : -1));
+  sent_.push_back(team_packets > 0 ? 1 : 0);
 }
 
 std::optional<bool> RoleTrace::inputs_agree(std::size_t tick) const {
@@ -107,10 +110,19 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
   RoleMetrics m;
   const int n = trace.team_size();
   double window_seconds = 0.0, window_split_seconds = 0.0;  // the open window (file comment)
+  double gap = 0.0;                                         // play since the team's last packet
   for (std::size_t t = 0; t < trace.ticks(); ++t) {
     if (!trace.playing(t)) continue;
     const double dt = trace.dt(t);
     m.playing_seconds += dt;
+    if (trace.team_sent(t)) {
+      gap = 0.0;
+    } else {
+      const bool silent = gap > kTeamSilence + 1e-9;
+      gap += dt;
+      // Once the gap is a silence it counts whole: all of it the first time, then tick by tick.
+      if (gap > kTeamSilence + 1e-9) m.silence_seconds += silent ? dt : gap;
+    }
     std::array<int, kRoleCount> holders{};
     for (int r = 1; r <= n; ++r) {
       const RoleId role = trace.role(t, r);
@@ -172,6 +184,7 @@ RoleMetrics compute_role_metrics(const RoleTrace& trace) {
     m.agreement = m.agreement_seconds / m.playing_seconds;
     m.strikers_not_one = m.strikers_not_one_seconds / m.playing_seconds;
     m.striker_split = m.striker_split_seconds / m.playing_seconds;
+    m.team_silence = m.silence_seconds / m.playing_seconds;
   } else {
     m.agreement = 1.0;
   }

@@ -56,6 +56,7 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   for (const MatchResult& r : results) {
     not_one += r.roles.strikers_not_one;
     s.striker_split += r.roles.striker_split;
+    s.team_silence += r.roles.team_silence;
     windows += r.roles.windows;
     split_windows += r.roles.split_windows;
     if (r.roles.inputs_known_seconds > 0.0) s.has_inputs = true;
@@ -84,6 +85,7 @@ ModeSummary summarize(const std::string& mode, std::span<const MatchResult> resu
   s.nearest_is_striker = nearest / k;
   s.strikers_not_one = not_one / k;
   s.striker_split /= k;
+  s.team_silence /= k;
   s.split_windows = windows > 0 ? static_cast<double>(split_windows) / windows : 0.0;
   s.inputs_differ = differ / k;
   s.split_given_differ = split / k;
@@ -130,6 +132,7 @@ nlohmann::ordered_json results_json(const nlohmann::json& config,
     mode["strikers_not_one"] = s.strikers_not_one;
     mode["striker_split"] = s.striker_split;
     mode["split_windows"] = s.split_windows;
+    mode["team_silence"] = s.team_silence;
     if (s.has_inputs) {
       ojson inputs;
       inputs["differ"] = s.inputs_differ;

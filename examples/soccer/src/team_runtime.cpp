@@ -150,7 +150,9 @@ void TeamRuntime::step(const SoccerWorld& world, std::size_t i) {
 }
 
 void TeamRuntime::send(double now) {
+  const std::uint64_t before = ledger_->used();
   for (auto& a : agents_) a->send(now);
+  sent_ = ledger_->used() > before;
 }
 
 void TeamRuntime::record(const SoccerWorld& world, GameState state, double dt) {
@@ -187,7 +189,9 @@ void TeamRuntime::record(const SoccerWorld& world, GameState state, double dt) {
   }
   roles_.add_tick(dt, state == GameState::playing, std::span(tick_roles_.data(), un),
                   std::span<const bool>(on_field_.data(), un),
-                  std::span<const bool>(active_.data(), un), assignments_, nearest, inputs_agree);
+                  std::span<const bool>(active_.data(), un), assignments_, nearest, inputs_agree,
+                  sent_ ? 1 : 0);
+  sent_ = false;
 }
 
 TeamPackets TeamRuntime::packets() const {

@@ -112,6 +112,7 @@ class TeamRuntime {
   std::vector<RoleId> assignments_;
   RoleTrace roles_;
   int used_ = 0;
+  bool sent_ = false;  ///< the last send() sent a packet of the team (the ledger's count rose)
   bool cognition_ = true;
   double now_ = 0.0;
   GameState state_ = GameState::ready;

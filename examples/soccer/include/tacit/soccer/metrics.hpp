@@ -28,6 +28,10 @@
 // different team tables, e.g. while a lost event was not yet repaired), and how often the
 // assignment split (no agreement) while they differed and while they were equal. Ticks without
 // digests are not counted.
+// Team silence: the fraction of playing time in gaps of more than kTeamSilence seconds of play
+// between two ticks in which the team sent a packet (each such gap counted whole). A record a
+// robot lost is repaired by the next packet it hears (every packet relays what a teammate may
+// lack); in a silence no packet comes.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -44,6 +48,8 @@ namespace tacit::soccer {
 inline constexpr double kAgreementWindow = 10.0;
 /// A window whose agreement is below this is split.
 inline constexpr double kWindowAgreement = 0.9;
+/// s of play without a team packet after which the team is silent (team_silence).
+inline constexpr double kTeamSilence = 2.0;
 
 /// The per-tick record of our team. Roles are tacit::Role values as RoleId (kNoRole = none).
 class RoleTrace {
@@ -59,10 +65,11 @@ class RoleTrace {
   /// ball among the active field players, 0 if none or unknown (std::invalid_argument outside
   /// 0..n).
   /// `inputs_agree`: whether the active agents' inputs digests were equal (nullopt: no digests).
+  /// `team_packets`: packets the team sent in the tick (>= 0, else std::invalid_argument).
   void add_tick(double dt, bool playing, std::span<const RoleId> roles,
                 std::span<const bool> on_field, std::span<const bool> active,
                 std::span<const RoleId> assignments, int nearest_to_ball = 0,
-                std::optional<bool> inputs_agree = std::nullopt);
+                std::optional<bool> inputs_agree = std::nullopt, int team_packets = 0);
 
   int team_size() const { return n_; }
   std::size_t ticks() const { return dt_.size(); }
@@ -77,6 +84,8 @@ class RoleTrace {
   int nearest_to_ball(std::size_t tick) const;
   /// Whether the active agents' inputs agreed at `tick` (nullopt: not recorded).
   std::optional<bool> inputs_agree(std::size_t tick) const;
+  /// Whether the team sent a packet at `tick`.
+  bool team_sent(std::size_t tick) const { return sent_[tick] != 0; }
   void reserve(std::size_t ticks);
 
  private:
@@ -90,6 +99,7 @@ class RoleTrace {
   std::vector<std::int8_t> assignments_;
   std::vector<std::int8_t> nearest_;
   std::vector<std::int8_t> inputs_;  ///< −1 unknown, 0 differ, 1 agree
+  std::vector<std::uint8_t> sent_;   ///< 1: the team sent a packet in the tick
 };
 
 struct RoleMetrics {
@@ -115,6 +125,12 @@ struct RoleMetrics {
   double split_when_agree_seconds = 0.0;   ///< inputs equal, assignment split (should be 0)
   double inputs_differ = 0.0;       ///< inputs_differ_seconds / inputs_known_seconds (0 if none)
   double split_given_differ = 0.0;  ///< split_when_differ / inputs_differ_seconds (0 if none)
+  /// Playing time in gaps between two team packets longer than kTeamSilence (each such gap
+  /// whole; the play before the first packet counts as a gap), and its share of play (0 when
+  /// nothing was played). A teammate's lost record is repaired by the next packet heard: in a
+  /// silence there is none.
+  double silence_seconds = 0.0;
+  double team_silence = 0.0;
 };
 
 /// Computes the metrics defined in the file comment. Never fails.

@@ -8,7 +8,7 @@
 //                            "packets_per_team": {"mean": m, "max": M},
 //                            "agreement": f, "nearest_is_striker": s,
 //                            "strikers_not_one": z, "striker_split": x,
-//                            "split_windows": w,
+//                            "split_windows": w, "team_silence": q,
 //                            "inputs": null | {"differ": d, "split_given_differ": p},
 //                            "goals_for": g, "goals_against": a,
 //                            "shots_for": sf, "shots_against": sa,
@@ -18,10 +18,10 @@
 //    role keys are tacit::to_string(Role) (striker, defender1, jolly, defender2, libero,
 //    supporter, goalie); means are over the K matches; goals_for / goals_against and shots_for /
 //    shots_against (kicks on target, MatchResult) and the shots' outcomes (shot_outcomes.hpp) are
-//    means per match; agreement, nearest_is_striker, strikers_not_one, striker_split and the
-//    inputs fractions are the means of the per-match fractions (metrics.hpp); split_windows is
-//    the fraction of all the matches' 10 s windows of play whose agreement is below 0.9
-//    (metrics.hpp); "inputs" is null for modes whose agents report no inputs digest (all but
+//    means per match; agreement, nearest_is_striker, strikers_not_one, striker_split,
+//    team_silence and the inputs fractions are the means of the per-match fractions
+//    (metrics.hpp); split_windows is the fraction of all the matches' 10 s windows of play whose
+//    agreement is below 0.9 (metrics.hpp); "inputs" is null for modes whose agents report no inputs digest (all but
 //    tacit). ci95 is the half-width of the 95 % confidence interval of the mean with Student's
 //    t: t(0.975, K-1) * s / sqrt(K), s the sample standard deviation; 0 for K = 1.
 //  - results.md: one row per role, one column per mode ("mean ± ci95"), then the totals.
@@ -71,6 +71,7 @@ struct ModeSummary {
   double strikers_not_one = 0.0;    ///< mean of the per-match fractions
   double striker_split = 0.0;       ///< mean of the per-match fractions
   double split_windows = 0.0;       ///< split windows / windows over all matches (metrics.hpp)
+  double team_silence = 0.0;        ///< mean of the per-match fractions (metrics.hpp)
   bool has_inputs = false;          ///< the agents reported inputs digests
   double inputs_differ = 0.0;       ///< mean of the per-match fractions
   double split_given_differ = 0.0;  ///< mean of the per-match fractions
