@@ -21,8 +21,8 @@
 //    means per match; agreement, nearest_is_striker, strikers_not_one, striker_split,
 //    team_silence and the inputs fractions are the means of the per-match fractions
 //    (metrics.hpp); split_windows is the fraction of all the matches' 10 s windows of play whose
-//    agreement is below 0.9 (metrics.hpp); "inputs" is null for modes whose agents report no inputs digest (all but
-//    tacit). ci95 is the half-width of the 95 % confidence interval of the mean with Student's
+//    agreement is below 0.9 (metrics.hpp); "inputs" is null for modes whose agents report no
+//    inputs digest (all but tacit). ci95 is the half-width of the 95 % confidence interval of the mean with Student's
 //    t: t(0.975, K-1) * s / sqrt(K), s the sample standard deviation; 0 for K = 1.
 //  - results.md: one row per role, one column per mode ("mean ± ci95"), then the totals.
 //  - overlap.svg: grouped bar chart like the paper's figure: roles on x, overlap seconds per
